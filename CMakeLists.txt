@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(sbfdem VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only combined scaled boundary finite-discrete element method (SBFDEM)")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(SBFDEM_BUILD_TESTS "Build the sbfdem tests" ${PROJECT_IS_TOP_LEVEL})
+option(SBFDEM_BUILD_EXAMPLES "Build the sbfdem command-line program and examples" ${PROJECT_IS_TOP_LEVEL})
+option(SBFDEM_BUILD_BENCHMARKS "Build the sbfdem benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(SBFDEM_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+
+add_library(sbfdem INTERFACE)
+add_library(sbfdem::sbfdem ALIAS sbfdem)
+target_include_directories(sbfdem INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(sbfdem INTERFACE cxx_std_17)
+target_link_libraries(sbfdem INTERFACE Eigen3::Eigen Boost::headers)
+
+if(SBFDEM_INSTALL)
+  install(TARGETS sbfdem EXPORT sbfdemTargets)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(SBFDEM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/sbfdem)
+  install(EXPORT sbfdemTargets NAMESPACE sbfdem:: DESTINATION ${SBFDEM_CMAKE_DIR})
+  configure_package_config_file(cmake/sbfdemConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/sbfdemConfig.cmake INSTALL_DESTINATION ${SBFDEM_CMAKE_DIR})
+  # Header-only: the version file must not depend on the consumer's pointer size.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sbfdemConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sbfdemConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/sbfdemConfigVersion.cmake
+          DESTINATION ${SBFDEM_CMAKE_DIR})
+endif()
+
+if(SBFDEM_BUILD_TESTS OR SBFDEM_BUILD_EXAMPLES OR SBFDEM_BUILD_BENCHMARKS)
+  include(cmake/sbfdem_warnings.cmake)
+endif()
+if(SBFDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SBFDEM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SBFDEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

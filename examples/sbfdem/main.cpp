@@ -1,0 +1,63 @@
+// sbfdem: one command-line tool, a subcommand per capability. JSON in, files and JSON out.
+// Each subcommand lives in its own header cmd_<name>.hpp and is listed once in `commands` below.
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/version.hpp"
+
+namespace {
+
+using command_fn = int (*)(int argc, char** argv);  // argv[0] is the subcommand's name
+
+struct command {
+  const char* name;
+  const char* usage;
+  const char* summary;
+  command_fn run;
+};
+
+// One row per subcommand (add yours here).
+const command commands[] = {
+    {nullptr, nullptr, nullptr, nullptr},
+};
+
+void print_help(std::ostream& out) {
+  out << "sbfdem " << sbfdem::version_string
+      << " - combined scaled boundary finite-discrete element method\n\n"
+         "usage: sbfdem <command> [arguments]\n\ncommands:\n";
+  for (const command& c : commands) {
+    if (c.name) out << "  " << c.usage << "\n      " << c.summary << "\n";
+  }
+  out << "  --help, -h\n      this text\n  --version\n      the library version\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_help(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_help(std::cout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::cout << sbfdem::version_string << "\n";
+    return 0;
+  }
+  for (const command& c : commands) {
+    if (!c.name || name != c.name) continue;
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const std::exception& e) {
+      std::cerr << "sbfdem " << name << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "sbfdem: unknown command '" << name << "' (see sbfdem --help)\n";
+  return 2;
+}

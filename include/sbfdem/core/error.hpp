@@ -1,0 +1,39 @@
+#pragma once
+// The library's exception types. Every message says what is wrong and where (which grain, which
+// vertex, which parameter), so that bad input never turns into a silent NaN, a hang or a crash.
+#include <stdexcept>
+#include <string>
+
+namespace sbfdem {
+
+// Base of every exception sbfdem throws on purpose.
+class error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A polygon that cannot be a grain or an S-element (too few vertices, self-intersecting, ...).
+class invalid_polygon : public error {
+ public:
+  using error::error;
+};
+
+// A material, time step, tolerance or other run-time parameter out of its valid range.
+class invalid_parameter : public error {
+ public:
+  using error::error;
+};
+
+// A computation that cannot give a trustworthy answer (ill-conditioned, unstable, diverging).
+class numerical_error : public error {
+ public:
+  using error::error;
+};
+
+// A malformed scene or configuration file (the message names the field).
+class config_error : public error {
+ public:
+  using error::error;
+};
+
+}  // namespace sbfdem
