@@ -9,6 +9,7 @@ option(SBFDEM_BUILD_TESTS "Build the sbfdem tests" ${PROJECT_IS_TOP_LEVEL})
 option(SBFDEM_BUILD_EXAMPLES "Build the sbfdem command-line program and examples" ${PROJECT_IS_TOP_LEVEL})
 option(SBFDEM_BUILD_BENCHMARKS "Build the sbfdem benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(SBFDEM_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(SBFDEM_HEADER_CHECKS "With the tests: compile every public header alone, and a link test" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -1,0 +1,13 @@
+#pragma once
+// sbfdem: everything in one include, for users (sbfdem's own headers never include this file).
+// One line per public header, sorted; the ctest `umbrella` fails when a header is missing here.
+// Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
+// explicitly) and any detail/ directory (internals, pulled in by the headers that need them).
+#include "sbfdem/core/detection.hpp"
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/geometry/clip.hpp"
+#include "sbfdem/geometry/polygon.hpp"
+#include "sbfdem/geometry/properties.hpp"
+#include "sbfdem/geometry/validate.hpp"
+#include "sbfdem/version.hpp"

@@ -1,0 +1,41 @@
+# cmake -DINCLUDE_DIR=<include/> -P check_includes.cmake
+# Fails unless
+# - include/sbfdem/sbfdem.hpp includes every public header (all but sbfdem/testing/ and any
+#   detail/ directory), so a new header cannot be forgotten;
+# - no library header includes the umbrella, nlohmann/json (CLI only), or doctest (testing/ only).
+cmake_minimum_required(VERSION 3.25)
+file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.hpp)
+file(STRINGS ${INCLUDE_DIR}/sbfdem/sbfdem.hpp umbrella_lines REGEX "^#include ")
+set(included "")
+foreach(line IN LISTS umbrella_lines)
+  if(line MATCHES "^#include [\"<]([^\">]+)[\">]")
+    list(APPEND included ${CMAKE_MATCH_1})
+  endif()
+endforeach()
+
+set(problems "")
+foreach(h IN LISTS headers)
+  if(h STREQUAL "sbfdem/sbfdem.hpp")
+    continue()
+  endif()
+  file(STRINGS ${INCLUDE_DIR}/${h} includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS includes)
+    if(line MATCHES "[\"<]sbfdem/sbfdem.hpp[\">]")
+      list(APPEND problems "${h} includes the umbrella sbfdem/sbfdem.hpp (users only)")
+    elseif(line MATCHES "[\"<]nlohmann/")
+      list(APPEND problems "${h} includes nlohmann/json (allowed in the CLI only)")
+    elseif(line MATCHES "[\"<]doctest/" AND NOT h MATCHES "^sbfdem/testing/")
+      list(APPEND problems "${h} includes doctest (allowed under sbfdem/testing/ only)")
+    endif()
+  endforeach()
+  if(NOT h MATCHES "^sbfdem/testing/" AND NOT h MATCHES "/detail/" AND NOT h IN_LIST included)
+    list(APPEND problems "sbfdem/sbfdem.hpp misses ${h}: add #include \"${h}\" (sorted)")
+  endif()
+endforeach()
+
+if(problems)
+  list(JOIN problems "\n  " text)
+  message(FATAL_ERROR "header include checks failed:\n  ${text}")
+endif()
+list(LENGTH included n)
+message(STATUS "umbrella includes all ${n} public headers; no forbidden includes")

@@ -1,0 +1,36 @@
+# Header hygiene, generated at configure time from a glob of include/ (CONFIGURE_DEPENDS, so a
+# header added later is picked up by the next build):
+# - sbfdem_header_checks: every public header compiled alone in its own translation unit, and
+#   included twice (include guard). A build-only target, part of `all`.
+# - headers_link: two translation units that each include every header, linked into one program;
+#   a function or variable defined in a header without `inline` makes the link fail.
+set(include_dir ${PROJECT_SOURCE_DIR}/include)
+set(generated ${CMAKE_CURRENT_BINARY_DIR}/header_checks)
+file(GLOB_RECURSE SBFDEM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${include_dir}
+     ${include_dir}/sbfdem/*.hpp)
+
+set(alone_sources "")
+set(include_all "")
+foreach(header IN LISTS SBFDEM_PUBLIC_HEADERS)
+  string(REGEX REPLACE "\\.hpp$" ".cpp" source ${generated}/alone/${header})
+  # file(CONFIGURE) rewrites only on change, so re-configuring rebuilds nothing.
+  file(CONFIGURE OUTPUT ${source} @ONLY
+       CONTENT "// Generated: ${header} must compile alone.\n#include \"${header}\"\n#include \"${header}\"\n")
+  list(APPEND alone_sources ${source})
+  string(APPEND include_all "#include \"${header}\"\n")
+endforeach()
+
+add_library(sbfdem_header_checks OBJECT ${alone_sources})
+# doctest: only for the helpers under sbfdem/testing/ (checked by the `headers_umbrella` test).
+target_link_libraries(sbfdem_header_checks PRIVATE sbfdem::sbfdem doctest::doctest)
+sbfdem_test_options(sbfdem_header_checks)
+
+foreach(tu IN ITEMS a b)
+  file(CONFIGURE OUTPUT ${generated}/link_${tu}.cpp @ONLY
+       CONTENT "// Generated: every public header, for the link test.\n${include_all}\nint sbfdem_link_tu_${tu}() { return sbfdem::version_major * 100 + sbfdem::version_minor; }\n")
+endforeach()
+add_executable(sbfdem_headers_link ${CMAKE_CURRENT_LIST_DIR}/link_main.cpp
+               ${generated}/link_a.cpp ${generated}/link_b.cpp)
+target_link_libraries(sbfdem_headers_link PRIVATE sbfdem::sbfdem doctest::doctest)
+sbfdem_test_options(sbfdem_headers_link)
+add_test(NAME headers_link COMMAND sbfdem_headers_link)
