@@ -3,6 +3,14 @@
 // One line per public header, sorted; the ctest `umbrella` fails when a header is missing here.
 // Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
 // explicitly) and any detail/ directory (internals, pulled in by the headers that need them).
+#include "sbfdem/breakage/criteria.hpp"
+#include "sbfdem/breakage/criterion.hpp"
+#include "sbfdem/breakage/decision.hpp"
+#include "sbfdem/breakage/fragments.hpp"
+#include "sbfdem/breakage/grain.hpp"
+#include "sbfdem/breakage/principal.hpp"
+#include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/breakage/strength.hpp"
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
