@@ -1,6 +1,6 @@
 #pragma once
 // sbfdem: everything in one include, for users (sbfdem's own headers never include this file).
-// One line per public header, sorted; the ctest `umbrella` fails when a header is missing here.
+// One line per public header, sorted; the ctest `headers_umbrella` fails when one is missing.
 // Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
 // explicitly) and any detail/ directory (internals, pulled in by the headers that need them).
 #include "sbfdem/breakage/criteria.hpp"
