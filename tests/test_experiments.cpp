@@ -5,6 +5,7 @@
 
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
+#include "sbfdem/experiments/granular_measures.hpp"
 #include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
 #include "sbfdem/geometry/validate.hpp"
@@ -182,4 +183,20 @@ TEST_CASE("bad specimen parameters are refused with the field's name") {
   p = small_specimen(1);
   p.target = {{0.01, 0.012}, {0, 1}};
   CHECK(message_of([&] { ex::generate_voronoi_specimen(p); }).find("specimen.target") != std::string::npos);
+}
+
+TEST_CASE("cell stresses, friction angle, strains, coordination and inertial number") {
+  // Platens carry 3e5 N/m over a 1 m wide cell, side walls 2e5 N/m over a 2 m high cell.
+  const ex::stress_state s = ex::cell_stress(3e5, 3e5, 2e5, 2e5, 1.0, 2.0);
+  CHECK(s.sigma1 == doctest::Approx(3e5).epsilon(1e-15));
+  CHECK(s.sigma3 == doctest::Approx(1e5).epsilon(1e-15));
+  CHECK(s.q() == doctest::Approx(2e5).epsilon(1e-15));
+  CHECK(s.p() == doctest::Approx(2e5).epsilon(1e-15));
+  CHECK(s.friction_angle_deg() == doctest::Approx(30.0).epsilon(1e-13));  // sin = 2/4
+  CHECK(ex::axial_strain(2.0, 1.9) == doctest::Approx(0.05).epsilon(1e-14));
+  CHECK(ex::volumetric_strain(1.0, 2.0, 1.01, 1.9) == doctest::Approx(1 - 1.01 * 0.95).epsilon(1e-14));
+  CHECK(ex::coordination_number(600, 300) == 4.0);
+  // I = 0.1 /s x 0.02 m x sqrt(2650 / 1e5): 2e-3 x 0.16279
+  CHECK(ex::inertial_number(0.1, 0.02, 2650, 1e5) == doctest::Approx(0.002 * std::sqrt(0.0265)).epsilon(1e-14));
+  CHECK_THROWS_AS(ex::cell_stress(1, 1, 1, 1, 0.0, 1.0), sbfdem::numerical_error);
 }

@@ -102,6 +102,15 @@ TEST_CASE("VTK: a frame and a collection that VTK's own reader (or an XML parser
       "  t = [len(x.text.split()) // int(x.get('NumberOfComponents')) for x in a]\n"
       "  nl, npo = int(p.get('NumberOfLines')), int(p.get('NumberOfPolys'))\n"
       "  print('xml', nl + npo, npo, nl, len(a), c, min(t), n)\n";
+  if (!fs::exists("/usr/bin/python3")) {
+    // No Python at all: check the counts the header declares and the number of field arrays.
+    const std::string vtp = slurp(d / "frame_0000.vtp");
+    CHECK(vtp.find("NumberOfLines=\"2\" NumberOfStrips=\"0\" NumberOfPolys=\"3\"") != std::string::npos);
+    std::size_t arrays = 0;
+    for (std::size_t at = vtp.find("<CellData>"); (at = vtp.find("<DataArray", at + 1)) != std::string::npos;) ++arrays;
+    CHECK(arrays == 4);
+    return;
+  }
   std::ofstream((d / "check.py").string()) << script;
   const std::string out = run("/usr/bin/python3 " + (d / "check.py").string() + " " + (d / "frame_0000.vtp").string() +
                               " " + (d / "run.pvd").string() + " 2>&1");
