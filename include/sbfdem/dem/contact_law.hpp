@@ -1,0 +1,81 @@
+#pragma once
+// Normal contact laws. A law turns an overlap into the force on body a, its torque about a's
+// centroid, the stored elastic energy and a tangent stiffness (for damping and the time step).
+#include <cmath>
+#include <cstddef>
+#include <utility>
+
+#include "sbfdem/core/detection.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/dem/narrow_phase.hpp"
+#include "sbfdem/dem/params.hpp"
+
+namespace sbfdem::dem {
+
+template <class Scalar>
+struct normal_response {
+  point2<Scalar> force = point2<Scalar>::Zero();  // on body a [N/m]
+  Scalar torque = 0;                              // on body a about its centroid [N]
+  Scalar energy = 0;                              // elastic energy stored [J/m]
+  Scalar stiffness = 0;                           // tangent normal stiffness [N/m^2]
+};
+
+// Requirements: grain_grain(overlap, polygon_view a, polygon_view b, contact_params),
+// grain_wall(overlap, polygon_view, wall_view, contact_params) -> normal_response, and
+// stiffness_bound(diameter, inradius, contact_params) -> an upper bound of the tangent stiffness
+// of any contact of a grain of that size (for the critical time step).
+template <class Law, class S>
+using grain_grain_t = decltype(std::declval<const Law&>().grain_grain(
+    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(),
+    std::declval<const polygon_view<S>&>(), std::declval<const contact_params<S>&>()));
+template <class Law, class S>
+using grain_wall_t = decltype(std::declval<const Law&>().grain_wall(
+    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(),
+    std::declval<const wall_view<S>&>(), std::declval<const contact_params<S>&>()));
+template <class Law, class S>
+using stiffness_bound_t = decltype(std::declval<const Law&>().stiffness_bound(
+    S(), S(), std::declval<const contact_params<S>&>()));
+
+// Overlap-area penalty in the energy-conserving form (Feng, Han & Owen, CMAME 2012): potential
+// w(A) = k A^2 / 2; the force on a is w'(A) perp(l) with l the chord of a's boundary inside b (the
+// contact line), acting on the line through the chord midpoint normal to it.
+struct overlap_area_penalty {
+  template <class S>
+  normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a,
+                                 const polygon_view<S>&, const contact_params<S>& p) const {
+    return respond(ov, a.centroid, p);
+  }
+  template <class S>
+  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g,
+                                const wall_view<S>&, const contact_params<S>& p) const {
+    return respond(ov, g.centroid, p);
+  }
+  // A contact chord never exceeds the grain's diameter: k d^2.
+  template <class S>
+  S stiffness_bound(S diameter, S, const contact_params<S>& p) const {
+    return p.area_stiffness * diameter * diameter;
+  }
+
+ private:
+  template <class S>
+  static normal_response<S> respond(const overlap<S>& ov, const point2<S>& c,
+                                    const contact_params<S>& p) {
+    point2<S> chord = point2<S>::Zero();
+    S tau(0);
+    for (std::size_t i = 0; i < ov.a_count; ++i) {
+      const point2<S> e = ov.a_pieces[i].q - ov.a_pieces[i].p;
+      chord += e;
+      // ∫ (x - c)·dx along the piece: the torque of the distributed w' perp(dx) (Feng 2012).
+      tau += ((ov.a_pieces[i].p + ov.a_pieces[i].q) / S(2) - c).dot(e);
+    }
+    const S wp = p.area_stiffness * ov.area;
+    normal_response<S> r;
+    r.force = wp * perp<S>(chord);
+    r.torque = wp * tau;
+    r.energy = p.area_stiffness * ov.area * ov.area / S(2);
+    r.stiffness = p.area_stiffness * chord.squaredNorm();
+    return r;
+  }
+};
+
+}  // namespace sbfdem::dem

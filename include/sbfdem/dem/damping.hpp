@@ -1,0 +1,71 @@
+#pragma once
+// Damping policies: none, contact viscous damping tuned to a restitution coefficient, Cundall's
+// local non-viscous damping (for quasi-static loading).
+#include <cmath>
+#include <utility>
+
+#include "sbfdem/core/detection.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/dem/params.hpp"
+
+namespace sbfdem::dem {
+
+// Requirements: contact_force(effective mass, normal stiffness, normal approach velocity,
+// contact_params) -> normal damping force magnitude (positive pushes the bodies apart), and
+// body(force, torque, velocity, angular velocity, contact_params) modifying the total force and
+// torque of one grain.
+template <class D, class S>
+using contact_damping_t = decltype(std::declval<const D&>().contact_force(
+    S(), S(), S(), std::declval<const contact_params<S>&>()));
+template <class D, class S>
+using body_damping_t = decltype(std::declval<const D&>().body(
+    std::declval<point2<S>&>(), std::declval<S&>(), std::declval<const point2<S>&>(), S(),
+    std::declval<const contact_params<S>&>()));
+
+struct no_damping {
+  template <class S>
+  S contact_force(S, S, S, const contact_params<S>&) const {
+    return S(0);
+  }
+  template <class S>
+  void body(point2<S>&, S&, const point2<S>&, S, const contact_params<S>&) const {}
+};
+
+// Normal dashpot c = 2 ζ sqrt(m* k) with ζ = -ln e / sqrt(π² + ln² e) (linear spring–dashpot,
+// e.g. Thornton et al. 2013). The force is not clipped at zero, so e is met exactly for a linear
+// spring; it acts only while the bodies overlap.
+struct viscous_restitution {
+  template <class S>
+  S contact_force(S m_eff, S k, S approach_velocity, const contact_params<S>& p) const {
+    const S e = p.restitution;
+    if (!(e < S(1))) return S(0);
+    const S le = std::log(e);
+    const S zeta = -le / std::sqrt(S(9.869604401089358) + le * le);
+    return S(2) * zeta * std::sqrt(m_eff * k) * approach_velocity;
+  }
+  template <class S>
+  void body(point2<S>&, S&, const point2<S>&, S, const contact_params<S>&) const {}
+};
+
+// Cundall's local damping: F_i <- F_i - α |F_i| sign(v_i), per component and for the torque
+// (Cundall 1987; PFC / YADE "local damping").
+struct local_damping {
+  template <class S>
+  S contact_force(S, S, S, const contact_params<S>&) const {
+    return S(0);
+  }
+  template <class S>
+  void body(point2<S>& f, S& t, const point2<S>& v, S w, const contact_params<S>& p) const {
+    const S a = p.local_damping;
+    for (int i = 0; i < 2; ++i) f[i] -= a * std::abs(f[i]) * sign(v[i]);
+    t -= a * std::abs(t) * sign(w);
+  }
+
+ private:
+  template <class S>
+  static S sign(S x) {
+    return S((x > 0) - (x < 0));
+  }
+};
+
+}  // namespace sbfdem::dem

@@ -1,0 +1,26 @@
+#pragma once
+// The traits bundle: compile-time choices of the simulation. Derive and override one alias:
+//   struct my_traits : sbfdem::default_traits<> { using damping = sbfdem::dem::local_damping; };
+#include "sbfdem/dem/broad_phase.hpp"
+#include "sbfdem/dem/contact_law.hpp"
+#include "sbfdem/dem/damping.hpp"
+#include "sbfdem/dem/friction.hpp"
+#include "sbfdem/dem/integrator.hpp"
+
+namespace sbfdem {
+
+// No breakage: the host skips every stress computation at compile time.
+struct no_breakage {};
+
+template <class Scalar = double>
+struct default_traits {
+  using scalar_type = Scalar;
+  using broad_phase = dem::cell_grid;
+  using contact_law = dem::overlap_area_penalty;
+  using friction = dem::coulomb_spring;
+  using damping = dem::no_damping;
+  using integrator = dem::velocity_verlet;
+  using breakage_model = no_breakage;
+};
+
+}  // namespace sbfdem
