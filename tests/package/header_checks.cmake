@@ -3,7 +3,8 @@
 # - sbfdem_header_checks: every public header compiled alone in its own translation unit, and
 #   included twice (include guard). A build-only target, part of `all`.
 # - headers_link: two translation units that each include every header, linked into one program;
-#   a function or variable defined in a header without `inline` makes the link fail.
+#   a function or variable defined in a header without `inline` makes the link fail. Running it
+#   checks version.hpp against project(VERSION).
 set(include_dir ${PROJECT_SOURCE_DIR}/include)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/header_checks)
 file(GLOB_RECURSE SBFDEM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${include_dir}
@@ -32,5 +33,8 @@ endforeach()
 add_executable(sbfdem_headers_link ${CMAKE_CURRENT_LIST_DIR}/link_main.cpp
                ${generated}/link_a.cpp ${generated}/link_b.cpp)
 target_link_libraries(sbfdem_headers_link PRIVATE sbfdem::sbfdem doctest::doctest)
+target_compile_definitions(sbfdem_headers_link PRIVATE
+  SBFDEM_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} SBFDEM_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR}
+  SBFDEM_PROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH} SBFDEM_PROJECT_VERSION_STRING="${PROJECT_VERSION}")
 sbfdem_test_options(sbfdem_headers_link)
 add_test(NAME headers_link COMMAND sbfdem_headers_link)

@@ -1,12 +1,19 @@
 // Link test: link_a.cpp and link_b.cpp (generated) each include every public header, so a
 // function or variable defined in a header without `inline` is defined twice and the link fails.
-// Running it checks that both translation units saw the same version.hpp.
+// Running it checks that version.hpp agrees with project(VERSION) in CMakeLists.txt, passed in as
+// SBFDEM_PROJECT_VERSION_{MAJOR,MINOR,PATCH,STRING}, and that both translation units saw it.
+#include <string_view>
+
 #include "sbfdem/version.hpp"
 
 int sbfdem_link_tu_a();
 int sbfdem_link_tu_b();
 
 int main() {
-  const int expected = SBFDEM_VERSION_MAJOR * 100 + SBFDEM_VERSION_MINOR;
-  return sbfdem_link_tu_a() == expected && sbfdem_link_tu_b() == expected ? 0 : 1;
+  const int expected = SBFDEM_PROJECT_VERSION_MAJOR * 100 + SBFDEM_PROJECT_VERSION_MINOR;
+  const bool same_version = sbfdem::version_major == SBFDEM_PROJECT_VERSION_MAJOR &&
+                            sbfdem::version_minor == SBFDEM_PROJECT_VERSION_MINOR &&
+                            sbfdem::version_patch == SBFDEM_PROJECT_VERSION_PATCH &&
+                            std::string_view(sbfdem::version_string) == SBFDEM_PROJECT_VERSION_STRING;
+  return same_version && sbfdem_link_tu_a() == expected && sbfdem_link_tu_b() == expected ? 0 : 1;
 }
