@@ -2,10 +2,15 @@
 // Convex clipping: a convex polygon clipped by a half-plane, split by a line, and intersected with
 // another convex polygon. Our own clip (not Boost.Geometry's general overlay), robust for the
 // nearly collinear input that repeated splitting produces.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
 #include "sbfdem/geometry/properties.hpp"
@@ -20,11 +25,13 @@ struct line {
 };
 
 namespace detail {
-// Sutherland–Hodgman against one half-plane: keeps the part of the convex ring `in` left of the
-// line through `a` with direction `d`. `out` must hold n + 1 points. Returns the output count.
+// Sutherland–Hodgman against one half-plane (Sutherland & Hodgman 1974): keeps the part of the
+// convex ring `in` left of the line through `a` with direction `d`, writing at most `capacity`
+// points to `out`. Returns the output count, or `capacity + 1` if the output would not fit (a
+// ring that is not convex).
 template <class Scalar>
 std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
-                           const point2<Scalar>& d, point2<Scalar>* out) {
+                           const point2<Scalar>& d, point2<Scalar>* out, std::size_t capacity) {
   std::size_t m = 0;
   if (n == 0) return 0;
   point2<Scalar> prev = in[n - 1];
@@ -33,9 +40,14 @@ std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2
     const point2<Scalar>& cur = in[i];
     const Scalar s_cur = cross<Scalar>(d, cur - a);
     if (s_cur >= 0) {
-      if (s_prev < 0) out[m++] = prev + (s_prev / (s_prev - s_cur)) * (cur - prev);
+      if (s_prev < 0) {
+        if (m == capacity) return capacity + 1;
+        out[m++] = prev + (s_prev / (s_prev - s_cur)) * (cur - prev);
+      }
+      if (m == capacity) return capacity + 1;
       out[m++] = cur;
     } else if (s_prev > 0) {
+      if (m == capacity) return capacity + 1;
       out[m++] = prev + (s_prev / (s_prev - s_cur)) * (cur - prev);
     }
     prev = cur;
@@ -43,22 +55,138 @@ std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2
   }
   return m;
 }
+
+// True when every point of the ring is on the left of (or on) the line: the clip changes nothing.
+template <class Scalar>
+bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a, const point2<Scalar>& d) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cross<Scalar>(d, in[i] - a) < 0) return false;
+  }
+  return true;
+}
+
+[[noreturn]] inline void throw_clip_overflow(std::size_t capacity) {
+  throw numerical_error("convex intersection: the clipped ring outgrew its buffer of " +
+                        std::to_string(capacity) + " points (an input polygon is not convex)");
+}
 }  // namespace detail
+
+// Intersection of the convex rings a (na points) and b (nb points), both counter-clockwise, by
+// clipping a successively against every edge of b. Allocation-free: `out` and `scratch` are
+// caller buffers of at least `capacity` >= na + nb points. Returns the number of vertices written
+// to `out` (0 when the polygons do not overlap, otherwise at least 3).
+template <class Scalar>
+std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
+                              std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
+                              std::size_t capacity) {
+  if (capacity < na + nb) {
+    throw invalid_parameter("intersection_ring: buffer capacity " + std::to_string(capacity) +
+                            " is below na + nb = " + std::to_string(na + nb));
+  }
+  const point2<Scalar>* cur = a;
+  std::size_t n = na;
+  point2<Scalar>* bufs[2] = {out, scratch};
+  int next = 1;  // written alternately, so that the last write can be moved into `out`
+  for (std::size_t i = 0; i < nb && n > 0; ++i) {
+    const point2<Scalar>& p = b[i];
+    const point2<Scalar> d = b[i + 1 == nb ? 0 : i + 1] - p;
+    if (detail::all_left(cur, n, p, d)) continue;
+    n = detail::clip_ring_left(cur, n, p, d, bufs[next], capacity);
+    if (n > capacity) detail::throw_clip_overflow(capacity);
+    cur = bufs[next];
+    next = 1 - next;
+  }
+  if (n < 3) return 0;
+  if (cur != out) std::copy(cur, cur + n, out);
+  return n;
+}
+
+// A fixed-capacity ring buffer for the allocation-free intersection (the contact hot loop):
+// `size` points of `ring` are valid after `intersect`.
+template <class Scalar, std::size_t Capacity = 128>
+struct ring_buffer {
+  std::array<point2<Scalar>, Capacity> ring;
+  std::array<point2<Scalar>, Capacity> scratch;
+  std::size_t size = 0;
+  const point2<Scalar>* begin() const noexcept { return ring.data(); }
+  const point2<Scalar>* end() const noexcept { return ring.data() + size; }
+};
 
 // Vertices of the intersection of two convex polygons (empty when they do not overlap).
 template <class Scalar>
 std::vector<point2<Scalar>> intersection_ring(const convex_polygon<Scalar>& a,
                                               const convex_polygon<Scalar>& b) {
-  std::vector<point2<Scalar>> cur(a.begin(), a.end()), next(a.size() + b.size() + 1);
-  cur.resize(a.size() + b.size() + 1);
-  std::size_t n = a.size();
-  for (std::size_t i = 0; i < b.size() && n > 0; ++i) {
-    const point2<Scalar> d = b.vertex(i + 1) - b[i];
-    n = detail::clip_ring_left(cur.data(), n, b[i], d, next.data());
-    cur.swap(next);
+  const std::size_t cap = a.size() + b.size();
+  std::vector<point2<Scalar>> out(cap), scratch(cap);
+  out.resize(intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(),
+                               out.data(), scratch.data(), cap));
+  return out;
+}
+
+// The same, into a caller-provided buffer (no allocation); returns the number of vertices, also
+// stored in buf.size.
+template <class Scalar, std::size_t Capacity>
+std::size_t intersection_ring(const convex_polygon<Scalar>& a, const convex_polygon<Scalar>& b,
+                              ring_buffer<Scalar, Capacity>& buf) {
+  buf.size = intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(),
+                               buf.ring.data(), buf.scratch.data(), Capacity);
+  return buf.size;
+}
+
+// Area and centroid of the overlap of two convex polygons.
+template <class Scalar>
+struct overlap_result {
+  Scalar area = Scalar(0);
+  point2<Scalar> centroid = point2<Scalar>::Zero();
+  bool empty() const noexcept { return !(area > 0); }
+};
+
+namespace detail {
+// Area and centroid of a ring by the fan from its first vertex (shoelace; Bourke 1988).
+template <class Scalar>
+overlap_result<Scalar> ring_area_centroid(const point2<Scalar>* v, std::size_t n) {
+  overlap_result<Scalar> r;
+  if (n < 3) return r;
+  point2<Scalar> s = point2<Scalar>::Zero();
+  Scalar a2(0);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const point2<Scalar> e1 = v[i] - v[0], e2 = v[i + 1] - v[0];
+    const Scalar t = cross<Scalar>(e1, e2);
+    a2 += t;
+    s += t * (e1 + e2);
   }
-  cur.resize(n < 3 ? 0 : n);
-  return cur;
+  if (!(a2 > 0)) return r;
+  r.area = a2 / Scalar(2);
+  r.centroid = v[0] + s / (Scalar(3) * a2);
+  return r;
+}
+}  // namespace detail
+
+// Overlap of two convex polygons; the overlap ring is left in `buf` (allocation-free).
+template <class Scalar, std::size_t Capacity>
+overlap_result<Scalar> overlap(const convex_polygon<Scalar>& a, const convex_polygon<Scalar>& b,
+                               ring_buffer<Scalar, Capacity>& buf) {
+  intersection_ring(a, b, buf);
+  return detail::ring_area_centroid(buf.ring.data(), buf.size);
+}
+
+// Overlap of two convex polygons (area and centroid only).
+template <class Scalar>
+overlap_result<Scalar> overlap(const convex_polygon<Scalar>& a, const convex_polygon<Scalar>& b) {
+  const std::vector<point2<Scalar>> r = intersection_ring(a, b);
+  return detail::ring_area_centroid(r.data(), r.size());
+}
+
+// The part of `p` on the left of (or on) the directed line `half_plane`; empty if none.
+template <class Scalar>
+convex_polygon<Scalar> clip(const convex_polygon<Scalar>& p, const line<Scalar>& half_plane) {
+  std::vector<point2<Scalar>> out(p.size() + 1);
+  const std::size_t n = detail::clip_ring_left(p.vertices().data(), p.size(), half_plane.point,
+                                               half_plane.direction, out.data(), out.size());
+  if (n > out.size()) detail::throw_clip_overflow(out.size());
+  if (n < 3 || !(detail::twice_signed_area(out.data(), n) > 0)) return {};
+  out.resize(n);
+  return convex_polygon<Scalar>::from_valid_ccw(std::move(out));
 }
 
 // The outcome of splitting a polygon by a line.
@@ -76,43 +204,57 @@ struct split_result {
   explicit operator bool() const noexcept { return status == split_status::split; }
 };
 
+namespace detail {
+// Signed distance of q from the line, with |s| <= snap taken as 0 (on the line).
+template <class Scalar>
+Scalar side(const line<Scalar>& cut, Scalar inv_norm, Scalar snap, const point2<Scalar>& q) {
+  const Scalar s = cross<Scalar>(cut.direction, q - cut.point) * inv_norm;
+  return std::abs(s) <= snap ? Scalar(0) : s;
+}
+}  // namespace detail
+
 // Splits a convex polygon by a line into two convex children whose areas sum to the parent's.
-// Vertices within `snap` (relative to the polygon diameter) of the line are taken to lie on it.
-// The cut points are computed once and shared by both children, so no area is lost or gained.
+// Vertices within `snap` * L of the line (L the largest vertex distance from vertex 0) are taken
+// to lie on it and go to both children. The cut points are computed once and shared by both
+// children, so no area is lost or gained. A sliver result still carries both children. Children
+// may carry vertices within ~snap*L of each other: pass fragments through cleaned() (cleanup.hpp).
 template <class Scalar>
 split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& cut,
                            Scalar min_area_fraction = Scalar(0), Scalar snap = Scalar(1e-12)) {
   const std::size_t n = p.size();
   const Scalar dnorm = cut.direction.norm();
-  Scalar diam(0);
-  for (std::size_t i = 0; i < n; ++i) diam = std::max(diam, (p[i] - p[0]).norm());
-  std::vector<Scalar> s(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    s[i] = cross<Scalar>(cut.direction, p[i] - cut.point) / dnorm;
-    if (std::abs(s[i]) <= snap * diam) s[i] = 0;
+  if (!(dnorm > 0) || !std::isfinite(dnorm) || !cut.point.allFinite()) {
+    throw invalid_parameter("split: the cut line needs a finite point and a non-zero finite direction");
   }
+  split_result<Scalar> r;
+  if (n < 3) return r;
+  Scalar diam2(0);
+  for (std::size_t i = 1; i < n; ++i) diam2 = std::max(diam2, (p[i] - p[0]).squaredNorm());
+  const Scalar inv = Scalar(1) / dnorm, tol = snap * std::sqrt(diam2);
   std::vector<point2<Scalar>> left, right;
+  left.reserve(n + 2);
+  right.reserve(n + 2);
+  Scalar s_prev = detail::side(cut, inv, tol, p[n - 1]);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    if (s[i] >= 0) left.push_back(p[i]);
-    if (s[i] <= 0) right.push_back(p[i]);
-    if ((s[i] > 0 && s[j] < 0) || (s[i] < 0 && s[j] > 0)) {
-      const point2<Scalar> x = p[i] + (s[i] / (s[i] - s[j])) * (p[j] - p[i]);
+    const Scalar s = detail::side(cut, inv, tol, p[i]);
+    if ((s_prev > 0 && s < 0) || (s_prev < 0 && s > 0)) {
+      // From the edge's first vertex: the same point whichever way the line is directed.
+      const point2<Scalar>& a = p.vertex(i + n - 1);
+      const point2<Scalar> x = a + (s_prev / (s_prev - s)) * (p[i] - a);
       left.push_back(x);
       right.push_back(x);
     }
+    if (s >= 0) left.push_back(p[i]);
+    if (s <= 0) right.push_back(p[i]);
+    s_prev = s;
   }
-  split_result<Scalar> r;
   if (left.size() < 3 || right.size() < 3) return r;
+  const Scalar al = detail::twice_signed_area(left.data(), left.size());
+  const Scalar ar = detail::twice_signed_area(right.data(), right.size());
+  if (!(al > 0 && ar > 0)) return r;
   r.left = convex_polygon<Scalar>::from_valid_ccw(std::move(left));
   r.right = convex_polygon<Scalar>::from_valid_ccw(std::move(right));
-  const Scalar a = area(p), al = area(r.left), ar = area(r.right);
-  if (!(al > 0 && ar > 0)) return split_result<Scalar>{};
-  if (std::min(al, ar) < min_area_fraction * a) {
-    r.status = split_status::sliver;
-    return r;
-  }
-  r.status = split_status::split;
+  r.status = std::min(al, ar) < min_area_fraction * (al + ar) ? split_status::sliver : split_status::split;
   return r;
 }
 

@@ -18,6 +18,8 @@ class convex_polygon {
   using point_type = point2<Scalar>;
   using container_type = std::vector<point_type>;
   using const_iterator = typename container_type::const_iterator;
+  using iterator = const_iterator;  // read-only, like std::set: the ring stays valid
+  using value_type = point_type;
 
   convex_polygon() = default;
 

@@ -1,6 +1,11 @@
 #pragma once
-// Area, centroid and second moments of a convex polygon (exact for straight edges).
+// Area, centroid and second moments of a convex polygon (exact for straight edges); sizes:
+// bounding box and radius, equivalent diameter, Feret widths and the sieve size.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -68,6 +73,79 @@ Scalar mass(const convex_polygon<Scalar>& p, Scalar density) {
 template <class Scalar>
 Scalar rotational_inertia(const convex_polygon<Scalar>& p, Scalar density) {
   return density * polar_moment(p);
+}
+
+// Axis-aligned bounding box (Eigen::AlignedBox: min(), max(), sizes(), intersects(), ...).
+template <class Scalar>
+Eigen::AlignedBox<Scalar, 2> bounding_box(const convex_polygon<Scalar>& p) {
+  Eigen::AlignedBox<Scalar, 2> box;
+  for (const point2<Scalar>& v : p) box.extend(v);
+  return box;
+}
+
+// Bounding radius about the centroid: the largest vertex distance from it.
+template <class Scalar>
+Scalar bounding_radius(const convex_polygon<Scalar>& p) {
+  const point2<Scalar> c = centroid(p);
+  Scalar r2(0);
+  for (const point2<Scalar>& v : p) r2 = std::max(r2, (v - c).squaredNorm());
+  return std::sqrt(r2);
+}
+
+// Diameter of the circle of the same area, sqrt(4 A / pi).
+template <class Scalar>
+Scalar equivalent_diameter(const convex_polygon<Scalar>& p) {
+  return std::sqrt(Scalar(4) * area(p) / Scalar(3.14159265358979323846));
+}
+
+// Minimum and maximum Feret (caliper) widths.
+template <class Scalar>
+struct feret_widths {
+  Scalar min = Scalar(0);  // the smallest distance between two parallel supporting lines
+  Scalar max = Scalar(0);  // the largest, equal to the diameter (largest vertex distance)
+  std::size_t min_edge = 0;  // the edge (vertex i to i+1) flush with a caliper at the minimum
+};
+
+// Feret widths by rotating calipers, O(n) (Shamos 1978; Toussaint 1983, "Solving geometric
+// problems with the rotating calipers"): the minimum width has one caliper flush with an edge, the
+// maximum is attained at an antipodal vertex pair.
+template <class Scalar>
+feret_widths<Scalar> feret(const convex_polygon<Scalar>& p) {
+  const std::size_t n = p.size();
+  feret_widths<Scalar> w;
+  w.min = std::numeric_limits<Scalar>::infinity();
+  Scalar max2(0);
+  // Start from the true antipode of edge 0, so that a vertex within tolerance of collinear (a
+  // slightly reflex turn) cannot stop the caliper at a false local maximum.
+  std::size_t j = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (cross<Scalar>(p[1] - p[0], p[k] - p[0]) > cross<Scalar>(p[1] - p[0], p[j] - p[0])) j = k;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const point2<Scalar> e = p.vertex(i + 1) - p[i];
+    const Scalar len = e.norm();
+    // Advance j to the vertex farthest from the line of edge i (the antipode).
+    for (std::size_t k = 0; k < n && cross<Scalar>(e, p.vertex(j + 1) - p.vertex(j)) > 0; ++k) ++j;
+    const point2<Scalar>& q = p.vertex(j);
+    max2 = std::max({max2, (q - p[i]).squaredNorm(), (q - p.vertex(i + 1)).squaredNorm()});
+    if (len > 0) {
+      const Scalar h = cross<Scalar>(e, q - p[i]) / len;
+      if (h < w.min) {
+        w.min = h;
+        w.min_edge = i;
+      }
+    }
+  }
+  w.max = std::sqrt(max2);
+  return w;
+}
+
+// Sieve size: the minimum Feret width. A 2D grain free to rotate passes between two parallel bars
+// (a slot of a sieve mesh) exactly when the gap is at least its minimum width, so this is the
+// aperture that retains it; it is the definition used for the grading curves (method.md).
+template <class Scalar>
+Scalar sieve_size(const convex_polygon<Scalar>& p) {
+  return feret(p).min;
 }
 
 }  // namespace sbfdem::geometry

@@ -1,8 +1,14 @@
 #pragma once
 // Validation of a polygon's vertex ring, with tolerances relative to the polygon's size.
+//
+// Every length test uses  tol * L + rounding(M)  where L is the polygon size (twice the largest
+// vertex distance from the vertex mean) and rounding(M) = 8 eps M is the representation error of
+// coordinates of magnitude M: a grain of size 1e-3 at 1e6 is judged on what its coordinates can
+// resolve, not rejected for their rounding. All differences are taken from a local origin (vertex 0).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -13,12 +19,12 @@
 
 namespace sbfdem::geometry {
 
-// Relative tolerances, as fractions of the polygon's diameter L (largest vertex distance from the
-// vertex mean).
+// Relative tolerances, as fractions of the polygon size L (see above).
 template <class Scalar = double>
 struct polygon_tolerances {
-  Scalar coincident = Scalar(1e-10);  // two vertices closer than coincident*L are one vertex
-  Scalar convexity = Scalar(1e-12);   // a turn (cross / L^2) below -convexity is non-convex
+  Scalar coincident = Scalar(1e-10);  // adjacent vertices closer than coincident*L are one vertex
+  Scalar convexity = Scalar(1e-10);   // a vertex more than convexity*L inside the chord of its
+                                      // neighbours makes a reflex turn (non-convex)
 };
 
 namespace detail {
@@ -30,12 +36,101 @@ std::string describe_vertex(std::string_view label, std::size_t i, const point2<
   return s.str();
 }
 
+template <class Scalar>
+std::string to_string(Scalar x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
 // Twice the signed area, computed relative to the first vertex to limit cancellation.
 template <class Scalar>
-Scalar twice_signed_area(const std::vector<point2<Scalar>>& v) {
+Scalar twice_signed_area(const point2<Scalar>* v, std::size_t n) {
   Scalar a(0);
-  for (std::size_t i = 1; i + 1 < v.size(); ++i) a += cross<Scalar>(v[i] - v[0], v[i + 1] - v[0]);
+  for (std::size_t i = 1; i + 1 < n; ++i) a += cross<Scalar>(v[i] - v[0], v[i + 1] - v[0]);
   return a;
+}
+
+// The length scales of a ring: size L (twice the largest distance from the vertex mean, which lies
+// between the diameter and twice it) and the rounding error of its coordinates.
+template <class Scalar>
+struct ring_scale {
+  Scalar size = Scalar(0);
+  Scalar rounding = Scalar(0);
+  // The absolute length tolerance for a relative tolerance `rel`.
+  Scalar length(Scalar rel) const { return rel * size + rounding; }
+};
+
+template <class Scalar>
+ring_scale<Scalar> scale_of(const point2<Scalar>* v, std::size_t n) {
+  point2<Scalar> mean = point2<Scalar>::Zero();
+  Scalar magnitude(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    mean += v[i] - v[0];
+    magnitude = std::max(magnitude, v[i].cwiseAbs().maxCoeff());
+  }
+  mean /= Scalar(n);
+  Scalar r(0);
+  for (std::size_t i = 0; i < n; ++i) r = std::max(r, (v[i] - v[0] - mean).norm());
+  return {Scalar(2) * r, Scalar(8) * std::numeric_limits<Scalar>::epsilon() * magnitude};
+}
+
+template <class Scalar>
+void check_count_and_finite(const std::vector<point2<Scalar>>& v, std::string_view label) {
+  if (v.size() < 3) {
+    throw invalid_polygon(std::string(label) + ": needs at least 3 vertices, got " +
+                          std::to_string(v.size()));
+  }
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i].x()) || !std::isfinite(v[i].y())) {
+      throw invalid_polygon(describe_vertex(label, i, v[i]) + " is not finite");
+    }
+  }
+}
+
+template <class Scalar>
+void check_no_coincident(const std::vector<point2<Scalar>>& v, std::string_view label,
+                         const ring_scale<Scalar>& sc, Scalar rel) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    if ((v[j] - v[i]).norm() <= sc.length(rel)) {
+      throw invalid_polygon(describe_vertex(label, j, v[j]) + " coincides with vertex " +
+                            std::to_string(i) + " (closer than " + to_string(rel) +
+                            " of the polygon size " + to_string(sc.size) + ")");
+    }
+  }
+}
+
+// Every turn must be left (or collinear within tolerance), none may fold back, and the boundary
+// must wind exactly once: then the ring is convex and simple.
+template <class Scalar>
+void check_convex_simple(const std::vector<point2<Scalar>>& v, std::string_view label,
+                         const ring_scale<Scalar>& sc, Scalar rel) {
+  const std::size_t n = v.size();
+  const Scalar tol = sc.length(rel);
+  Scalar winding(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const point2<Scalar> e1 = v[i] - v[(i + n - 1) % n], e2 = v[(i + 1) % n] - v[i];
+    const Scalar turn = cross<Scalar>(e1, e2), chord = (e1 + e2).norm();
+    const Scalar dot = e1.dot(e2);
+    if (dot < 0 && std::abs(turn) <= tol * chord) {
+      throw invalid_polygon(describe_vertex(label, i, v[i]) +
+                            ": the boundary folds back on itself (self-intersection)");
+    }
+    if (turn < -tol * chord) {
+      throw invalid_polygon(describe_vertex(label, i, v[i]) +
+                            " makes a reflex (clockwise) turn: the polygon is not convex");
+    }
+    winding += std::atan2(turn, dot);
+  }
+  // A convex ring turns once; a self-intersecting ring with only left turns turns more.
+  const Scalar two_pi = Scalar(2) * Scalar(3.14159265358979323846);
+  if (std::abs(winding - two_pi) > Scalar(1e-6)) {
+    throw invalid_polygon(std::string(label) + ": the boundary is self-intersecting (it winds " +
+                          to_string(winding / two_pi) + " times around)");
+  }
 }
 }  // namespace detail
 
@@ -44,55 +139,19 @@ Scalar twice_signed_area(const std::vector<point2<Scalar>>& v) {
 template <class Scalar>
 void validate_convex_ring(std::vector<point2<Scalar>>& v, std::string_view label,
                           const polygon_tolerances<Scalar>& tol = {}) {
-  const std::size_t n = v.size();
-  if (n < 3) {
-    throw invalid_polygon(std::string(label) + ": needs at least 3 vertices, got " +
-                          std::to_string(n));
+  if (!(tol.coincident >= 0) || !(tol.convexity >= 0)) {
+    throw invalid_parameter(std::string(label) + ": polygon tolerances must be >= 0");
   }
-  point2<Scalar> mean = point2<Scalar>::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(v[i].x()) || !std::isfinite(v[i].y())) {
-      throw invalid_polygon(detail::describe_vertex(label, i, v[i]) + " is not finite");
-    }
-    mean += v[i];
-  }
-  mean /= Scalar(n);
-  Scalar size(0);
-  for (const auto& p : v) size = std::max(size, (p - mean).norm());
-  size *= 2;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    if ((v[j] - v[i]).norm() <= tol.coincident * size) {
-      throw invalid_polygon(detail::describe_vertex(label, j, v[j]) +
-                            " coincides with vertex " + std::to_string(i) +
-                            " (within the relative tolerance " + std::to_string(tol.coincident) +
-                            " of the polygon size)");
-    }
-  }
-  const Scalar a2 = detail::twice_signed_area(v);
-  if (!(std::abs(a2) > tol.convexity * size * size)) {
-    throw invalid_polygon(std::string(label) + ": zero area (all vertices on one line)");
+  detail::check_count_and_finite(v, label);
+  const detail::ring_scale<Scalar> sc = detail::scale_of(v.data(), v.size());
+  detail::check_no_coincident(v, label, sc, tol.coincident);
+  const Scalar a2 = detail::twice_signed_area(v.data(), v.size());
+  if (!(std::abs(a2) > sc.length(tol.convexity) * sc.size)) {
+    throw invalid_polygon(std::string(label) + ": zero area (all " + std::to_string(v.size()) +
+                          " vertices lie on one line within the tolerance)");
   }
   if (a2 < 0) std::reverse(v.begin(), v.end());
-  Scalar winding(0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const point2<Scalar>& a = v[(i + n - 1) % n];
-    const point2<Scalar>& b = v[i];
-    const point2<Scalar>& c = v[(i + 1) % n];
-    const Scalar turn = cross<Scalar>(b - a, c - b);
-    if (turn < -tol.convexity * size * size) {
-      throw invalid_polygon(detail::describe_vertex(label, i, b) +
-                            " makes a reflex (clockwise) turn: the polygon is not convex");
-    }
-    winding += std::atan2(turn, (b - a).dot(c - b));
-  }
-  // A convex ring turns once; a self-intersecting star-shaped ring with only left turns turns more.
-  const Scalar two_pi = Scalar(2) * Scalar(3.14159265358979323846);
-  if (std::abs(winding - two_pi) > Scalar(1e-6)) {
-    throw invalid_polygon(std::string(label) +
-                          ": the boundary is self-intersecting (it winds " +
-                          std::to_string(winding / two_pi) + " times around)");
-  }
+  detail::check_convex_simple(v, label, sc, tol.convexity);
 }
 
 }  // namespace sbfdem::geometry
