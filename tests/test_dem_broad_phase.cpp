@@ -96,7 +96,9 @@ geo::polygon hexagon(vec2 c, double r, double turn) {
 
 // A gas of hexagons of sizes 0.02 .. 0.4 in a box, grains removed and added as it runs.
 template <class Sim>
-void run_gas(Sim& sim) {
+std::size_t run_gas(Sim& sim) {
+  std::size_t contact_steps = 0;  // sum over steps of the active contacts
+  sim.observers().step.push_back([&](const Sim& s) { contact_steps += s.contacts().size(); });
   lcg r{7};
   sim.add_half_plane({0, 0}, {1, 0});
   sim.add_half_plane({10, 0}, {10, 1});
@@ -115,6 +117,8 @@ void run_gas(Sim& sim) {
       sim.add_grain(hexagon(vec2(0.5 + 0.3 * k, 9.75 - 0.05 * round), 0.01, 0), 1000.0);
   }
   sim.run(100);
+  sim.observers().step.clear();
+  return contact_steps;
 }
 
 }  // namespace
@@ -128,10 +132,10 @@ TEST_CASE("inside the simulation: cell grid, sort-and-sweep and brute force give
   sbfdem::basic_simulation<traits_with<dem::brute_force>> a(p);
   sbfdem::basic_simulation<traits_with<dem::cell_grid>> b(p);
   sbfdem::basic_simulation<traits_with<dem::sort_and_sweep>> c(p);
-  run_gas(a);
-  run_gas(b);
-  run_gas(c);
-  CHECK(a.stats().contacts > 20);
+  const std::size_t touching = run_gas(a);
+  CHECK(run_gas(b) == touching);
+  CHECK(run_gas(c) == touching);
+  CHECK(touching > 1000);
   CHECK(a.stats().grains_removed == 50);
   // The skin keeps rebuilds well below one per step.
   CHECK(b.stats().broad_phase_rebuilds < b.stats().steps / 2);
