@@ -111,12 +111,12 @@ std::size_t run_gas(Sim& sim) {
                   vec2(2 * r() - 1, 2 * r() - 1), 4 * r() - 2);
   }
   for (int round = 0; round < 5; ++round) {
-    sim.run(100);
+    sim.run(400);
     for (int k = 0; k < 10; ++k) sim.remove_grain(sim.grains()[(37 * k + round) % sim.grain_count()].id);
     for (int k = 0; k < 10; ++k)
       sim.add_grain(hexagon(vec2(0.5 + 0.3 * k, 9.75 - 0.05 * round), 0.01, 0), 1000.0);
   }
-  sim.run(100);
+  sim.run(400);
   sim.observers().step.clear();
   return contact_steps;
 }
@@ -127,8 +127,7 @@ TEST_CASE("inside the simulation: cell grid, sort-and-sweep and brute force give
   sbfdem::simulation_params<> p;
   p.contact.area_stiffness = 1e9;
   p.contact.tangential_stiffness = 1e5;
-  p.time_step = 1e-4;
-  p.auto_time_step = true;
+  p.time_step = 4e-4;
   sbfdem::basic_simulation<traits_with<dem::brute_force>> a(p);
   sbfdem::basic_simulation<traits_with<dem::cell_grid>> b(p);
   sbfdem::basic_simulation<traits_with<dem::sort_and_sweep>> c(p);
