@@ -245,6 +245,8 @@ class basic_simulation {
     w.control = dem::wall_control::servo;
     w.servo = s;
   }
+  // Coulomb friction coefficient of one wall (0: frictionless platens); negative: params().contact's.
+  void set_wall_friction(wall_id id, S mu) { walls_[wall_index(id)].friction_coefficient = mu; }
   // The length over which a servo wall's force acts [m] (e.g. the specimen's current width).
   void set_servo_length(wall_id id, S length) {
     if (!(length > 0))
@@ -614,7 +616,9 @@ class basic_simulation {
   // contact and adds the force on a to `fa`/`ta`, on b to `fb`/`tb` (about b's centre).
   contact_type resolve(const dem::overlap<S>& ov, const dem::normal_response<S>& r,
                        const body_motion& a, const body_motion& b, vector_type& spring, S dt,
-                       vector_type& fa, S& ta, vector_type& fb, S& tb) {
+                       vector_type& fa, S& ta, vector_type& fb, S& tb,
+                       const dem::contact_params<S>* wall_params = nullptr) {
+    const dem::contact_params<S>& cp = wall_params ? *wall_params : params_.contact;
     contact_type c;
     const S f2 = r.force.squaredNorm();
     vector_type chord = vector_type::Zero();
@@ -635,10 +639,10 @@ class basic_simulation {
                               b.omega_est * perp<S>(rb);
     const S m_eff = b.mass > 0 ? a.mass * b.mass / (a.mass + b.mass) : a.mass;
     const S approach = v_est.dot(c.normal);
-    const S fd = damping_.contact_force(m_eff, r.stiffness, approach, params_.contact);
+    const S fd = damping_.contact_force(m_eff, r.stiffness, approach, cp);
     const S fn = std::sqrt(f2);
     const dem::tangential_response<S> t =
-        friction_.apply(spring, c.normal, vector_type(v_rel * dt), fn, params_.contact);
+        friction_.apply(spring, c.normal, vector_type(v_rel * dt), fn, cp);
     c.normal_force = r.force - fd * c.normal;
     c.tangential_force = t.force;
     c.overlap = ov.area;
@@ -714,6 +718,8 @@ class basic_simulation {
       w.contacts = 0;
       const dem::wall_view<S> wv = w.view();
       const S len = (w.b - w.a).norm();
+      dem::contact_params<S> wp = params_.contact;
+      if (w.friction_coefficient >= 0) wp.friction_coefficient = w.friction_coefficient;
       for (std::size_t i = 0; i < grains_.size(); ++i) {
         const grain_type& g = grains_[i];
         if (dem::depth(wv, g.position) < -g.radius) continue;
@@ -735,7 +741,7 @@ class basic_simulation {
         S dummy_t(0);
         grain_type& gm = grains_[i];
         contact_type c = resolve(ov, r, motion(i, dt), wm, s.spring, dt, gm.force, gm.torque,
-                                 dummy_f, dummy_t);
+                                 dummy_f, dummy_t, &wp);
         c.first = {dem::body_kind::grain, g.id};
         c.second = {dem::body_kind::wall, w.id};
         w.force += dummy_f;
