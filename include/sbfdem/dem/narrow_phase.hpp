@@ -143,6 +143,16 @@ void ring_area_centroid(const point2<Scalar>* r, std::size_t n, const point2<Sca
 }
 }  // namespace detail
 
+// Overlaps below this fraction of the smaller body's bounding-box area are round-off (two
+// fragments sharing a cut edge) and count as no contact.
+template <class Scalar>
+inline constexpr Scalar negligible_overlap = Scalar(1e-12);
+
+template <class Scalar>
+Scalar box_area(const aabb<Scalar>& b) {
+  return (b.hi.x() - b.lo.x()) * (b.hi.y() - b.lo.y());
+}
+
 // Overlap of two convex polygons. Returns false when they do not overlap with positive area.
 template <class Scalar>
 bool overlap_polygons(const polygon_view<Scalar>& a, const polygon_view<Scalar>& b,
@@ -152,7 +162,8 @@ bool overlap_polygons(const polygon_view<Scalar>& a, const polygon_view<Scalar>&
                                                     s.ring0.data(), s.ring1.data(), s.ring0.size());
   if (n < 3) return false;
   detail::ring_area_centroid(s.ring0.data(), n, a.centroid, out.area, out.centroid);
-  if (!(out.area > 0)) return false;
+  if (!(out.area > negligible_overlap<Scalar> * std::min(box_area(a.box), box_area(b.box))))
+    return false;
   out.ring = s.ring0.data();
   out.ring_size = n;
   out.a_count = detail::pieces_inside(a, b, s.a.data());
@@ -186,7 +197,7 @@ bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w,
   }
   if (k < 3) return false;
   detail::ring_area_centroid(s.ring0.data(), k, g.centroid, out.area, out.centroid);
-  if (!(out.area > 0)) return false;
+  if (!(out.area > negligible_overlap<Scalar> * box_area(g.box))) return false;
   out.ring = s.ring0.data();
   out.ring_size = k;
   out.a_count = 0;

@@ -256,9 +256,14 @@ class basic_simulation {
   }
 
   // ---- contacts, energy, state ----------------------------------------------------------
-  // Every active contact after the last step (grain–grain and grain–wall).
+  // Every active contact after the last step or update_forces() (grain–grain and grain–wall).
   const std::vector<contact_type>& contacts() const noexcept { return contacts_; }
+  // Evaluates contacts, forces and accelerations at the current state without advancing time
+  // (step() does it when needed; call it to read contacts() or energy() before the first step).
+  void update_forces() { compute_forces(S(0)); }
 
+  // Kinetic energy now; elastic energy as of the last force evaluation; work and dissipation
+  // accumulated since the start.
   dem::energy_account<S> energy() const {
     dem::energy_account<S> e = energy_;
     for (const grain_type& g : grains_) {

@@ -1,0 +1,275 @@
+// The simulation host's API: grains in the body frame, stable ids, replace_grain keeping momentum
+// and contact history, the time-step guard, walls (prescribed velocity, servo, reported force),
+// energy balance, observers, determinism, error messages.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sbfdem/geometry/clip.hpp"
+#include "sbfdem/simulation/simulation.hpp"
+
+using sbfdem::vec2;
+namespace dem = sbfdem::dem;
+namespace geo = sbfdem::geometry;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+doctest::Approx rel(double expected, double tol) {
+  return doctest::Approx(expected).epsilon(tol).scale(0);
+}
+
+geo::polygon box(vec2 c, double hx, double hy, double angle = 0) {
+  const sbfdem::mat2 r = sbfdem::rotation(angle);
+  std::vector<vec2> v = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
+  for (vec2& p : v) p = vec2(c + r * p);
+  return geo::polygon(v);
+}
+
+sbfdem::simulation_params<> soft_params() {
+  sbfdem::simulation_params<> p;
+  p.contact.area_stiffness = 1e8;
+  p.contact.tangential_stiffness = 1e8;
+  p.time_step = 2e-4;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a grain is stored in its body frame and reported back in the world frame") {
+  sbfdem::simulation sim(soft_params());
+  const geo::polygon tri({{1, 1}, {4, 1}, {1, 3}});
+  const auto id = sim.add_grain(tri, 2000.0, 7, vec2(1, 2), 0.5);
+  const auto& g = sim.grain(id);
+  CHECK(g.position.x() == rel(2.0, 1e-15));
+  CHECK(g.position.y() == rel(5.0 / 3.0, 1e-15));
+  CHECK(g.mass == rel(2000.0 * 3.0, 1e-15));
+  // Triangle about its centroid: J = A (a^2 + b^2 + c^2) / 36 with sides 3, 2, sqrt 13.
+  CHECK(g.inertia == rel(2000.0 * 3.0 * (9 + 4 + 13) / 36.0, 1e-14));
+  CHECK(g.material_id == 7);
+  CHECK(geo::centroid(g.body_shape).norm() < 1e-15);
+  const auto w = sim.world_polygon(id);
+  for (std::size_t i = 0; i < 3; ++i) CHECK((w[i] - tri[i]).norm() < 1e-15);
+  sim.step();
+  // Free flight: x = x0 + v t, θ = ω t.
+  CHECK(sim.grain(id).position.x() == rel(2.0 + 2e-4, 1e-14));
+  CHECK(sim.grain(id).angle == rel(1e-4, 1e-14));
+  const vec2 moved = sim.world_vertices(id)[0];
+  const vec2 expect = sim.grain(id).position + sbfdem::rotation(1e-4) * (tri[0] - vec2(2, 5.0 / 3));
+  CHECK((moved - expect).norm() < 1e-14);
+}
+
+TEST_CASE("ids are stable and never reused; unknown ids and bad input are refused") {
+  sbfdem::simulation sim(soft_params());
+  const auto a = sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0);
+  const auto b = sim.add_grain(box({3, 0}, 0.5, 0.5), 1000.0);
+  const auto c = sim.add_grain(box({6, 0}, 0.5, 0.5), 1000.0);
+  sim.remove_grain(a);
+  CHECK_FALSE(sim.contains(a));
+  CHECK(sim.grain(c).position.x() == rel(6.0, 1e-15));
+  CHECK(sim.grain(b).position.x() == rel(3.0, 1e-15));
+  const auto d = sim.add_grain(box({9, 0}, 0.5, 0.5), 1000.0);
+  CHECK(d == 3);
+  CHECK_THROWS_WITH_AS(sim.grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(sim.remove_grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(sim.add_grain(box({0, 5}, 0.5, 0.5), -1.0),
+                       doctest::Contains("grain 4): density must be positive"),
+                       sbfdem::invalid_parameter);
+  CHECK_THROWS_AS(sim.add_segment({0, 0}, {0, 0}), sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(sim.wall(9), "wall 9 does not exist", sbfdem::invalid_parameter);
+}
+
+TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fires observers") {
+  sbfdem::simulation sim(soft_params());
+  int added = 0, removed = 0;
+  sim.observers().grain_added.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++added; });
+  sim.observers().grain_removed.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
+  const auto other = sim.add_grain(box({5, 5}, 0.3, 0.2), 1500.0, 0, vec2(-0.1, 0.2), 0.3);
+  const auto id = sim.add_grain(box({0.2, -0.1}, 0.6, 0.4, 0.3), 2650.0, 2, vec2(0.7, -0.4), 3.0);
+  sim.step();
+  const vec2 p0 = sim.linear_momentum();
+  const double l0 = sim.angular_momentum();
+  const auto& g = sim.grain(id);
+  const auto parts = geo::split(sim.world_polygon(id), geo::line<double>{g.position + vec2(0.1, 0), vec2(0.3, 1)});
+  REQUIRE(parts.status == geo::split_status::split);
+  const auto kids = sim.replace_grain(id, {parts.left, parts.right});
+  REQUIRE(kids.size() == 2);
+  CHECK_FALSE(sim.contains(id));
+  CHECK(sim.grain(kids[0]).material_id == 2);
+  CHECK(added == 4);
+  CHECK(removed == 1);
+  const double scale_p = p0.norm(), scale_l = std::abs(l0);
+  CHECK((sim.linear_momentum() - p0).norm() <= 1e-13 * scale_p);
+  CHECK(std::abs(sim.angular_momentum() - l0) <= 1e-13 * scale_l);
+  CHECK(sim.grain(kids[0]).angular_velocity == 3.0);
+  CHECK(sim.contains(other));
+}
+
+TEST_CASE("replace_grain hands a contact's friction history to the child that holds the point") {
+  // Block b is pushed down on block a and dragged sideways: a stuck contact with a loaded spring.
+  sbfdem::simulation_params<> p = soft_params();
+  p.contact.friction_coefficient = 1.0;
+  sbfdem::simulation sim(p);
+  const auto a = sim.add_grain(box({0, 0}, 1.0, 0.5), 1000.0);
+  const auto b = sim.add_grain(box({0.6, 1.0 - 1e-4}, 0.3, 0.5), 1000.0);
+  sim.set_velocity(a, vec2(0, 0), 0);
+  sim.set_velocity(b, vec2(1e-3, 0), 0);
+  sim.step();
+  sim.step();
+  REQUIRE(sim.contacts().size() == 1);
+  const vec2 ft = sim.contacts()[0].tangential_force;
+  REQUIRE(ft.norm() > 0);
+  // Split a vertically at x = 0.2: b (x in [0.3, 0.9]) touches only the right child.
+  const auto parts = geo::split(sim.world_polygon(a), geo::line<double>{vec2(0.2, 0), vec2(0, 1)});
+  REQUIRE(parts.status == geo::split_status::split);
+  const auto kids = sim.replace_grain(a, {parts.left, parts.right});
+  sim.set_velocity(b, vec2(0, 0), 0);
+  for (auto k : kids) sim.set_velocity(k, vec2(0, 0), 0);
+  sim.step();
+  bool found = false;
+  for (const auto& c : sim.contacts()) {
+    CHECK_FALSE((c.first.id == b && c.second.id == kids[0]));
+    if (c.first.id != b || c.second.id != kids[1]) continue;
+    found = true;
+    // Before the split a (id 0) was first, so the force on b was -ft; now b is first. The
+    // spring carries over (a fresh one would give about 1 % of it after one step).
+    CHECK((c.tangential_force + ft).norm() <= 5e-2 * ft.norm());
+  }
+  CHECK(found);
+}
+
+TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers the step") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.time_step = 1e-2;
+  p.contact.tangential_stiffness = 1e4;
+  sbfdem::simulation sim(p);
+  sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0);
+  const auto small = sim.add_grain(box({3, 0}, 0.25, 0.01), 1000.0);
+  // The sliver: m = 10, I = m (0.5^2 + 0.02^2) / 12, r^2 = 0.0626, m_eff = I / r^2 < m,
+  // k = area_stiffness (2 r)^2 > k_t; the unit square gives 1.29e-3, the sliver less.
+  const double r2 = 0.0625 + 0.0001, crit = 2 * std::sqrt((10 * 4 * r2 / 12 / r2) / (1e8 * 4 * r2));
+  CHECK(sim.critical_time_step() == rel(crit, 1e-12));
+  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
+                       sbfdem::numerical_error);
+  sim.params().auto_time_step = true;
+  sim.step();
+  CHECK(sim.params().time_step == rel(0.5 * crit, 1e-12));
+  CHECK(sim.stats().time_step_adjustments == 1);
+  sim.params().time_step = -1;
+  CHECK_THROWS_AS(sim.step(), sbfdem::invalid_parameter);
+}
+
+TEST_CASE("walls: prescribed velocity, reported force equals the contact forces, segment ends") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.gravity = vec2(0, -9.81);
+  sbfdem::basic_simulation<sbfdem::default_traits<>> sim(p);
+  const auto floor = sim.add_segment({-1, 0}, {1, 0});
+  const auto plate = sim.add_half_plane({5, 1}, {6, 1}, vec2(0, 0.5));
+  const auto on = sim.add_grain(box({0, 0.5}, 0.4, 0.5), 1000.0);
+  const auto off = sim.add_grain(box({3, 0.5}, 0.4, 0.5), 1000.0);  // beyond the segment's end
+  sim.run(100);
+  CHECK(sim.wall(plate).a.y() == rel(1 + 0.5 * 100 * 2e-4, 1e-12));
+  CHECK(sim.grain(off).position.y() < 0.5 - 0.5 * 9.81 * 0.02 * 0.02 * 0.99);
+  vec2 sum = vec2::Zero();
+  for (const auto& c : sim.contacts())
+    if (c.second.kind == dem::body_kind::wall && c.second.id == floor) sum -= c.force();
+  CHECK(sim.wall(floor).contacts == 1);
+  CHECK((sum - sim.wall(floor).force).norm() < 1e-9 * sum.norm());
+  CHECK(sim.grain(on).position.y() > 0.49);
+}
+
+namespace {
+struct quiet_traits : sbfdem::default_traits<> {
+  using damping = dem::local_damping;
+};
+}  // namespace
+
+TEST_CASE("a servo wall holds the target normal stress on a block") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.contact.local_damping = 0.7;
+  sbfdem::basic_simulation<quiet_traits> sim(p);
+  sim.add_half_plane({-5, 0}, {5, 0});
+  const auto top = sim.add_half_plane({5, 1.05}, {-5, 1.05});  // grains below it
+  sim.add_grain(box({0, 0.5}, 0.5, 0.5), 1000.0);
+  dem::servo_params<double> s;
+  s.target_stress = 2e4;
+  s.stress_length = 1.0;
+  s.gain = 1e-5;
+  s.max_speed = 0.5;
+  sim.set_servo(top, s);
+  sim.run(5000);
+  CHECK(sim.wall(top).stress() == rel(2e4, 1e-2));
+  CHECK(sim.wall(0).normal_force == rel(2e4, 1e-2));
+  sim.set_servo_length(top, 2.0);  // the same force now means half the stress
+  CHECK(sim.wall(top).stress() == rel(1e4, 1e-2));
+  CHECK_THROWS_AS(sim.set_servo_length(top, 0.0), sbfdem::invalid_parameter);
+}
+
+namespace {
+struct viscous_traits : sbfdem::default_traits<> {
+  using damping = dem::viscous_restitution;
+};
+}  // namespace
+
+namespace {
+// Six blocks pushed by a wall along a floor under gravity, with friction and contact damping, for
+// 1 s; returns |E_total(end) - E_total(0)| / max(kinetic, |work of gravity|).
+double balance_error(double dt) {
+  sbfdem::simulation_params<> p = soft_params();
+  p.gravity = vec2(0, -9.81);
+  p.contact.friction_coefficient = 0.4;
+  p.contact.restitution = 0.6;
+  p.time_step = dt;
+  sbfdem::basic_simulation<viscous_traits> sim(p);
+  sim.add_half_plane({-5, 0}, {5, 0});
+  sim.add_half_plane({-2, 5}, {-2, -5}, vec2(1.0, 0));  // a pusher from the left
+  for (int i = 0; i < 6; ++i)
+    sim.add_grain(box({-1.5 + 0.55 * i, 0.3 + 0.6 * (i % 2)}, 0.25, 0.25, 0.1 * i), 1000.0, 0,
+                  vec2(0.5 - 0.2 * i, 0), 0.1 * i);
+  sim.update_forces();  // one grain starts overlapping the floor: count its elastic energy
+  const double e0 = sim.energy().total();
+  double scale = 0;
+  const auto steps = static_cast<std::size_t>(std::lround(1.0 / dt));
+  for (std::size_t i = 0; i < steps; ++i) {
+    sim.step();
+    const auto e = sim.energy();
+    scale = std::max({scale, e.kinetic(), std::abs(e.work_gravity)});
+  }
+  const auto e = sim.energy();
+  CHECK(e.dissipated_friction > 0);
+  CHECK(e.dissipated_damping > 0);
+  CHECK(e.work_walls > 0);
+  return std::abs(e.total() - e0) / scale;
+}
+}  // namespace
+
+TEST_CASE("energy balance with gravity, friction, damping and a moving wall closes") {
+  // Dissipation is integrated with the step's velocities: the balance closes at first order.
+  const double e1 = balance_error(1e-4), e2 = balance_error(5e-5);
+  MESSAGE("relative balance error " << e1 << " (dt), " << e2 << " (dt/2)");
+  CHECK(e1 < 5e-3);
+  CHECK(e2 < 0.6 * e1);
+}
+
+TEST_CASE("observers and counters; the same scene twice gives a bitwise-identical hash") {
+  const auto run = [](double nudge) {
+    sbfdem::simulation sim(soft_params());
+    std::size_t steps = 0, contacts = 0;
+    sim.observers().step.push_back([&](const sbfdem::simulation&) { ++steps; });
+    sim.observers().contact.push_back(
+        [&](const sbfdem::simulation&, const dem::contact<double>&) { ++contacts; });
+    sim.add_half_plane({-5, 0}, {5, 0});
+    for (int i = 0; i < 8; ++i)
+      sim.add_grain(box({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0, vec2(0, -1));
+    sim.run(3000);
+    CHECK(steps == 3000);
+    CHECK(sim.stats().steps == 3000);
+    CHECK(contacts > 0);
+    return sim.state_hash();
+  };
+  CHECK(run(0) == run(0));
+  CHECK(run(0) != run(1e-12));
+}
