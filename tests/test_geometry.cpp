@@ -269,6 +269,13 @@ TEST_CASE("clip by a half-plane") {
   CHECK(g::clip(sq, g::line<double>{vec2(0, 2), vec2(1, 0)}).empty());
   CHECK(g::clip(sq, g::line<double>{vec2(0, -2), vec2(1, 0)}).size() == 4);
   CHECK(g::clip(sq, g::line<double>{vec2(0, 1), vec2(1, 0)}).empty());  // only the edge remains
+  // An empty result has zero area and widths, and no centroid (an error, not a NaN).
+  const g::polygon none = g::clip(sq, g::line<double>{vec2(0, 2), vec2(1, 0)});
+  CHECK(g::area(none) == 0.0);
+  CHECK(g::feret(none).max == 0.0);
+  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(none); }), "fewer than 3 vertices"));
+  const g::polygon flat = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {2, 0}});
+  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(flat); }), "zero area"));
 }
 
 TEST_CASE("convex intersection: overlapping squares, disjoint, nested, fixed buffer") {
@@ -412,6 +419,26 @@ TEST_CASE("random convex polygons: Feret widths against brute force, Boost area,
     const vec2 e = p.vertex(i + 1) - p[i];
     const vec2 out = 0.5 * (p[i] + p.vertex(i + 1)) - 1e-3 * f.min * sbfdem::perp<double>(e.normalized());
     CHECK(g::locate(p, out) == g::point_location::outside);
+  }
+}
+
+TEST_CASE("Feret widths of cones: one vertex antipodal to a long chain") {
+  // Apex at the origin, an arc of radius 1 about (c, 0): the farthest vertex from the apex lies in
+  // the middle of its antipodal chain, which the calipers must walk through.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double c = 0.3 + 3 * u(rng), half = 0.3 + 1.0 * u(rng), skew = 0.5 * (u(rng) - 0.5);
+    ring_t v{{0, 0}};
+    const std::size_t m = 3 + std::size_t(20 * u(rng));
+    for (std::size_t i = 0; i < m; ++i) {
+      const double t = skew - half + 2 * half * (double(i) + 0.5 * u(rng)) / double(m);
+      v.push_back(vec2(c + std::cos(t), std::sin(t)));
+    }
+    const g::polygon p(hull(v), "cone");
+    const g::feret_widths<double> f = g::feret(p), b = feret_brute(p);
+    CHECK(rel(f.max, b.max) < 1e-14);
+    CHECK(rel(f.min, b.min) < 1e-12);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
 
@@ -21,10 +22,12 @@ Scalar area(const convex_polygon<Scalar>& p) {
   return a2 / Scalar(2);
 }
 
-// Centroid: area-weighted centroids of the fan triangles from vertex 0.
+// Centroid: area-weighted centroids of the fan triangles from vertex 0 (Bourke 1988). Throws
+// invalid_polygon for an empty or zero-area polygon (e.g. an empty clip()), never a NaN.
 template <class Scalar>
 point2<Scalar> centroid(const convex_polygon<Scalar>& p) {
   const auto& v = p.vertices();
+  if (v.size() < 3) throw invalid_polygon("centroid of a polygon with fewer than 3 vertices");
   point2<Scalar> s = point2<Scalar>::Zero();
   Scalar a2(0);
   for (std::size_t i = 1; i + 1 < v.size(); ++i) {
@@ -33,6 +36,7 @@ point2<Scalar> centroid(const convex_polygon<Scalar>& p) {
     a2 += t;
     s += t * (e1 + e2);
   }
+  if (!(a2 > 0)) throw invalid_polygon("centroid of a polygon with zero area");
   return v[0] + s / (Scalar(3) * a2);
 }
 
@@ -113,6 +117,7 @@ template <class Scalar>
 feret_widths<Scalar> feret(const convex_polygon<Scalar>& p) {
   const std::size_t n = p.size();
   feret_widths<Scalar> w;
+  if (n < 3) return w;
   w.min = std::numeric_limits<Scalar>::infinity();
   Scalar max2(0);
   // Start from the true antipode of edge 0, so that a vertex within tolerance of collinear (a
