@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "cmd_run.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/version.hpp"
 
@@ -20,6 +21,7 @@ struct command {
 
 // One row per subcommand (add yours here).
 const command commands[] = {
+    {"run", "run SCENE.json [--out DIR]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run::command},
     {nullptr, nullptr, nullptr, nullptr},
 };
 

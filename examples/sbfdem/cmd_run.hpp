@@ -1,0 +1,537 @@
+#pragma once
+// `sbfdem run SCENE.json [--out DIR]`: reads a scene (grains, walls, contact model, damping, time
+// step, duration, gravity, output cadence), refuses a malformed or unstable scene before it starts,
+// runs it, writes DIR/states.csv (per-grain states at the cadence), DIR/walls.csv and
+// DIR/summary.json, and prints the summary. The scene format is documented in README.md
+// ("Scene runner").
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/dem/broad_phase.hpp"
+#include "sbfdem/dem/narrow_phase.hpp"
+#include "sbfdem/geometry/polygon.hpp"
+#include "sbfdem/geometry/properties.hpp"
+#include "sbfdem/io/csv.hpp"
+#include "sbfdem/simulation/simulation.hpp"
+
+namespace sbfdem_cli::run {
+
+using json = nlohmann::ordered_json;  // keeps the summary in the order written
+using sbfdem::vec2;
+
+// ---- reading JSON with the field named in every message ---------------------------------------
+
+[[noreturn]] inline void fail(const std::string& path, const std::string& what) {
+  throw sbfdem::config_error(path + ": " + what);
+}
+
+inline std::string field(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+inline std::string item(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+// An object whose keys are all in `allowed`.
+inline void check_object(const json& j, const std::string& path,
+                         std::initializer_list<const char*> allowed) {
+  if (!j.is_object()) fail(path.empty() ? "scene" : path, "expected an object {...}");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    std::string list;
+    for (const char* a : allowed) {
+      known = known || it.key() == a;
+      list += list.empty() ? a : std::string(", ") + a;
+    }
+    if (!known) fail(field(path, it.key()), "unknown field (allowed: " + list + ")");
+  }
+}
+
+inline const json* find(const json& obj, const char* key) {
+  const auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+inline double number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "expected a number");
+  const double x = j.get<double>();
+  if (!std::isfinite(x)) fail(path, "expected a finite number");
+  return x;
+}
+
+// A number in [lo, hi] (`what` describes the range in the message).
+inline double number_in(const json& j, const std::string& path, double lo, double hi,
+                        const char* what) {
+  const double x = number(j, path);
+  if (!(x >= lo && x <= hi)) fail(path, std::string("must be ") + what + ", got " + j.dump());
+  return x;
+}
+inline double positive(const json& j, const std::string& path) {
+  const double x = number(j, path);
+  if (!(x > 0)) fail(path, "must be > 0, got " + j.dump());
+  return x;
+}
+
+inline std::uint64_t count(const json& j, const std::string& path) {
+  if (!j.is_number_integer() || j.get<std::int64_t>() < 1) fail(path, "expected an integer >= 1");
+  return j.get<std::uint64_t>();
+}
+
+inline vec2 point(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+    fail(path, "expected [x, y]");
+  const vec2 p(j[0].get<double>(), j[1].get<double>());
+  if (!p.allFinite()) fail(path, "expected finite [x, y]");
+  return p;
+}
+
+inline vec2 point_or(const json& obj, const char* key, const std::string& path, vec2 fallback) {
+  const json* j = find(obj, key);
+  return j ? point(*j, field(path, key)) : fallback;
+}
+
+// ---- the scene ---------------------------------------------------------------------------------
+
+enum class damping_model { none, viscous, local };
+
+struct grain_spec {
+  sbfdem::geometry::polygon shape;
+  double density = 0;
+  int material = 0;
+  vec2 velocity = vec2::Zero();
+  double angular_velocity = 0;
+};
+
+struct wall_spec {
+  bool segment = false;
+  vec2 a = vec2::Zero(), b = vec2::Zero(), velocity = vec2::Zero();
+  double friction = -1;  // negative: the contact block's coefficient
+  std::optional<sbfdem::dem::servo_params<double>> servo;
+};
+
+struct output_spec {
+  std::optional<std::uint64_t> every;  // steps between rows
+  std::optional<double> interval;      // or seconds between rows
+  bool states = true;                  // write states.csv
+};
+
+struct scene {
+  std::vector<grain_spec> grains;
+  std::vector<wall_spec> walls;
+  sbfdem::simulation_params<double> params = sbfdem::default_simulation_params<double>();
+  bool auto_time_step = false;
+  damping_model damping = damping_model::none;
+  std::optional<double> duration;
+  std::optional<std::uint64_t> steps;
+  double overlap_tolerance = 1e-3;  // largest initial overlap / smaller grain's area
+  output_spec output;
+};
+
+inline grain_spec parse_grain(const json& j, const std::string& path) {
+  check_object(j, path, {"vertices", "density", "material", "velocity", "angular_velocity"});
+  grain_spec g;
+  const json* v = find(j, "vertices");
+  if (!v) fail(field(path, "vertices"), "missing (a list of [x, y], at least 3)");
+  if (!v->is_array() || v->size() < 3)
+    fail(field(path, "vertices"), "expected a list of at least 3 points [x, y]");
+  std::vector<vec2> ring;
+  for (std::size_t k = 0; k < v->size(); ++k) ring.push_back(point((*v)[k], item(field(path, "vertices"), k)));
+  g.shape = sbfdem::geometry::polygon(std::move(ring), path);  // names the grain when invalid
+  const json* d = find(j, "density");
+  if (!d) fail(field(path, "density"), "missing (kg/m^3)");
+  g.density = positive(*d, field(path, "density"));
+  if (const json* m = find(j, "material")) {
+    if (!m->is_number_integer()) fail(field(path, "material"), "expected an integer");
+    g.material = m->get<int>();
+  }
+  g.velocity = point_or(j, "velocity", path, vec2::Zero());
+  if (const json* w = find(j, "angular_velocity"))
+    g.angular_velocity = number(*w, field(path, "angular_velocity"));
+  return g;
+}
+
+inline sbfdem::dem::servo_params<double> parse_servo(const json& j, const std::string& path) {
+  check_object(j, path, {"target_stress", "gain", "max_speed", "length"});
+  sbfdem::dem::servo_params<double> s;
+  const auto need = [&](const char* key) -> const json& {
+    const json* x = find(j, key);
+    if (!x) fail(field(path, key), "missing");
+    return *x;
+  };
+  s.target_stress = number(need("target_stress"), field(path, "target_stress"));
+  s.gain = number_in(need("gain"), field(path, "gain"), 0, HUGE_VAL, ">= 0 [m/(s Pa)]");
+  if (const json* m = find(j, "max_speed"))
+    s.max_speed = number_in(*m, field(path, "max_speed"), 0, HUGE_VAL, ">= 0 [m/s]");
+  s.stress_length = positive(need("length"), field(path, "length"));
+  return s;
+}
+
+inline wall_spec parse_wall(const json& j, const std::string& path) {
+  check_object(j, path, {"type", "a", "b", "velocity", "servo", "friction"});
+  wall_spec w;
+  const json* t = find(j, "type");
+  if (!t || !t->is_string() || (*t != "half_plane" && *t != "segment"))
+    fail(field(path, "type"), "expected \"half_plane\" or \"segment\"");
+  w.segment = *t == "segment";
+  for (const char* key : {"a", "b"})
+    if (!find(j, key)) fail(field(path, key), "missing (a point [x, y]; grains lie left of a -> b)");
+  w.a = point(j["a"], field(path, "a"));
+  w.b = point(j["b"], field(path, "b"));
+  if (!((w.b - w.a).norm() > 0)) fail(field(path, "b"), "must differ from a");
+  w.velocity = point_or(j, "velocity", path, vec2::Zero());
+  if (const json* s = find(j, "servo")) {
+    if (find(j, "velocity")) fail(field(path, "servo"), "a wall has either velocity or servo, not both");
+    w.servo = parse_servo(*s, field(path, "servo"));
+  }
+  if (const json* f = find(j, "friction"))
+    w.friction = number_in(*f, field(path, "friction"), 0, HUGE_VAL, ">= 0");
+  return w;
+}
+
+inline void parse_contact(const json& j, scene& s) {
+  check_object(j, "contact", {"law", "area_stiffness", "tangential_stiffness", "friction", "skin"});
+  if (const json* law = find(j, "law"))
+    if (!law->is_string() || *law != "area_penalty")
+      fail("contact.law", "expected \"area_penalty\" (the overlap-area penalty of Feng et al. 2012)");
+  sbfdem::dem::contact_params<double>& c = s.params.contact;
+  if (const json* k = find(j, "area_stiffness")) c.area_stiffness = positive(*k, "contact.area_stiffness");
+  if (const json* k = find(j, "tangential_stiffness"))
+    c.tangential_stiffness = positive(*k, "contact.tangential_stiffness");
+  if (const json* f = find(j, "friction"))
+    c.friction_coefficient = number_in(*f, "contact.friction", 0, HUGE_VAL, ">= 0");
+  if (const json* k = find(j, "skin")) s.params.skin = positive(*k, "contact.skin");
+}
+
+inline void parse_damping(const json& j, scene& s) {
+  check_object(j, "damping", {"model", "restitution", "coefficient"});
+  const json* m = find(j, "model");
+  if (!m || !m->is_string() || (*m != "none" && *m != "viscous" && *m != "local"))
+    fail("damping.model", "expected \"none\", \"viscous\" or \"local\"");
+  s.damping = *m == "viscous" ? damping_model::viscous
+              : *m == "local" ? damping_model::local
+                              : damping_model::none;
+  const json* e = find(j, "restitution");
+  const json* a = find(j, "coefficient");
+  if (e && s.damping != damping_model::viscous)
+    fail("damping.restitution", "only used by model \"viscous\"");
+  if (a && s.damping != damping_model::local)
+    fail("damping.coefficient", "only used by model \"local\"");
+  if (s.damping == damping_model::viscous) {
+    if (!e) fail("damping.restitution", "missing (model \"viscous\" needs e in (0, 1])");
+    const double r = number_in(*e, "damping.restitution", 0, 1, "in (0, 1]");
+    if (!(r > 0)) fail("damping.restitution", "must be in (0, 1], got 0");
+    s.params.contact.restitution = r;
+  }
+  if (s.damping == damping_model::local) {
+    if (!a) fail("damping.coefficient", "missing (model \"local\" needs alpha in [0, 1))");
+    s.params.contact.local_damping = number_in(*a, "damping.coefficient", 0, 0.999999, "in [0, 1)");
+  }
+}
+
+inline void parse_output(const json& j, scene& s) {
+  check_object(j, "output", {"every", "interval", "states"});
+  if (const json* e = find(j, "every")) s.output.every = count(*e, "output.every");
+  if (const json* i = find(j, "interval")) {
+    if (s.output.every) fail("output.interval", "give either every (steps) or interval (s), not both");
+    s.output.interval = positive(*i, "output.interval");
+  }
+  if (const json* st = find(j, "states")) {
+    if (!st->is_boolean()) fail("output.states", "expected true or false");
+    s.output.states = st->get<bool>();
+  }
+}
+
+// Reserved for the breakage model (grain stress, criterion, split rule): this version of the
+// runner models rigid grains only, so the block must be absent or null.
+inline void parse_breakage(const json& j) {
+  if (!j.is_null())
+    fail("breakage", "reserved for the breakage model, which `sbfdem run` does not read yet; "
+                     "remove the block or set it to null");
+}
+
+inline void parse_time(const json& j, scene& s) {
+  const json* dt = find(j, "time_step");
+  if (!dt) fail("time_step", "missing (seconds, or \"auto\")");
+  if (dt->is_string()) {
+    if (*dt != "auto") fail("time_step", "expected a number of seconds or \"auto\"");
+    s.auto_time_step = true;
+  } else {
+    s.params.time_step = positive(*dt, "time_step");
+  }
+  if (const json* f = find(j, "time_step_safety"))
+    s.params.time_step_safety = number_in(*f, "time_step_safety", 1e-6, 1, "in (0, 1]");
+  const json* d = find(j, "duration");
+  const json* n = find(j, "steps");
+  if (!d == !n) fail(d ? "steps" : "duration", "give exactly one of duration (s) and steps");
+  if (d) s.duration = positive(*d, "duration");
+  if (n) s.steps = count(*n, "steps");
+}
+
+inline scene parse_scene(const json& j) {
+  check_object(j, "", {"description", "grains", "walls", "contact", "damping", "gravity",
+                       "time_step", "time_step_safety", "duration", "steps", "output",
+                       "initial_overlap_tolerance", "breakage"});
+  scene s;
+  if (const json* d = find(j, "description"))
+    if (!d->is_string()) fail("description", "expected a string");
+  const json* g = find(j, "grains");
+  if (!g || !g->is_array() || g->empty()) fail("grains", "expected a non-empty list of grains");
+  for (std::size_t i = 0; i < g->size(); ++i) s.grains.push_back(parse_grain((*g)[i], item("grains", i)));
+  if (const json* w = find(j, "walls")) {
+    if (!w->is_array()) fail("walls", "expected a list of walls");
+    for (std::size_t i = 0; i < w->size(); ++i) s.walls.push_back(parse_wall((*w)[i], item("walls", i)));
+  }
+  if (const json* c = find(j, "contact")) parse_contact(*c, s);
+  if (const json* d = find(j, "damping")) parse_damping(*d, s);
+  s.params.gravity = point_or(j, "gravity", "", vec2::Zero());
+  parse_time(j, s);
+  if (const json* o = find(j, "output")) parse_output(*o, s);
+  if (const json* t = find(j, "initial_overlap_tolerance"))
+    s.overlap_tolerance = number_in(*t, "initial_overlap_tolerance", 0, 1, "in [0, 1]");
+  if (const json* b = find(j, "breakage")) parse_breakage(*b);
+  return s;
+}
+
+inline scene read_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw sbfdem::config_error("cannot open scene file '" + path + "'");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw sbfdem::config_error(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  return parse_scene(j);
+}
+
+// ---- checks before the start ------------------------------------------------------------------
+
+inline std::string percent(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g %%", 100 * x);
+  return b;
+}
+
+// Refuses grains overlapping each other or a wall by more than the tolerance (as a fraction of
+// the smaller grain's area): such a start releases a large elastic energy and blows up.
+template <class Sim>
+void check_initial_overlaps(const Sim& sim, double tolerance) {
+  namespace dem = sbfdem::dem;
+  const std::size_t n = sim.grain_count();
+  std::vector<dem::aabb<double>> boxes(n);
+  std::vector<dem::polygon_view<double>> views(n);
+  std::size_t max_vertices = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<vec2>& v = sim.world_vertices(static_cast<dem::grain_id>(i));
+    vec2 lo = v[0], hi = v[0];
+    for (const vec2& p : v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    boxes[i] = {lo, hi};
+    views[i] = {v.data(), v.size(), sim.grain(static_cast<dem::grain_id>(i)).position, boxes[i]};
+    max_vertices = std::max(max_vertices, v.size());
+  }
+  dem::overlap_scratch<double> scratch;
+  scratch.reserve(2 * max_vertices);
+  const auto area = [&](std::size_t i) { return sbfdem::geometry::area(sim.grain(static_cast<dem::grain_id>(i)).body_shape); };
+  std::vector<dem::index_pair> pairs;
+  dem::cell_grid().find_pairs(boxes, pairs);
+  for (const dem::index_pair& p : pairs) {
+    dem::overlap<double> ov;
+    if (!dem::overlap_polygons(views[p.first], views[p.second], scratch, ov)) continue;
+    const double r = ov.area / std::min(area(p.first), area(p.second));
+    if (r > tolerance)
+      fail(item("grains", p.first), "overlaps grains[" + std::to_string(p.second) + "] by " +
+                                        percent(r) + " of the smaller grain's area at the start "
+                                        "(initial_overlap_tolerance " + percent(tolerance) + ")");
+  }
+  for (std::size_t k = 0; k < sim.walls().size(); ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      dem::overlap<double> ov;
+      if (!dem::overlap_wall(views[i], sim.walls()[k].view(), scratch, ov)) continue;
+      const double r = ov.area / area(i);
+      if (r > tolerance)
+        fail(item("grains", i), "overlaps walls[" + std::to_string(k) + "] by " + percent(r) +
+                                    " of its area at the start (initial_overlap_tolerance " +
+                                    percent(tolerance) + ")");
+    }
+}
+
+// ---- running -----------------------------------------------------------------------------------
+
+inline json energy_json(const sbfdem::dem::energy_account<double>& e) {
+  return {{"kinetic_translational", e.kinetic_translational},
+          {"kinetic_rotational", e.kinetic_rotational},
+          {"elastic_normal", e.elastic_normal},
+          {"elastic_tangential", e.elastic_tangential},
+          {"work_gravity", e.work_gravity},
+          {"work_walls", e.work_walls},
+          {"work_external", e.work_external},
+          {"dissipated_friction", e.dissipated_friction},
+          {"dissipated_damping", e.dissipated_damping},
+          {"total", e.total()}};
+}
+
+// The energy balance: total() stays at its initial value up to the integration error; the error
+// is reported relative to the sum of the magnitudes of every term (so a run from rest has a scale).
+inline json balance_json(const sbfdem::dem::energy_account<double>& e0,
+                         const sbfdem::dem::energy_account<double>& e) {
+  const double scale = e0.kinetic() + e0.elastic() + e.kinetic() + e.elastic() +
+                       std::abs(e.work_gravity) + std::abs(e.work_walls) + std::abs(e.work_external) +
+                       e.dissipated_friction + e.dissipated_damping;
+  const double err = e.total() - e0.total();
+  return {{"initial_total", e0.total()}, {"final_total", e.total()}, {"error", err},
+          {"relative_error", scale > 0 ? err / scale : 0.0}};
+}
+
+template <class Sim>
+void write_states(sbfdem::io::csv_writer& out, const Sim& sim, std::uint64_t step) {
+  for (const auto& g : sim.grains())
+    out.row({double(step), sim.time(), double(g.id), g.position.x(), g.position.y(), g.angle,
+             g.velocity.x(), g.velocity.y(), g.angular_velocity, g.force.x(), g.force.y(), g.torque,
+             double(g.material_id)});
+}
+
+template <class Sim>
+void write_walls(sbfdem::io::csv_writer& out, const Sim& sim, std::uint64_t step) {
+  for (const auto& w : sim.walls())
+    out.row({double(step), sim.time(), double(w.id), w.a.x(), w.a.y(), w.b.x(), w.b.y(),
+             w.velocity.x(), w.velocity.y(), w.force.x(), w.force.y(), w.normal_force,
+             double(w.contacts)});
+}
+
+template <class Sim>
+json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0) {
+  std::size_t with_walls = 0;
+  for (const auto& c : sim.contacts()) with_walls += c.second.kind == sbfdem::dem::body_kind::wall;
+  json walls = json::array();
+  for (const auto& w : sim.walls())
+    walls.push_back({{"id", w.id}, {"a", {w.a.x(), w.a.y()}}, {"b", {w.b.x(), w.b.y()}},
+                     {"force", {w.force.x(), w.force.y()}}, {"normal_force", w.normal_force},
+                     {"contacts", w.contacts}});
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
+  const vec2 p = sim.linear_momentum();
+  const sbfdem::dem::energy_account<double> e = sim.energy();
+  return {{"steps", sim.stats().steps},
+          {"time", sim.time()},
+          {"time_step", sim.params().time_step},
+          {"critical_time_step", sim.critical_time_step()},
+          {"grains", sim.grain_count()},
+          {"contacts", {{"total", sim.contacts().size()},
+                        {"grain_grain", sim.contacts().size() - with_walls},
+                        {"grain_wall", with_walls}}},
+          {"broad_phase_rebuilds", sim.stats().broad_phase_rebuilds},
+          {"energy_initial", energy_json(e0)},
+          {"energy", energy_json(e)},
+          {"energy_balance", balance_json(e0, e)},
+          {"linear_momentum", {p.x(), p.y()}},
+          {"angular_momentum", sim.angular_momentum()},
+          {"walls", walls},
+          {"state_hash", hash}};
+}
+
+// Builds the simulation, refuses it if unstable or overlapping, runs it and writes the outputs.
+template <class Traits>
+json run_scene(const scene& s, const std::filesystem::path& out_dir) {
+  sbfdem::basic_simulation<Traits> sim(s.params);
+  for (const grain_spec& g : s.grains)
+    sim.add_grain(g.shape, g.density, g.material, g.velocity, g.angular_velocity);
+  for (std::size_t k = 0; k < s.walls.size(); ++k) {
+    const wall_spec& w = s.walls[k];
+    const auto id = w.segment ? sim.add_segment(w.a, w.b, w.velocity) : sim.add_half_plane(w.a, w.b, w.velocity);
+    if (w.servo) sim.set_servo(id, *w.servo);
+    if (w.friction >= 0) sim.set_wall_friction(id, w.friction);
+  }
+  if (s.auto_time_step) sim.params().time_step = s.params.time_step_safety * sim.critical_time_step();
+  try {
+    sim.check_time_step();
+  } catch (const sbfdem::error& e) {
+    fail("time_step", std::string(e.what()) + " (in the scene: \"time_step\": \"auto\")");
+  }
+  check_initial_overlaps(sim, s.overlap_tolerance);
+  const double dt = sim.params().time_step;
+  const std::uint64_t steps = s.steps ? *s.steps : static_cast<std::uint64_t>(std::ceil(*s.duration / dt - 1e-9));
+  const std::uint64_t every = s.output.every ? *s.output.every
+                              : s.output.interval
+                                  ? std::max<std::uint64_t>(1, std::llround(*s.output.interval / dt))
+                                  : std::max<std::uint64_t>(1, steps / 100);
+  std::filesystem::create_directories(out_dir);
+  std::optional<sbfdem::io::csv_writer> states;
+  if (s.output.states)
+    states.emplace((out_dir / "states.csv").string(),
+                   std::vector<std::string>{"step", "time", "id", "x", "y", "angle", "vx", "vy",
+                                            "omega", "fx", "fy", "torque", "material"});
+  sbfdem::io::csv_writer walls((out_dir / "walls.csv").string(),
+                               {"step", "time", "id", "ax", "ay", "bx", "by", "vx", "vy", "fx",
+                                "fy", "normal_force", "contacts"});
+  const sbfdem::dem::energy_account<double> e0 = sim.energy();
+  const auto write = [&](std::uint64_t step) {
+    if (states) write_states(*states, sim, step);
+    write_walls(walls, sim, step);
+  };
+  write(0);
+  for (std::uint64_t i = 1; i <= steps; ++i) {
+    sim.step();
+    if (i % every == 0 || i == steps) write(i);
+  }
+  const json summary = summary_json(sim, e0);
+  std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
+  return summary;
+}
+
+template <class Damping>
+struct traits : sbfdem::default_traits<> {
+  using damping = Damping;
+};
+
+inline json run(const scene& s, const std::filesystem::path& out_dir) {
+  switch (s.damping) {
+    case damping_model::viscous: return run_scene<traits<sbfdem::dem::viscous_restitution>>(s, out_dir);
+    case damping_model::local: return run_scene<traits<sbfdem::dem::local_damping>>(s, out_dir);
+    case damping_model::none: break;
+  }
+  return run_scene<traits<sbfdem::dem::no_damping>>(s, out_dir);
+}
+
+inline int command(int argc, char** argv) {
+  std::string scene_path, out;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: sbfdem run SCENE.json [--out DIR]\n"
+                   "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json and\n"
+                   "  prints the summary (DIR defaults to SCENE_out; format: README, Scene runner)\n";
+      return 0;
+    }
+    if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (!a.empty() && a[0] != '-' && scene_path.empty()) scene_path = a;
+    else {
+      std::cerr << "sbfdem run: unexpected argument '" << a << "' (usage: sbfdem run SCENE.json [--out DIR])\n";
+      return 2;
+    }
+  }
+  if (scene_path.empty()) {
+    std::cerr << "sbfdem run: missing SCENE.json (usage: sbfdem run SCENE.json [--out DIR])\n";
+    return 2;
+  }
+  const scene s = read_scene(scene_path);
+  const std::filesystem::path dir =
+      out.empty() ? std::filesystem::path(scene_path).stem().string() + "_out" : out;
+  std::cout << run(s, dir).dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace sbfdem_cli::run

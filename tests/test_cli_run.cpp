@@ -1,0 +1,225 @@
+// `sbfdem run`: the README example scenes run and give the documented numbers (checked against
+// the analytical results: restitution of a head-on impact, the floor carrying the weight of a
+// settled pile), and each class of bad scene is refused, before it starts, with its message.
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+struct result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+// Runs `sbfdem <args>` with stderr merged into stdout.
+result sbfdem(const std::string& args) {
+  result r;
+  const std::string cmd = std::string("\"") + SBFDEM_CLI_PATH + "\" " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.output.append(buf.data(), n);
+  const int s = pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+fs::path scenes() { return fs::path(__FILE__).parent_path().parent_path() / "examples" / "scenes"; }
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  REQUIRE(in.good());
+  return json::parse(in);
+}
+
+// Output directories live under the working directory (the build tree), never the sources.
+fs::path out_dir(const std::string& name) {
+  const fs::path d = fs::current_path() / "cli_run_out" / name;
+  fs::remove_all(d);
+  return d;
+}
+
+// The rows of the last output time of states.csv, as {id -> columns}.
+std::vector<std::vector<double>> last_states(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "step,time,id,x,y,angle,vx,vy,omega,fx,fy,torque,material");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) r.push_back(std::stod(cell));
+    if (!rows.empty() && r[0] != rows.back()[0]) rows.clear();
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+double shoelace(const json& vertices) {
+  double a = 0;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const json& p = vertices[i];
+    const json& q = vertices[(i + 1) % vertices.size()];
+    a += p[0].get<double>() * q[1].get<double>() - q[0].get<double>() * p[1].get<double>();
+  }
+  return std::abs(a) / 2;
+}
+
+doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
+
+}  // namespace
+
+TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
+  const fs::path out = out_dir("two_squares");
+  const result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + out.string() + "\"");
+  REQUIRE(r.status == 0);
+  const json summary = read_json(out / "summary.json");
+  CHECK(json::parse(r.output) == summary);  // the summary printed is the one written
+  CHECK(summary["steps"] == 5000);
+  CHECK(summary["contacts"]["total"] == 0);  // separated again
+  // Equal masses approaching at 1 m/s: e = separation speed / approach speed.
+  const std::vector<std::vector<double>> last = last_states(out / "states.csv");
+  REQUIRE(last.size() == 2);
+  const double e = last[1][6] - last[0][6];
+  CHECK(e == rel(0.5, 1e-3));  // README: e = 0.50017
+  // Centre of mass at rest, so the final kinetic energy is e^2 x the initial 250 J/m.
+  const double k0 = summary["energy_initial"]["kinetic_translational"];
+  CHECK(k0 == rel(2 * (1000 * 0.5 * 0.5 / 2), 1e-12));
+  CHECK(summary["energy"]["kinetic_translational"].get<double>() == rel(e * e * k0, 1e-9));
+  CHECK(summary["energy"]["dissipated_damping"].get<double>() == rel((1 - e * e) * k0, 1e-5));
+  CHECK(std::abs(summary["energy_balance"]["relative_error"].get<double>()) < 1e-5);
+  CHECK(std::abs(summary["linear_momentum"][0].get<double>()) < 1e-12 * 500);
+  // Determinism: the same scene gives the same state hash.
+  const fs::path again = out_dir("two_squares_again");
+  REQUIRE(sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + again.string() + "\"").status == 0);
+  CHECK(read_json(again / "summary.json")["state_hash"] == summary["state_hash"]);
+}
+
+TEST_CASE("settling_box.json: the floor carries the pile's weight, the side walls balance the floor's friction") {
+  const json scene = read_json(scenes() / "settling_box.json");
+  double weight = 0;
+  for (const json& g : scene["grains"]) weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
+  const fs::path out = out_dir("settling_box");
+  const result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" + out.string() + "\"");
+  REQUIRE(r.status == 0);
+  const json s = read_json(out / "summary.json");
+  REQUIRE(s["walls"].size() == 3);
+  CHECK(s["walls"][0]["normal_force"].get<double>() == rel(weight, 1e-4));  // README: 60.788 N/m
+  double fx = 0;
+  for (const json& w : s["walls"]) fx += w["force"][0].get<double>();
+  CHECK(std::abs(fx) < 1e-6 * weight);
+  CHECK(s["walls"][1]["force"][1].get<double>() == 0.0);  // frictionless side walls
+  CHECK(s["energy"]["kinetic_translational"].get<double>() < 1e-12);
+}
+
+namespace {
+
+// Writes a variant of two_squares.json changed by `edit`, runs it, and returns the result; the
+// run must not have started (no summary).
+template <class Edit>
+result refused(const std::string& name, Edit edit) {
+  json scene = read_json(scenes() / "two_squares.json");
+  edit(scene);
+  const fs::path dir = out_dir("bad_" + name);
+  fs::create_directories(dir);
+  const fs::path file = dir / "scene.json";
+  std::ofstream(file) << scene.dump(1);
+  const result r = sbfdem("run \"" + file.string() + "\" --out \"" + (dir / "out").string() + "\"");
+  CHECK(!fs::exists(dir / "out" / "summary.json"));
+  return r;
+}
+
+void check_refused(const result& r, const std::string& message) {
+  CHECK(r.status == 1);
+  INFO("output: " << r.output);
+  CHECK(r.output.find("sbfdem run: " + message) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("malformed scenes are refused with a message naming the field") {
+  check_refused(refused("vertex", [](json& s) { s["grains"][1]["vertices"][2] = {1.0}; }),
+                "grains[1].vertices[2]: expected [x, y]");
+  check_refused(refused("unknown_top", [](json& s) { s["gravty"] = {0, -9.81}; }),
+                "gravty: unknown field");
+  check_refused(refused("unknown_grain", [](json& s) { s["grains"][0]["colour"] = "red"; }),
+                "grains[0].colour: unknown field");
+  check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }),
+                "grains[0].density: missing");
+  check_refused(refused("bad_density", [](json& s) { s["grains"][1]["density"] = -1; }),
+                "grains[1].density: must be > 0");
+  check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
+                "grains[0].velocity: expected [x, y]");
+  check_refused(refused("wall_type", [](json& s) { s["walls"] = {{{"type", "circle"}, {"a", {0, 0}}, {"b", {1, 0}}}}; }),
+                "walls[0].type: expected \"half_plane\" or \"segment\"");
+  check_refused(refused("wall_points", [](json& s) { s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {0, -3}}}}; }),
+                "walls[0].b: must differ from a");
+  check_refused(refused("servo", [](json& s) {
+                  s["walls"] = {{{"type", "half_plane"}, {"a", {0, -3}}, {"b", {1, -3}}, {"servo", {{"target_stress", 1e5}, {"length", 1}}}}};
+                }),
+                "walls[0].servo.gain: missing");
+  check_refused(refused("damping", [](json& s) { s["damping"] = {{"model", "rayleigh"}}; }),
+                "damping.model: expected \"none\", \"viscous\" or \"local\"");
+  check_refused(refused("restitution", [](json& s) { s["damping"]["restitution"] = 1.5; }),
+                "damping.restitution: must be in (0, 1]");
+  check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }), "contact.law: expected \"area_penalty\"");
+  check_refused(refused("steps_and_duration", [](json& s) { s["steps"] = 10; }),
+                "steps: give exactly one of duration (s) and steps");
+  check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }), "time_step: missing");
+  check_refused(refused("no_grains", [](json& s) { s["grains"] = json::array(); }),
+                "grains: expected a non-empty list of grains");
+  check_refused(refused("breakage", [](json& s) { s["breakage"] = {{"criterion", "rankine"}}; }),
+                "breakage: reserved for the breakage model");
+}
+
+TEST_CASE("invalid polygons are refused naming the grain") {
+  // A bow tie (self-intersecting) as grain 1, and a non-convex (reflex) quadrilateral as grain 0.
+  const result bow = refused("bow_tie", [](json& s) {
+    s["grains"][1]["vertices"] = {{0.001, -0.5}, {1.001, 0.5}, {1.001, -0.5}, {0.001, 0.5}};
+  });
+  check_refused(bow, "grains[1]");
+  const result dart = refused("dart", [](json& s) {
+    s["grains"][0]["vertices"] = {{-1.0, -0.5}, {-0.5, 0.0}, {-1.0, 0.5}, {-0.1, 0.0}};
+  });
+  check_refused(dart, "grains[0]");
+  CHECK(dart.output.find("vertex") != std::string::npos);  // the validator names the vertex
+}
+
+TEST_CASE("scenes that would blow up are refused before they start") {
+  check_refused(refused("time_step", [](json& s) { s["time_step"] = 0.05; }),
+                "time_step: time step 0.05 s exceeds the stable limit");
+  check_refused(refused("overlap", [](json& s) {
+                  s["grains"][1]["vertices"] = {{-0.2, -0.5}, {0.8, -0.5}, {0.8, 0.5}, {-0.2, 0.5}};
+                }),
+                "grains[0]: overlaps grains[1] by 19.9 % of the smaller grain's area");
+  check_refused(refused("wall_overlap", [](json& s) {
+                  s["walls"] = {{{"type", "half_plane"}, {"a", {0, -0.4}}, {"b", {1, -0.4}}}};
+                }),
+                "grains[0]: overlaps walls[0] by 10 % of its area");
+}
+
+TEST_CASE("files that are not scenes are refused") {
+  const fs::path dir = out_dir("not_json");
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << "{\"grains\": [";
+  check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""), (dir / "scene.json").string() + ": not valid JSON");
+  check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""), "cannot open scene file");
+  CHECK(sbfdem("run").status == 2);
+  CHECK(sbfdem("run --help").status == 0);
+}
