@@ -1,0 +1,287 @@
+// Narrow phase and contact laws: exact overlaps, forces equal to minus the gradient of the laws'
+// potentials (finite differences), Munjiza's flat-contact force in closed form, and the hard
+// geometric cases run in time (parallel edges, vertex on vertex, vertex past a corner, a fragment
+// inside a large grain, grains 1000x different in size).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sbfdem/dem/munjiza.hpp"
+#include "sbfdem/simulation/simulation.hpp"
+
+using sbfdem::vec2;
+namespace dem = sbfdem::dem;
+namespace geo = sbfdem::geometry;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+doctest::Approx rel(double expected, double tol) {
+  return doctest::Approx(expected).epsilon(tol).scale(0);
+}
+
+std::vector<vec2> square(vec2 c, double h, double angle = 0) {
+  std::vector<vec2> v = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  for (vec2& p : v) p = vec2(c + sbfdem::rotation(angle) * p);
+  return v;
+}
+
+std::vector<vec2> ngon(vec2 c, double r, int n, unsigned seed) {
+  std::vector<vec2> v;
+  for (int i = 0; i < n; ++i) {
+    seed = seed * 1664525u + 1013904223u;
+    const double a = 2 * pi * (i + 0.3 * ((seed >> 8) / 16777216.0 - 0.5)) / n;
+    v.emplace_back(c + r * vec2(std::cos(a), std::sin(a)));
+  }
+  return v;
+}
+
+// A body for the narrow phase: world vertices with centroid and box.
+struct body {
+  std::vector<vec2> v;
+  dem::polygon_view<double> view() const {
+    dem::polygon_view<double> p{v.data(), v.size(), geo::centroid(geo::polygon(v)), {}};
+    p.box = {v[0], v[0]};
+    for (const vec2& x : v) p.box = {p.box.lo.cwiseMin(x), p.box.hi.cwiseMax(x)};
+    return p;
+  }
+  body moved(vec2 d, double turn) const {
+    const vec2 c = geo::centroid(geo::polygon(v));
+    body b;
+    for (const vec2& x : v) b.v.push_back(c + d + sbfdem::rotation(turn) * (x - c));
+    return b;
+  }
+};
+
+dem::contact_params<double> params() {
+  dem::contact_params<double> p;
+  p.area_stiffness = 3.0;
+  p.penalty = 5.0;
+  return p;
+}
+
+template <class Law>
+bool respond(const body& a, const body& b, dem::normal_response<double>& r) {
+  dem::overlap_scratch<double> s;
+  s.reserve(16);
+  dem::overlap<double> ov;
+  const auto va = a.view(), vb = b.view();
+  if (!dem::overlap_polygons(va, vb, s, ov)) return false;
+  r = Law{}.grain_grain(ov, va, vb, params());
+  return true;
+}
+
+template <class Law>
+double energy(const body& a, const body& b) {
+  dem::normal_response<double> r;
+  return respond<Law>(a, b, r) ? r.energy : 0.0;
+}
+
+// Force and torque on a equal minus the derivatives of the potential (central differences).
+template <class Law>
+void check_gradient(const body& a, const body& b, double tol) {
+  dem::normal_response<double> r;
+  REQUIRE(respond<Law>(a, b, r));
+  const double h = 1e-6;
+  const double fx = -(energy<Law>(a.moved({h, 0}, 0), b) - energy<Law>(a.moved({-h, 0}, 0), b)) / (2 * h);
+  const double fy = -(energy<Law>(a.moved({0, h}, 0), b) - energy<Law>(a.moved({0, -h}, 0), b)) / (2 * h);
+  const double t = -(energy<Law>(a.moved({0, 0}, h), b) - energy<Law>(a.moved({0, 0}, -h), b)) / (2 * h);
+  const double scale = r.force.norm();
+  CHECK(std::abs(r.force.x() - fx) <= tol * scale);
+  CHECK(std::abs(r.force.y() - fy) <= tol * scale);
+  CHECK(std::abs(r.torque - t) <= tol * scale);
+}
+
+}  // namespace
+
+TEST_CASE("overlap of two offset squares: area, centroid and contact chord exact") {
+  const body a{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  const body b{{{0.9, 0.2}, {1.9, 0.2}, {1.9, 1.2}, {0.9, 1.2}}};
+  dem::overlap_scratch<double> s;
+  s.reserve(4);
+  dem::overlap<double> ov;
+  REQUIRE(dem::overlap_polygons(a.view(), b.view(), s, ov));
+  CHECK(ov.area == rel(0.08, 1e-13));
+  CHECK(ov.centroid.x() == rel(0.95, 1e-13));
+  CHECK(ov.centroid.y() == rel(0.6, 1e-13));
+  vec2 chord = vec2::Zero();
+  for (std::size_t i = 0; i < ov.a_count; ++i) chord += ov.a_pieces[i].q - ov.a_pieces[i].p;
+  CHECK((chord - vec2(-0.1, 0.8)).norm() < 1e-14);  // from (1, 0.2) up the edge, left to (0.9, 1)
+  // Area penalty (Feng 2012): F = k A perp(chord).
+  const auto r = dem::overlap_area_penalty{}.grain_grain(ov, a.view(), b.view(), params());
+  CHECK((r.force - 3.0 * 0.08 * vec2(-0.8, -0.1)).norm() < 1e-14);
+  // Separated and touching-at-a-point pairs are no contact.
+  CHECK_FALSE(dem::overlap_polygons(a.view(), body{square({3, 3}, 0.5)}.view(), s, ov));
+  CHECK_FALSE(dem::overlap_polygons(a.view(), body{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}}.view(), s, ov));
+}
+
+TEST_CASE("both laws are conservative: force and torque are minus the potential's gradient") {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const body a{ngon({0, 0}, 1.0, 5 + seed % 4, seed)};
+    const body b{ngon({1.4, 0.2 * seed - 0.6}, 0.8, 4 + seed % 3, 100 + seed)};
+    check_gradient<dem::overlap_area_penalty>(a, b, 1e-6);
+    check_gradient<dem::munjiza_potential>(a, b, 1e-6);
+    check_gradient<dem::munjiza_potential>(b, a, 1e-6);
+  }
+}
+
+TEST_CASE("grain–wall forces are minus the gradient of the potential, both laws") {
+  const auto wall_energy = [](auto law, const body& g, const dem::wall_view<double>& w,
+                              dem::normal_response<double>* out) {
+    dem::overlap_scratch<double> s;
+    s.reserve(16);
+    dem::overlap<double> ov;
+    if (!dem::overlap_wall(g.view(), w, s, ov)) return 0.0;
+    const auto r = law.grain_wall(ov, g.view(), w, params());
+    if (out) *out = r;
+    return r.energy;
+  };
+  const auto check = [&](auto law, const body& g, const dem::wall_view<double>& w) {
+    dem::normal_response<double> r;
+    wall_energy(law, g, w, &r);
+    REQUIRE(r.force.norm() > 0);
+    const double h = 1e-6;
+    const double fx = -(wall_energy(law, g.moved({h, 0}, 0), w, nullptr) -
+                        wall_energy(law, g.moved({-h, 0}, 0), w, nullptr)) / (2 * h);
+    const double fy = -(wall_energy(law, g.moved({0, h}, 0), w, nullptr) -
+                        wall_energy(law, g.moved({0, -h}, 0), w, nullptr)) / (2 * h);
+    const double t = -(wall_energy(law, g.moved({0, 0}, h), w, nullptr) -
+                       wall_energy(law, g.moved({0, 0}, -h), w, nullptr)) / (2 * h);
+    CHECK(std::abs(r.force.x() - fx) <= 1e-6 * r.force.norm());
+    CHECK(std::abs(r.force.y() - fy) <= 1e-6 * r.force.norm());
+    CHECK(std::abs(r.torque - t) <= 1e-6 * r.force.norm());
+  };
+  const vec2 d = vec2(1, 0.2).normalized();
+  const dem::wall_view<double> floor{{-2, -0.9}, vec2(vec2(-2, -0.9) + d), d, sbfdem::perp(d), false};
+  const dem::wall_view<double> seg{{-0.3, -0.9}, vec2(vec2(-0.3, -0.9) + 0.8 * d), d, sbfdem::perp(d), true};
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const body g{ngon({0, 0}, 1.0, 5 + seed, seed)};
+    check(dem::overlap_area_penalty{}, g, floor);
+    check(dem::munjiza_potential{}, g, floor);
+    check(dem::overlap_area_penalty{}, g, seg);  // the strip's end caps cut the overlap
+    check(dem::munjiza_potential{}, g, seg);
+  }
+}
+
+TEST_CASE("Munjiza potential, aligned squares at depth δ: F = 2 p (2δ − δ²/h) per closed form") {
+  // A's face inside B sees φ_B = min(δ/h, 1 − |y|/h); ∫ φ dy = 2δ − δ²/h; both passes equal.
+  const double h = 0.5, delta = 0.01;
+  const body a{square({-h + delta / 2, 0}, h)}, b{square({h - delta / 2, 0}, h)};
+  dem::normal_response<double> r;
+  REQUIRE(respond<dem::munjiza_potential>(a, b, r));
+  CHECK(r.force.x() == rel(-2 * 5.0 * (2 * delta - delta * delta / h), 1e-12));
+  CHECK(std::abs(r.force.y()) < 1e-12);
+  CHECK(std::abs(r.torque) < 1e-12);
+}
+
+TEST_CASE("grain on a wall: overlap area and the area-penalty force") {
+  sbfdem::simulation_params<> p;
+  p.contact.area_stiffness = 1e6;
+  p.time_step = 1e-5;
+  sbfdem::basic_simulation<sbfdem::default_traits<>> sim(p);
+  sim.add_half_plane({-3, 0}, {3, 0});
+  const auto g = sim.add_grain(geo::polygon(square({0.5, 0.45}, 0.5)), 1000.0);
+  sim.update_forces();
+  REQUIRE(sim.contacts().size() == 1);
+  const auto& c = sim.contacts()[0];
+  CHECK(c.overlap == rel(0.05, 1e-12));
+  CHECK(c.length == rel(1.0, 1e-12));
+  CHECK(c.normal_force.y() == rel(1e6 * 0.05 * 1.0, 1e-12));  // k A L, up
+  CHECK((c.normal + vec2(0, 1)).norm() < 1e-12);              // from the grain into the wall
+  CHECK(std::abs(c.point.x() - 0.5) < 1e-12);
+  CHECK(sim.grain(g).acceleration.y() == rel(1e6 * 0.05 / 1000.0, 1e-12));
+}
+
+namespace {
+
+struct frictionless_traits : sbfdem::default_traits<> {
+  using friction = dem::frictionless;
+};
+struct munjiza_traits : sbfdem::default_traits<> {
+  using friction = dem::frictionless;
+  using contact_law = dem::munjiza_potential;
+};
+
+// Runs a two-grain encounter and watches every step: forces finite, no flip of a pair's normal,
+// no jump of the total energy above `jump` x the largest kinetic energy of the run.
+template <class Traits>
+void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec2>& b, vec2 vb,
+           double dt, std::size_t steps, double jump, bool expect_contact = true) {
+  sbfdem::simulation_params<> p;
+  p.contact.area_stiffness = 1e8;
+  p.contact.penalty = 1e6;
+  p.time_step = dt;
+  p.auto_time_step = true;
+  sbfdem::basic_simulation<Traits> sim(p);
+  sim.add_grain(geo::polygon(a), 1000.0, 0, va, wa);
+  sim.add_grain(geo::polygon(b), 1000.0, 0, vb, 0);
+  sim.update_forces();
+  double k0 = sim.energy().kinetic();
+  double e_prev = sim.energy().total(), worst = 0;
+  vec2 n_prev = vec2::Zero();
+  std::size_t touching = 0, flips = 0;
+  bool finite = true;
+  for (std::size_t i = 0; i < steps; ++i) {
+    sim.step();
+    const double e = sim.energy().total();
+    worst = std::max(worst, std::abs(e - e_prev));
+    k0 = std::max(k0, sim.energy().kinetic());
+    e_prev = e;
+    for (const auto& g : sim.grains()) finite = finite && g.force.allFinite() && std::isfinite(g.torque);
+    if (sim.contacts().empty()) {
+      n_prev.setZero();
+      continue;
+    }
+    ++touching;
+    const vec2 n = sim.contacts()[0].normal;
+    finite = finite && n.allFinite();
+    if (n_prev.norm() > 0 && !(n.dot(n_prev) > 0.5)) ++flips;
+    n_prev = n;
+  }
+  CHECK(finite);
+  CHECK(flips == 0);
+  if (expect_contact) CHECK(touching > 10);
+  MESSAGE("largest energy jump per step / largest kinetic energy: " << worst / k0);
+  CHECK(worst <= jump * k0);
+}
+
+}  // namespace
+
+TEST_CASE("hard geometry: edge to edge, parallel") {
+  watch<frictionless_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0},
+                             2e-6, 20000, 1e-6);
+  watch<munjiza_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0},
+                        2e-6, 20000, 1e-6);
+}
+
+TEST_CASE("hard geometry: vertex on vertex") {
+  const double d = std::sqrt(0.5);
+  watch<frictionless_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0,
+                             square({d + 0.01, 0}, 0.5, pi / 4), {-1, 0}, 2e-6, 30000, 1e-6);
+  watch<munjiza_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0,
+                        square({d + 0.01, 0}, 0.5, pi / 4), {-1, 0}, 2e-6, 30000, 1e-6);
+}
+
+TEST_CASE("hard geometry: a vertex sliding past a corner") {
+  // A's top-right corner grazes B's bottom-left corner while moving right.
+  watch<frictionless_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0},
+                             2e-6, 40000, 1e-6);
+  watch<munjiza_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0}, 2e-6,
+                        40000, 1e-6);
+}
+
+TEST_CASE("hard geometry: a small fragment deep inside a large grain's overlap") {
+  // Fully inside, the area penalty has no gradient (zero force); Munjiza's potential pushes it out.
+  const std::vector<vec2> frag = {{0.1, 0.1}, {0.15, 0.1}, {0.12, 0.14}};
+  watch<frictionless_traits>(frag, {0.1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-5, 2000, 1e-6);
+  watch<munjiza_traits>(frag, {0.1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-6, 20000, 1e-6);
+}
+
+TEST_CASE("hard geometry: grains 1000 times different in size") {
+  watch<frictionless_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5),
+                             {0, 0}, 1e-7, 20000, 1e-6);
+  watch<munjiza_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5), {0, 0},
+                        1e-7, 20000, 1e-6);
+}
