@@ -311,3 +311,30 @@ TEST_CASE("the same measure falls at first order with symplectic Euler") {
   const double e2 = energy_error_one_collision<euler_traits>(2e-4);
   CHECK(e1 / e2 == rel(2.0, 0.15));
 }
+
+namespace {
+struct munjiza_traits : sbfdem::default_traits<> {
+  using friction = dem::frictionless;
+  using contact_law = dem::munjiza_potential;
+};
+}  // namespace
+
+TEST_CASE("Munjiza potential, head-on squares: e = 1 and the duration of the spring K = 4p") {
+  // Aligned unit squares: F = 2p(2δ − δ²/h) ≈ 4pδ (test_dem_contact); δ_max/h ≈ 0.4 % here.
+  sbfdem::simulation_params<> p;
+  const double pen = 1e7, m = 1000, v = 0.5;
+  p.contact.penalty = pen;
+  const double t_contact = pi * std::sqrt(m / 2 / (4 * pen));
+  p.time_step = t_contact / 2000;
+  sbfdem::basic_simulation<munjiza_traits> sim(p);
+  const auto a = sim.add_grain(box({-0.5 - 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(v, 0));
+  const auto b = sim.add_grain(box({0.5 + 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(-v, 0));
+  int in_contact = 0;
+  for (int i = 0; i < 20000; ++i) {
+    sim.step();
+    if (!sim.contacts().empty()) ++in_contact;
+    else if (in_contact > 0) break;
+  }
+  CHECK((sim.grain(b).velocity.x() - sim.grain(a).velocity.x()) / (2 * v) == rel(1.0, 1e-3));
+  CHECK(in_contact * p.time_step == rel(t_contact, 1e-2));
+}

@@ -6,6 +6,7 @@
 #include "sbfdem/dem/damping.hpp"
 #include "sbfdem/dem/friction.hpp"
 #include "sbfdem/dem/integrator.hpp"
+#include "sbfdem/dem/munjiza.hpp"
 
 namespace sbfdem {
 
