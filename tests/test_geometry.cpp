@@ -289,6 +289,8 @@ TEST_CASE("convex intersection: overlapping squares, disjoint, nested, fixed buf
   const g::overlap_result<double> ob = g::overlap(a, b, buf);
   CHECK(ob.area == o.area);
   CHECK(buf.size == 4);
+  CHECK(g::intersection_ring(a, g::polygon{}).empty());
+  CHECK(g::intersection_ring(g::polygon{}, a).empty());
   const g::polygon far({{5, 5}, {6, 5}, {6, 6}});
   CHECK(g::overlap(a, far).empty());
   CHECK(g::intersection_ring(a, far).empty());

@@ -73,8 +73,9 @@ bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a, 
 
 // Intersection of the convex rings a (na points) and b (nb points), both counter-clockwise, by
 // clipping a successively against every edge of b. Allocation-free: `out` and `scratch` are
-// caller buffers of at least `capacity` >= na + nb points. Returns the number of vertices written
-// to `out` (0 when the polygons do not overlap, otherwise at least 3).
+// caller buffers of at least `capacity` >= na + nb points, overlapping neither input. Returns the
+// number of vertices written to `out` (0 when the polygons do not overlap or one has fewer than 3
+// vertices, otherwise at least 3).
 template <class Scalar>
 std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
                               std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
@@ -83,6 +84,7 @@ std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const poi
     throw invalid_parameter("intersection_ring: buffer capacity " + std::to_string(capacity) +
                             " is below na + nb = " + std::to_string(na + nb));
   }
+  if (na < 3 || nb < 3) return 0;
   const point2<Scalar>* cur = a;
   std::size_t n = na;
   point2<Scalar>* bufs[2] = {out, scratch};
@@ -102,7 +104,8 @@ std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const poi
 }
 
 // A fixed-capacity ring buffer for the allocation-free intersection (the contact hot loop):
-// `size` points of `ring` are valid after `intersect`.
+// after intersection_ring(a, b, buf) or overlap(a, b, buf), the first `size` points of `ring` are
+// the overlap polygon (counter-clockwise).
 template <class Scalar, std::size_t Capacity = 128>
 struct ring_buffer {
   std::array<point2<Scalar>, Capacity> ring;
@@ -216,8 +219,11 @@ Scalar side(const line<Scalar>& cut, Scalar inv_norm, Scalar snap, const point2<
 // Splits a convex polygon by a line into two convex children whose areas sum to the parent's.
 // Vertices within `snap` * L of the line (L the largest vertex distance from vertex 0) are taken
 // to lie on it and go to both children. The cut points are computed once and shared by both
-// children, so no area is lost or gained. A sliver result still carries both children. Children
-// may carry vertices within ~snap*L of each other: pass fragments through cleaned() (cleanup.hpp).
+// children, so no area is lost or gained beyond round-off (relative 1e-15 for local coordinates;
+// each cut point is rounded to the coordinate grid, so at coordinates X far from the origin the
+// bound is ulp(X) * edge length: keep grains in a local frame if that matters). A sliver result
+// still carries both children. Children may carry vertices within ~snap*L of each other: pass
+// fragments through cleaned() (cleanup.hpp).
 template <class Scalar>
 split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& cut,
                            Scalar min_area_fraction = Scalar(0), Scalar snap = Scalar(1e-12)) {
