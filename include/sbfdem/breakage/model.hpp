@@ -1,0 +1,314 @@
+#pragma once
+// The breakage model: the `breakage_model` policy of basic_simulation. Every k steps, for each
+// breakable grain: contact forces -> nodal loads on its S-element (+ d'Alembert load) -> centre
+// and average stress -> criterion -> split rule -> guarded fragments -> replace_grain. S-elements
+// are built lazily, once per grain (the body-frame shape never changes), and only for grains
+// that are checked; a split grain's element is dropped and its children get theirs when checked.
+//
+//   struct traits : sbfdem::default_traits<> {
+//     using breakage_model = sbfdem::breakage::stress_breakage<sbfdem::breakage::tensile_at_centre<>>;
+//   };
+//   sbfdem::basic_simulation<traits> sim(params, {{4e6}, {}, sbfdem::breakage::default_model_params()});
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "sbfdem/breakage/criterion.hpp"
+#include "sbfdem/breakage/decision.hpp"
+#include "sbfdem/breakage/fragments.hpp"
+#include "sbfdem/breakage/grain.hpp"
+#include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/dem/contact.hpp"
+#include "sbfdem/dem/grain.hpp"
+#include "sbfdem/geometry/clip.hpp"
+#include "sbfdem/geometry/properties.hpp"
+#include "sbfdem/sbfem/element.hpp"
+#include "sbfdem/sbfem/line_element.hpp"
+#include "sbfdem/sbfem/material.hpp"
+
+namespace sbfdem::breakage {
+
+// What to do when the fragments of a split would be too small for the current time step.
+enum class time_step_rule {
+  refuse_split,      // keep the grain whole this time (it is checked again later)
+  mark_unbreakable,  // keep it whole and never check it again
+  reduce_time_step,  // split, then lower the time step to the new stable limit
+};
+
+struct model_params {
+  std::size_t check_interval = 1;  // k: stresses are checked every k steps
+  // Elastic constants of every grain's S-element (the density comes from the grain).
+  sbfem::material material{70e9, 0.25, 0.0, sbfem::plane::stress};
+  sbfem::runtime_edges discretisation{1, 1};  // element order and elements per polygon edge
+  fragment_guards<double> guards{};
+  time_step_rule on_unstable_fragments = time_step_rule::refuse_split;
+};
+
+inline model_params default_model_params() { return model_params{}; }
+
+// One breakage, as reported to observers.
+struct breakage_event {
+  dem::grain_id parent = 0;
+  std::array<dem::grain_id, 2> children{};
+  double time = 0;                                         // simulation time [s]
+  voigt3<double> stress = voigt3<double>::Zero();          // centre stress, world frame [Pa]
+  decision<double> verdict;                                // the criterion's decision
+  geometry::line<double> cut{vec2::Zero(), vec2::UnitX()};  // the split line, world frame
+};
+
+// Work counters (cumulative).
+struct breakage_stats {
+  unsigned long long checks = 0;              // steps on which stresses were checked
+  unsigned long long elements_built = 0;      // S-elements made
+  unsigned long long element_failures = 0;    // grains whose S-element could not be built
+  unsigned long long stress_evaluations = 0;  // grain stresses computed
+  unsigned long long criterion_hits = 0;      // decisions with breaks == true
+  unsigned long long events = 0;              // splits made
+  unsigned long long no_cut = 0;              // the split rule gave no line
+  std::array<unsigned long long, 6> refused{};  // refused splits by fragment_status
+  unsigned long long refused_time_step = 0;   // refused by the time-step rule
+  unsigned long long time_step_reductions = 0;
+};
+
+template <class Criterion, class SplitRule = split_by_failure_mode>
+class stress_breakage {
+  static_assert(check_breakage_criterion<Criterion>());
+  static_assert(check_split_rule<SplitRule>());
+
+ public:
+  using criterion_type = Criterion;
+  using split_rule_type = SplitRule;
+
+  explicit stress_breakage(Criterion c = {}, SplitRule r = {}, model_params p = default_model_params())
+      : criterion_(std::move(c)), split_rule_(std::move(r)), params_(std::move(p)) {
+    if (params_.check_interval == 0) throw invalid_parameter("breakage check_interval must be >= 1");
+    params_.guards.validate();
+    sbfem::validate(params_.material, "breakage material");
+  }
+
+  const Criterion& criterion() const noexcept { return criterion_; }
+  const SplitRule& split_rule() const noexcept { return split_rule_; }
+  const model_params& params() const noexcept { return params_; }
+  const breakage_stats& stats() const noexcept { return stats_; }
+  // Called with every breakage event, in the order of the splits.
+  std::vector<std::function<void(const breakage_event&)>>& observers() noexcept { return observers_; }
+  bool is_unbreakable(dem::grain_id id) const { return id < unbreakable_.size() && unbreakable_[id]; }
+
+  // The hook basic_simulation calls after each step.
+  template <class Sim>
+  void after_step(Sim& sim) {
+    if (++steps_ % params_.check_interval != 0) return;
+    ++stats_.checks;
+    gather_contacts(sim);
+    ids_.clear();
+    for (const auto& g : sim.grains()) ids_.push_back(g.id);
+    for (const dem::grain_id id : ids_) check_grain(sim, id);
+  }
+
+  // The stress of one grain from the contacts of the last step (world frame), exposed so tests
+  // and post-processing see what the criterion sees. Builds the grain's S-element if needed.
+  template <class Sim>
+  loaded_grain<double> load(Sim& sim, dem::grain_id id) {
+    gather_contacts(sim);
+    return loaded(sim, id, *element_for(sim.grain(id)));
+  }
+
+ private:
+  Criterion criterion_;
+  SplitRule split_rule_;
+  model_params params_;
+  breakage_stats stats_{};
+  std::vector<std::function<void(const breakage_event&)>> observers_;
+  std::unordered_map<dem::grain_id, stress_element> elements_;
+  std::vector<bool> unbreakable_;
+  std::vector<std::vector<contact_load<double>>> contacts_;  // by grain id, world frame
+  std::vector<dem::grain_id> ids_, touched_;
+  Eigen::VectorXd loads_;
+  loaded_grain<double> grain_;
+  unsigned long long steps_ = 0;
+
+  void mark_unbreakable(dem::grain_id id) {
+    if (unbreakable_.size() <= id) unbreakable_.resize(id + 1, false);
+    unbreakable_[id] = true;
+    elements_.erase(id);
+  }
+
+  // The contact forces on each grain, bucketed by grain id (buckets reused between checks).
+  template <class Sim>
+  void gather_contacts(const Sim& sim) {
+    for (const dem::grain_id id : touched_) contacts_[id].clear();
+    touched_.clear();
+    const auto add = [&](const dem::body_ref& b, const vec2& p, const vec2& f) {
+      if (b.kind != dem::body_kind::grain) return;
+      if (contacts_.size() <= b.id) contacts_.resize(b.id + 1);
+      if (contacts_[b.id].empty()) touched_.push_back(b.id);
+      contacts_[b.id].push_back({p, f});
+    };
+    for (const dem::contact<double>& c : sim.contacts()) {
+      const vec2 f = c.force();
+      add(c.first, c.point, f);
+      add(c.second, c.point, -f);
+    }
+  }
+
+  const std::vector<contact_load<double>>& contacts_of(dem::grain_id id) const {
+    static const std::vector<contact_load<double>> none;
+    return id < contacts_.size() ? contacts_[id] : none;
+  }
+
+  // The grain's S-element, built on first use; nullptr when it cannot be built.
+  const stress_element* element_for(const dem::grain<double>& g) {
+    const auto it = elements_.find(g.id);
+    if (it != elements_.end()) return &it->second;
+    sbfem::material m = params_.material;
+    m.density = g.density;
+    const std::string label = "S-element of grain " + std::to_string(g.id);
+    sbfem::element_options opt;
+    opt.label = label;
+    try {
+      stress_element e = make_stress_element(
+          sbfem::make_element(g.body_shape, m, params_.discretisation, sbfem::automatic_decomposition{},
+                              std::nullopt, opt));
+      ++stats_.elements_built;
+      return &elements_.emplace(g.id, std::move(e)).first->second;
+    } catch (const numerical_error&) {
+      ++stats_.element_failures;
+      return nullptr;
+    }
+  }
+
+  // Contacts -> nodal loads (body frame) -> stress, filled into grain_ (world frame).
+  template <class Sim>
+  const loaded_grain<double>& loaded(const Sim& sim, dem::grain_id id, const stress_element& e) {
+    const dem::grain<double>& g = sim.grain(id);
+    const mat2 rt = rotation(g.angle).transpose();
+    const vec2 centre = g.position + rotation(g.angle) * e.element.scaling_centre();
+    loads_.setZero(e.element.dof_count());
+    for (const contact_load<double>& c : contacts_of(id)) {
+      add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), loads_, id);
+    }
+    add_dalembert_load(e, g.angular_velocity, loads_);
+    const stress_pair s = stress_from_loads(e, loads_);
+    ++stats_.stress_evaluations;
+    grain_.id = id;
+    grain_.shape = sim.world_polygon(id);
+    grain_.centre = centre;
+    grain_.size = geometry::equivalent_diameter(g.body_shape);
+    grain_.centre_stress = rotate_stress(s.centre, g.angle);
+    grain_.average_stress = rotate_stress(s.average, g.angle);
+    grain_.out_of_plane_stress.reset();
+    if (params_.material.condition == sbfem::plane::strain) {
+      grain_.out_of_plane_stress = params_.material.poisson_ratio * (s.centre[0] + s.centre[1]);
+    }
+    grain_.contacts = contacts_of(id);
+    return grain_;
+  }
+
+  template <class Sim>
+  void check_grain(Sim& sim, dem::grain_id id) {
+    if (is_unbreakable(id) || contacts_of(id).empty()) return;
+    const dem::grain<double>& g = sim.grain(id);
+    if (geometry::equivalent_diameter(g.body_shape) < params_.guards.min_size) {
+      mark_unbreakable(id);  // the comminution limit: never checked again, no S-element
+      return;
+    }
+    const stress_element* e = element_for(g);
+    if (!e) {
+      mark_unbreakable(id);
+      return;
+    }
+    const loaded_grain<double>& lg = loaded(sim, id, *e);
+    const decision<double> d = criterion_.evaluate(lg);
+    if (!d.breaks) return;
+    ++stats_.criterion_hits;
+    const std::optional<geometry::line<double>> cut = split_rule_.cut(lg, d);
+    if (!cut) {
+      ++stats_.no_cut;
+      return;
+    }
+    fragments<double> f = make_fragments(lg.shape, *cut, params_.guards);
+    if (!f) {
+      ++stats_.refused[static_cast<std::size_t>(f.status)];
+      return;
+    }
+    if (!time_step_allows(sim, f, g.density, id)) return;
+    split(sim, id, lg, d, *cut, f);
+  }
+
+  // The time-step rule, applied before the split from the children's predicted stable steps.
+  template <class Sim>
+  bool time_step_allows(Sim& sim, const fragments<double>& f, double density, dem::grain_id id) {
+    const double limit = sim.params().time_step_safety *
+                         std::min(predicted_critical_step(sim, f.children[0], density),
+                                  predicted_critical_step(sim, f.children[1], density));
+    if (!(sim.params().time_step > limit)) return true;
+    switch (params_.on_unstable_fragments) {
+      case time_step_rule::reduce_time_step:
+        return true;
+      case time_step_rule::mark_unbreakable:
+        mark_unbreakable(id);
+        break;
+      case time_step_rule::refuse_split:
+        break;
+    }
+    ++stats_.refused_time_step;
+    return false;
+  }
+
+  // The host's per-grain limit 2 sqrt(min(m, I/r^2) / max(k_bound, k_t)) (simulation.hpp) for a
+  // grain not yet added.
+  template <class Sim>
+  static double predicted_critical_step(const Sim& sim, const geometry::polygon& child, double density) {
+    const vec2 c = geometry::centroid(child);
+    double r = 0, inradius = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < child.size(); ++i) {
+      const vec2 e = child.vertex(i + 1) - child[i];
+      r = std::max(r, (child[i] - c).norm());
+      inradius = std::min(inradius, cross<double>(child[i] - c, e) / e.norm());
+    }
+    const auto& cp = sim.params().contact;
+    const typename Sim::contact_law_type law{};
+    const double k = std::max(law.stiffness_bound(2 * r, inradius, cp), cp.tangential_stiffness);
+    const double m = std::min(geometry::mass(child, density), geometry::rotational_inertia(child, density) / (r * r));
+    return 2 * std::sqrt(m / k);
+  }
+
+  template <class Sim>
+  void split(Sim& sim, dem::grain_id id, const loaded_grain<double>& lg, const decision<double>& d,
+             const geometry::line<double>& cut, const fragments<double>& f) {
+    breakage_event ev;
+    ev.parent = id;
+    ev.time = sim.time();
+    ev.stress = lg.centre_stress;
+    ev.verdict = d;
+    ev.cut = cut;
+    const std::vector<dem::grain_id> children =
+        sim.replace_grain(id, {f.children[0], f.children[1]});
+    elements_.erase(id);
+    ev.children = {children[0], children[1]};
+    ++stats_.events;
+    if (params_.on_unstable_fragments == time_step_rule::reduce_time_step) {
+      const double limit = sim.params().time_step_safety * sim.critical_time_step();
+      if (sim.params().time_step > limit) {
+        sim.params().time_step = limit;
+        ++stats_.time_step_reductions;
+      }
+    }
+    sim.check_time_step();
+    for (const auto& o : observers_) o(ev);
+  }
+};
+
+}  // namespace sbfdem::breakage
