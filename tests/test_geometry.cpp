@@ -338,6 +338,10 @@ TEST_CASE("Boost.Geometry sees a counter-clockwise open ring with positive area"
   CHECK((c - g::centroid(h)).norm() < 1e-14);
   CHECK(bg::perimeter(h) == doctest::Approx(6.0).epsilon(1e-14));
   CHECK(bg::num_points(h) == 6);
+  // The trap: Boost's default ring is clockwise and closed, so the same vertices give -A there.
+  bg::model::ring<vec2> cw(h.begin(), h.end());
+  cw.push_back(h[0]);
+  CHECK(bg::area(cw) == doctest::Approx(-g::area(h)).epsilon(1e-14));
 }
 
 TEST_CASE("random convex polygons: split conservation, children, centroids, moments") {
@@ -364,6 +368,24 @@ TEST_CASE("random convex polygons: split conservation, children, centroids, mome
     CHECK(rel(j, g::polar_moment(p)) < 1e-11);
   }
   CHECK(splits > 1500);
+}
+
+TEST_CASE("random convex polygons: cuts through two vertices and along edges") {
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<std::size_t> k(4, 50);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const g::polygon p = random_convex(rng, k(rng));
+    if (p.size() < 4) continue;  // a triangle has no diagonal
+    const std::size_t n = p.size(), i = std::size_t(trial) % n, j = (i + 2 + std::size_t(trial) % (n - 3)) % n;
+    const auto r = g::split(p, g::line<double>{p[i], p[j] - p[i]});  // a diagonal
+    REQUIRE(r);
+    CHECK(rel(g::area(r.left) + g::area(r.right), g::area(p)) < 1e-12);
+    CHECK(r.left.size() + r.right.size() == n + 2);  // the two vertices go to both, nothing added
+    CHECK_NOTHROW(g::polygon(r.left.vertices()));
+    CHECK_NOTHROW(g::polygon(r.right.vertices()));
+    CHECK(g::split(p, g::line<double>{p[i], p.vertex(i + 1) - p[i]}).status == g::split_status::misses);
+    CHECK(g::split(p, g::line<double>{p[i], p[i] - p.vertex(i + 1)}).status == g::split_status::misses);
+  }
 }
 
 TEST_CASE("random convex polygons: intersection with itself, a disjoint copy, symmetry, Boost") {
@@ -574,6 +596,11 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
   const g::polygon sq({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
   CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(0, 0)}); }),
             "non-zero finite direction"));
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.5); }),
+            "min_area_fraction must be in [0, 0.5)"));
+  CHECK(has(message_of<sbfdem::invalid_parameter>(
+                [&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.0, std::nan("")); }),
+            "snap >= 0"));
 }
 
 TEST_CASE("clockwise input is reversed, not rejected; tolerances scale with the polygon") {

@@ -232,6 +232,10 @@ split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& 
   if (!(dnorm > 0) || !std::isfinite(dnorm) || !cut.point.allFinite()) {
     throw invalid_parameter("split: the cut line needs a finite point and a non-zero finite direction");
   }
+  if (!(min_area_fraction >= 0 && min_area_fraction < Scalar(0.5)) || !(snap >= 0)) {
+    throw invalid_parameter("split: min_area_fraction must be in [0, 0.5) and snap >= 0, got " +
+                            std::to_string(min_area_fraction) + " and " + std::to_string(snap));
+  }
   split_result<Scalar> r;
   if (n < 3) return r;
   Scalar diam2(0);
