@@ -3,6 +3,7 @@
 // energy balance, observers, determinism, error messages.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -272,4 +273,29 @@ TEST_CASE("observers and counters; the same scene twice gives a bitwise-identica
   };
   CHECK(run(0) == run(0));
   CHECK(run(0) != run(1e-12));
+}
+
+namespace {
+// Counts the stage hooks (a benchmark would read a clock here instead).
+struct counting_profiler {
+  std::array<int, std::size_t(dem::stage::count)> begun{}, ended{};
+  void begin(dem::stage s) { ++begun[std::size_t(s)]; }
+  void end(dem::stage s) { ++ended[std::size_t(s)]; }
+};
+struct profiled_traits : sbfdem::default_traits<> {
+  using profiler = counting_profiler;
+};
+}  // namespace
+
+TEST_CASE("an optional profiler sees every stage of every step") {
+  sbfdem::basic_simulation<profiled_traits> sim(soft_params());
+  sim.add_half_plane({-5, 0}, {5, 0});
+  sim.add_grain(box({0, 0.49}, 0.5, 0.5), 1000.0);
+  sim.run(10);
+  const auto& p = sim.profiler();
+  CHECK(p.begun == p.ended);
+  CHECK(p.begun[std::size_t(dem::stage::grain_contacts)] == 11);  // 10 steps + the first evaluation
+  CHECK(p.begun[std::size_t(dem::stage::wall_contacts)] == 11);
+  CHECK(p.begun[std::size_t(dem::stage::broad_phase)] >= 1);
+  CHECK(p.begun[std::size_t(dem::stage::integration)] == 3 * 10 + 1);
 }

@@ -26,6 +26,7 @@
 #include "sbfdem/dem/munjiza.hpp"
 #include "sbfdem/dem/narrow_phase.hpp"
 #include "sbfdem/dem/params.hpp"
+#include "sbfdem/dem/profiler.hpp"
 #include "sbfdem/dem/wall.hpp"
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/grain_size.hpp"

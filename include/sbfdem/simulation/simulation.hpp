@@ -49,6 +49,7 @@ class basic_simulation {
   using damping_type = typename Traits::damping;
   using integrator_type = typename Traits::integrator;
   using breakage_model = typename Traits::breakage_model;
+  using profiler_type = profiler_t<Traits>;
   using S = scalar_type;
   using vector_type = point2<S>;
   using polygon_type = geometry::convex_polygon<S>;
@@ -98,6 +99,7 @@ class basic_simulation {
   breakage_model& breakage() noexcept { return breakage_; }
   const breakage_model& breakage() const noexcept { return breakage_; }
   observer_lists<basic_simulation, S>& observers() noexcept { return observers_; }
+  profiler_type& profiler() noexcept { return profiler_; }
 
   // ---- grains ---------------------------------------------------------------------------
   // Adds a grain given in world coordinates; it is stored once in its body frame about the
@@ -336,13 +338,17 @@ class basic_simulation {
     check_time_step();
     const S dt = params_.time_step;
     if (!forces_valid_) compute_forces(S(0));
+    profiler_.begin(dem::stage::integration);
     drive_walls(dt);
     drift(dt);
     wall_force_before_.clear();
     for (const wall_type& w : walls_) wall_force_before_.push_back(w.force);
+    profiler_.end(dem::stage::integration);
     compute_forces(dt);
+    profiler_.begin(dem::stage::integration);
     for (grain_type& g : grains_) integrator_.second_half(g, dt);
     count_wall_work(dt);
+    profiler_.end(dem::stage::integration);
     time_ += dt;
     ++stats_.steps;
     if constexpr (!std::is_same_v<breakage_model, no_breakage>) breakage_.after_step(*this);
@@ -371,6 +377,7 @@ class basic_simulation {
   friction_type friction_{};
   damping_type damping_{};
   integrator_type integrator_{};
+  profiler_type profiler_{};
   observer_lists<basic_simulation, S> observers_{};
   simulation_stats stats_{};
   dem::energy_account<S> energy_{};  // only the running work and dissipation terms
@@ -665,15 +672,24 @@ class basic_simulation {
   }
 
   void compute_forces(S dt) {
-    if (needs_rebuild_ || 2 * max_displacement_ > skin_used_) rebuild_pairs();
+    if (needs_rebuild_ || 2 * max_displacement_ > skin_used_) {
+      profiler_.begin(dem::stage::broad_phase);
+      rebuild_pairs();
+      profiler_.end(dem::stage::broad_phase);
+    }
     for (grain_type& g : grains_) {
       g.force = g.mass * params_.gravity + g.external_force;
       g.torque = g.external_torque;
     }
     contacts_.clear();
     elastic_normal_ = elastic_tangential_ = 0;
+    profiler_.begin(dem::stage::grain_contacts);
     grain_contacts(dt);
+    profiler_.end(dem::stage::grain_contacts);
+    profiler_.begin(dem::stage::wall_contacts);
     wall_contacts(dt);
+    profiler_.end(dem::stage::wall_contacts);
+    profiler_.begin(dem::stage::integration);
     for (grain_type& g : grains_) {
       const dem::velocity_pair<S> e = integrator_.velocity_estimate(g, dt);
       const vector_type f0 = g.force;
@@ -683,6 +699,7 @@ class basic_simulation {
       g.acceleration = g.force / g.mass;
       g.angular_acceleration = g.torque / g.inertia;
     }
+    profiler_.end(dem::stage::integration);
     energy_.elastic_normal = elastic_normal_;
     energy_.elastic_tangential = elastic_tangential_;
     stats_.contacts = contacts_.size();

@@ -7,6 +7,7 @@
 #include "sbfdem/dem/friction.hpp"
 #include "sbfdem/dem/integrator.hpp"
 #include "sbfdem/dem/munjiza.hpp"
+#include "sbfdem/dem/profiler.hpp"
 
 namespace sbfdem {
 
@@ -22,6 +23,24 @@ struct default_traits {
   using damping = dem::no_damping;
   using integrator = dem::velocity_verlet;
   using breakage_model = no_breakage;
+  using profiler = dem::no_profiler;  // stage timing hooks (optional in a user's traits)
 };
+
+namespace detail {
+template <class T>
+using profiler_alias_t = typename T::profiler;
+template <class T, bool = is_detected_v<profiler_alias_t, T>>
+struct profiler_of {
+  using type = dem::no_profiler;
+};
+template <class T>
+struct profiler_of<T, true> {
+  using type = typename T::profiler;
+};
+}  // namespace detail
+
+// Traits::profiler when declared, else dem::no_profiler.
+template <class Traits>
+using profiler_t = typename detail::profiler_of<Traits>::type;
 
 }  // namespace sbfdem
