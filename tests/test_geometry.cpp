@@ -505,8 +505,10 @@ TEST_CASE("hard case: a vertex 1e-12 from an edge") {
   CHECK(r.left.size() == 3);
   CHECK(r.right.size() == 3);
   CHECK(rel(g::area(r.left) + g::area(r.right), 1.0) < 1e-15);
-  // A cut 1e-12 * L from an edge leaves a sliver child, which the area fraction rejects.
-  const auto thin = g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}, 1e-6);
+  // A cut 1e-11 from an edge snaps onto it (misses); without snapping it leaves a sliver child,
+  // which the area fraction rejects.
+  CHECK(g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}).status == g::split_status::misses);
+  const auto thin = g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}, 1e-6, 0.0);
   CHECK(thin.status == g::split_status::sliver);
   CHECK(rel(g::area(thin.left) + g::area(thin.right), 1.0) < 1e-15);
 }

@@ -218,15 +218,18 @@ Scalar side(const line<Scalar>& cut, Scalar inv_norm, Scalar snap, const point2<
 
 // Splits a convex polygon by a line into two convex children whose areas sum to the parent's.
 // Vertices within `snap` * L of the line (L the largest vertex distance from vertex 0) are taken
-// to lie on it and go to both children. The cut points are computed once and shared by both
+// to lie on it and go to both children. The children are convex (their vertices lie on the
+// parent's boundary, in order), and with snap >= 4e-10 no cut point lies within the validation
+// tolerance (1e-10 of the size) of a vertex, so they pass validation (at coordinates near the
+// origin; far from it the rounding term of validate.hpp dominates). The cut points are computed once and shared by both
 // children, so no area is lost or gained beyond round-off (relative 1e-15 for local coordinates;
 // each cut point is rounded to the coordinate grid, so at coordinates X far from the origin the
 // bound is ulp(X) * edge length: keep grains in a local frame if that matters). A sliver result
-// still carries both children. Children may carry vertices within ~snap*L of each other: pass
-// fragments through cleaned() (cleanup.hpp).
+// still carries both children; with min_area_fraction = 0 a child may be a sliver too thin to
+// validate (a cut grazing a vertex).
 template <class Scalar>
 split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& cut,
-                           Scalar min_area_fraction = Scalar(0), Scalar snap = Scalar(1e-12)) {
+                           Scalar min_area_fraction = Scalar(0), Scalar snap = Scalar(1e-9)) {
   const std::size_t n = p.size();
   const Scalar dnorm = cut.direction.norm();
   if (!(dnorm > 0) || !std::isfinite(dnorm) || !cut.point.allFinite()) {
