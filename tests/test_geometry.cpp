@@ -51,7 +51,9 @@ ring_t hull(ring_t p) {
   if (k < 3) return {};
   ring_t h(2 * k);
   std::size_t n = 0;
-  const auto turn = [&](const vec2& q) { return sbfdem::cross<double>(h[n - 1] - h[n - 2], q - h[n - 1]); };
+  const auto turn = [&](const vec2& q) {
+    return sbfdem::cross<double>(h[n - 1] - h[n - 2], q - h[n - 1]);
+  };
   for (std::size_t i = 0; i < k; ++i) {
     while (n >= 2 && turn(p[i]) <= 0) --n;
     h[n++] = p[i];
@@ -69,7 +71,8 @@ ring_t hull(ring_t p) {
 g::polygon random_convex(std::mt19937_64& rng, std::size_t k) {
   std::uniform_real_distribution<double> u(0, 1), ang(0, 2 * pi), logs(-2, 1), off(-10, 10);
   const double s = std::pow(10.0, logs(rng)), aspect = 0.2 + 4 * u(rng);
-  const Eigen::Matrix2d m = s * sbfdem::rotation(ang(rng)) * Eigen::Vector2d(1, aspect).asDiagonal();
+  const Eigen::Matrix2d m =
+      s * sbfdem::rotation(ang(rng)) * Eigen::Vector2d(1, aspect).asDiagonal();
   const vec2 t(off(rng), off(rng));
   ring_t p(k);
   for (vec2& q : p) q = t + m * vec2(u(rng), u(rng));
@@ -80,8 +83,10 @@ g::polygon random_convex(std::mt19937_64& rng, std::size_t k) {
 // of all edge-edge crossings, by the shoelace formula.
 double brute_overlap_area(const g::polygon& a, const g::polygon& b) {
   ring_t pts;
-  for (const vec2& q : a) if (g::contains(b, q, 0.0)) pts.push_back(q);
-  for (const vec2& q : b) if (g::contains(a, q, 0.0)) pts.push_back(q);
+  for (const vec2& q : a)
+    if (g::contains(b, q, 0.0)) pts.push_back(q);
+  for (const vec2& q : b)
+    if (g::contains(a, q, 0.0)) pts.push_back(q);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const vec2 r = a.vertex(i + 1) - a[i];
     for (std::size_t j = 0; j < b.size(); ++j) {
@@ -94,7 +99,8 @@ double brute_overlap_area(const g::polygon& a, const g::polygon& b) {
   }
   const ring_t h = hull(pts);
   double a2 = 0;
-  for (std::size_t i = 1; i + 1 < h.size(); ++i) a2 += sbfdem::cross<double>(h[i] - h[0], h[i + 1] - h[0]);
+  for (std::size_t i = 1; i + 1 < h.size(); ++i)
+    a2 += sbfdem::cross<double>(h[i] - h[0], h[i + 1] - h[0]);
   return a2 / 2;
 }
 
@@ -132,7 +138,9 @@ std::string message_of(const std::function<void()>& f) {
   return {};
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
@@ -207,7 +215,8 @@ TEST_CASE("regular hexagon of circumradius 1: area, centroid, polar moment, Fere
   CHECK(f.min == doctest::Approx(std::sqrt(3.0)).epsilon(1e-15));  // flat to flat
   CHECK(f.max == doctest::Approx(2.0).epsilon(1e-15));             // vertex to vertex
   CHECK(g::bounding_radius(h) == doctest::Approx(1.0).epsilon(1e-15));
-  CHECK(g::equivalent_diameter(h) == doctest::Approx(std::sqrt(6 * std::sqrt(3.0) / pi)).epsilon(1e-15));
+  CHECK(g::equivalent_diameter(h) ==
+        doctest::Approx(std::sqrt(6 * std::sqrt(3.0) / pi)).epsilon(1e-15));
 }
 
 TEST_CASE("square [-1,1]^2 cut along y = 0 gives two rectangles of area 2") {
@@ -223,7 +232,8 @@ TEST_CASE("square [-1,1]^2 cut along y = 0 gives two rectangles of area 2") {
   CHECK(r.right.size() == 4);
 }
 
-TEST_CASE("hexagon of circumradius 1 cut along the x-axis (through two vertices) gives two trapezoids") {
+TEST_CASE(
+    "hexagon of circumradius 1 cut along the x-axis (through two vertices) gives two trapezoids") {
   const g::polygon h = regular(6, 1.0);
   const auto r = g::split(h, g::line<double>{vec2(0, 0), vec2(1, 0)});
   REQUIRE(r);
@@ -231,7 +241,8 @@ TEST_CASE("hexagon of circumradius 1 cut along the x-axis (through two vertices)
   CHECK(r.right.size() == 4);
   CHECK(g::area(r.left) == doctest::Approx(3 * std::sqrt(3.0) / 4).epsilon(1e-15));
   CHECK(g::area(r.right) == doctest::Approx(3 * std::sqrt(3.0) / 4).epsilon(1e-15));
-  // Trapezoid with bases 2 and 1, height sqrt(3)/2: centroid at h (b + 2a) / (3 (a + b)) = 2 sqrt(3)/9.
+  // Trapezoid with bases 2 and 1, height sqrt(3)/2: centroid at h (b + 2a) / (3 (a + b)) = 2
+  // sqrt(3)/9.
   CHECK(g::centroid(r.left).y() == doctest::Approx(2 * std::sqrt(3.0) / 9).epsilon(1e-15));
   CHECK(g::centroid(r.right).y() == doctest::Approx(-2 * std::sqrt(3.0) / 9).epsilon(1e-15));
 }
@@ -252,7 +263,8 @@ TEST_CASE("split: along an edge, outside, touching a vertex, diagonal, sliver") 
   REQUIRE(v);
   CHECK(g::area(v.right) == doctest::Approx(1.0).epsilon(1e-15));
   CHECK(g::area(v.left) == doctest::Approx(3.0).epsilon(1e-15));
-  // A cut at y = 0.99 leaves 0.5 % of the area on the left: a sliver below 1 %, a split below 0.1 %.
+  // A cut at y = 0.99 leaves 0.5 % of the area on the left: a sliver below 1 %, a split below 0.1
+  // %.
   const g::line<double> near_edge{vec2(0, 0.99), vec2(1, 0)};
   const auto s = g::split(sq, near_edge, 0.01);
   CHECK(s.status == g::split_status::sliver);
@@ -273,7 +285,8 @@ TEST_CASE("clip by a half-plane") {
   const g::polygon none = g::clip(sq, g::line<double>{vec2(0, 2), vec2(1, 0)});
   CHECK(g::area(none) == 0.0);
   CHECK(g::feret(none).max == 0.0);
-  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(none); }), "fewer than 3 vertices"));
+  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(none); }),
+            "fewer than 3 vertices"));
   const g::polygon flat = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {2, 0}});
   CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(flat); }), "zero area"));
 }
@@ -310,12 +323,14 @@ TEST_CASE("point location and star convexity") {
   CHECK(g::contains(h, vec2(0.5, 0.5)));
   CHECK(!g::contains(h, vec2(1.01, 0)));
   // Inradius sqrt(3)/2: the centroid's clearance from every edge.
-  CHECK(g::min_edge_clearance(h, vec2(0, 0)).distance == doctest::Approx(std::sqrt(3.0) / 2).epsilon(1e-15));
+  CHECK(g::min_edge_clearance(h, vec2(0, 0)).distance ==
+        doctest::Approx(std::sqrt(3.0) / 2).epsilon(1e-15));
   CHECK(g::is_star_convex_about(h, g::centroid(h)));
   // Edge 1 runs from 60 to 120 degrees (the top edge); a point above it is not seen by it.
   const vec2 above(0, 1);
   CHECK(g::min_edge_clearance(h, above).edge == 1);
-  CHECK(g::min_edge_clearance(h, above).distance == doctest::Approx(std::sqrt(3.0) / 2 - 1).epsilon(1e-15));
+  CHECK(g::min_edge_clearance(h, above).distance ==
+        doctest::Approx(std::sqrt(3.0) / 2 - 1).epsilon(1e-15));
   CHECK(!g::is_star_convex_about(h, above));
   const std::string m =
       message_of<sbfdem::invalid_polygon>([&] { g::check_star_convex_about(h, above, "grain 4"); });
@@ -376,15 +391,18 @@ TEST_CASE("random convex polygons: cuts through two vertices and along edges") {
   for (int trial = 0; trial < 1000; ++trial) {
     const g::polygon p = random_convex(rng, k(rng));
     if (p.size() < 4) continue;  // a triangle has no diagonal
-    const std::size_t n = p.size(), i = std::size_t(trial) % n, j = (i + 2 + std::size_t(trial) % (n - 3)) % n;
+    const std::size_t n = p.size(), i = std::size_t(trial) % n,
+                      j = (i + 2 + std::size_t(trial) % (n - 3)) % n;
     const auto r = g::split(p, g::line<double>{p[i], p[j] - p[i]});  // a diagonal
     REQUIRE(r);
     CHECK(rel(g::area(r.left) + g::area(r.right), g::area(p)) < 1e-12);
     CHECK(r.left.size() + r.right.size() == n + 2);  // the two vertices go to both, nothing added
     CHECK_NOTHROW(g::polygon(r.left.vertices()));
     CHECK_NOTHROW(g::polygon(r.right.vertices()));
-    CHECK(g::split(p, g::line<double>{p[i], p.vertex(i + 1) - p[i]}).status == g::split_status::misses);
-    CHECK(g::split(p, g::line<double>{p[i], p[i] - p.vertex(i + 1)}).status == g::split_status::misses);
+    CHECK(g::split(p, g::line<double>{p[i], p.vertex(i + 1) - p[i]}).status ==
+          g::split_status::misses);
+    CHECK(g::split(p, g::line<double>{p[i], p[i] - p.vertex(i + 1)}).status ==
+          g::split_status::misses);
   }
 }
 
@@ -432,7 +450,8 @@ TEST_CASE("random convex polygons: Feret widths against brute force, Boost area,
     CHECK(rel(f.max, b.max) < 1e-12);
     CHECK(f.min <= f.max);
     CHECK(f.max <= 2 * g::bounding_radius(p) * (1 + 1e-12));
-    // Boost's shoelace works on absolute coordinates: cancellation eps * (offset / size)^2 <= 1e-10.
+    // Boost's shoelace works on absolute coordinates: cancellation eps * (offset / size)^2 <=
+    // 1e-10.
     CHECK(rel(bg::area(p), g::area(p)) < 1e-10);
     CHECK(g::locate(p, g::centroid(p)) == g::point_location::inside);
     CHECK(g::is_star_convex_about(p, g::centroid(p)));
@@ -441,7 +460,8 @@ TEST_CASE("random convex polygons: Feret widths against brute force, Boost area,
     // A point beyond edge i (outward from its midpoint) is outside, and edge i is the culprit.
     const std::size_t i = std::size_t(trial) % p.size();
     const vec2 e = p.vertex(i + 1) - p[i];
-    const vec2 out = 0.5 * (p[i] + p.vertex(i + 1)) - 1e-3 * f.min * sbfdem::perp<double>(e.normalized());
+    const vec2 out =
+        0.5 * (p[i] + p.vertex(i + 1)) - 1e-3 * f.min * sbfdem::perp<double>(e.normalized());
     CHECK(g::locate(p, out) == g::point_location::outside);
   }
 }
@@ -495,8 +515,9 @@ TEST_CASE("hard case: a vertex 1e-12 from an edge") {
     CHECK(g::feret(p).min == doctest::Approx(1.0).epsilon(1e-11));
   }
   // A reflex dent of 1e-6 is a real non-convexity.
-  CHECK(has(message_of<sbfdem::invalid_polygon>(
-                [] { g::polygon({{0, 0}, {0.5, 1e-6}, {1, 0}, {1, 1}, {0, 1}}, "dented"); }),
+  CHECK(has(message_of<sbfdem::invalid_polygon>([] {
+              g::polygon({{0, 0}, {0.5, 1e-6}, {1, 0}, {1, 1}, {0, 1}}, "dented");
+            }),
             "dented: vertex 1 (0.5, 9.9999999999999995e-07) makes a reflex"));
   // A cut passing 1e-13 from a vertex snaps to it: no near-duplicate vertex, exact conservation.
   const g::polygon sq({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
@@ -507,7 +528,8 @@ TEST_CASE("hard case: a vertex 1e-12 from an edge") {
   CHECK(rel(g::area(r.left) + g::area(r.right), 1.0) < 1e-15);
   // A cut 1e-11 from an edge snaps onto it (misses); without snapping it leaves a sliver child,
   // which the area fraction rejects.
-  CHECK(g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}).status == g::split_status::misses);
+  CHECK(g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}).status ==
+        g::split_status::misses);
   const auto thin = g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}, 1e-6, 0.0);
   CHECK(thin.status == g::split_status::sliver);
   CHECK(rel(g::area(thin.left) + g::area(thin.right), 1.0) < 1e-15);
@@ -545,8 +567,8 @@ TEST_CASE("hard case: 1000-gon") {
   const g::polygon p = regular(n, 1.0);
   CHECK(rel(g::area(p), 0.5 * double(n) * std::sin(2 * pi / double(n))) < 1e-13);
   // J of a regular n-gon of circumradius R: n R^4 sin(2pi/n) (2 + cos(2pi/n)) / 12.
-  CHECK(rel(g::polar_moment(p), double(n) * std::sin(2 * pi / double(n)) * (2 + std::cos(2 * pi / double(n))) / 12) <
-        1e-13);
+  CHECK(rel(g::polar_moment(p), double(n) * std::sin(2 * pi / double(n)) *
+                                    (2 + std::cos(2 * pi / double(n))) / 12) < 1e-13);
   CHECK(rel(g::feret(p).min, 2 * std::cos(pi / double(n))) < 1e-14);
   CHECK(rel(g::feret(p).max, 2.0) < 1e-15);
   CHECK(g::cleaned(p).size() == n);
@@ -560,15 +582,19 @@ TEST_CASE("hard case: 1000-gon") {
 }
 
 TEST_CASE("cleanup merges near-coincident vertices and rejects what is too thin") {
-  const g::polygon p = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {1 + 1e-11, 1e-11}, {1, 1}, {0, 1}});
+  const g::polygon p =
+      g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {1 + 1e-11, 1e-11}, {1, 1}, {0, 1}});
   const g::polygon c = g::cleaned(p, {}, "fragment");
   CHECK(c.size() == 4);
   CHECK(c[1] == vec2(1, 0));
   CHECK(g::area(c) == doctest::Approx(1.0).epsilon(1e-10));
   const g::polygon needle = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {0.5, 1e-11}});
-  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::cleaned(needle, {}, "fragment of grain 3"); }),
-            "fragment of grain 3: zero area"));
-  CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::cleaned(p, {-1.0, 1e-9}, "f"); }),
+  CHECK(has(
+      message_of<sbfdem::invalid_polygon>([&] { g::cleaned(needle, {}, "fragment of grain 3"); }),
+      "fragment of grain 3: zero area"));
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
+              g::cleaned(p, {-1.0, 1e-9}, "f");
+            }),
             "cleanup tolerances"));
 }
 
@@ -577,31 +603,45 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
   const auto msg = [](ring_t v) { return message_of<E>([&] { g::polygon(v, "grain 7"); }); };
   CHECK(msg({{0, 0}, {1, 0}}) == "grain 7: needs at least 3 vertices, got 2");
   CHECK(has(msg({{0, 0}, {1, std::nan("")}, {0, 1}}), "grain 7: vertex 1 (1, nan) is not finite"));
-  CHECK(has(msg({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}), "vertex 1 (inf, 0) is not finite"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), "grain 7: vertex 2 (1, 0) coincides with vertex 1"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {1, 1e-12}, {0, 1}}), "vertex 2 (1, 9.9999999999999998e-13) coincides with vertex 1"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {0, 1}, {0, 0}}), "grain 7: vertex 0 (0, 0) coincides with vertex 3"));
+  CHECK(has(msg({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}),
+            "vertex 1 (inf, 0) is not finite"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {1, 0}, {0, 1}}),
+            "grain 7: vertex 2 (1, 0) coincides with vertex 1"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {1, 1e-12}, {0, 1}}),
+            "vertex 2 (1, 9.9999999999999998e-13) coincides with vertex 1"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {0, 1}, {0, 0}}),
+            "grain 7: vertex 0 (0, 0) coincides with vertex 3"));
   CHECK(has(msg({{0, 0}, {1, 1}, {2, 2}}), "grain 7: zero area"));
-  CHECK(has(msg({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), "grain 7: zero area"));  // bow tie: the lobes cancel
+  CHECK(has(msg({{0, 0}, {1, 1}, {1, 0}, {0, 1}}),
+            "grain 7: zero area"));  // bow tie: the lobes cancel
   // Bow tie with unequal lobes: the reflex crossing is caught.
   CHECK(has(msg({{0, 0}, {2, 2}, {2, 0}, {0, 1}}), "grain 7: vertex"));
   // Pentagram: five left turns, but the boundary winds twice.
   ring_t star;
-  for (int i = 0; i < 5; ++i) star.push_back(vec2(std::cos(4 * pi * i / 5), std::sin(4 * pi * i / 5)));
+  for (int i = 0; i < 5; ++i)
+    star.push_back(vec2(std::cos(4 * pi * i / 5), std::sin(4 * pi * i / 5)));
   CHECK(has(msg(star), "grain 7: the boundary is self-intersecting (it winds 2 times around)"));
-  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0}, {1, 1}}), "grain 7: vertex 1 (2, 0): the boundary folds back"));
-  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0.5}, {2, 1}, {0, 1}}), "grain 7: vertex 2 (1, 0.5) makes a reflex"));
-  CHECK(has(message_of<sbfdem::invalid_parameter>([] {
-              g::polygon({{0, 0}, {1, 0}, {0, 1}}, "grain 8", g::polygon_tolerances<double>{-1.0, 0.0});
-            }),
-            "grain 8: polygon tolerances"));
+  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0}, {1, 1}}),
+            "grain 7: vertex 1 (2, 0): the boundary folds back"));
+  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0.5}, {2, 1}, {0, 1}}),
+            "grain 7: vertex 2 (1, 0.5) makes a reflex"));
+  CHECK(has(
+      message_of<sbfdem::invalid_parameter>([] {
+        g::polygon({{0, 0}, {1, 0}, {0, 1}}, "grain 8", g::polygon_tolerances<double>{-1.0, 0.0});
+      }),
+      "grain 8: polygon tolerances"));
   const g::polygon sq({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
-  CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(0, 0)}); }),
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
+              g::split(sq, g::line<double>{vec2(0, 0), vec2(0, 0)});
+            }),
             "non-zero finite direction"));
-  CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.5); }),
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
+              g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.5);
+            }),
             "min_area_fraction must be in [0, 0.5)"));
-  CHECK(has(message_of<sbfdem::invalid_parameter>(
-                [&] { g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.0, std::nan("")); }),
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
+              g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.0, std::nan(""));
+            }),
             "snap >= 0"));
 }
 
@@ -613,7 +653,8 @@ TEST_CASE("clockwise input is reversed, not rejected; tolerances scale with the 
   // The same shape at scales 1e-6 and 1e6 is valid; a near-duplicate at 1e-11 of the size is not.
   for (const double s : {1e-6, 1.0, 1e6}) {
     CHECK_NOTHROW(g::polygon({{0, 0}, {s, 0}, {s, s}, {0, s}}));
-    CHECK_THROWS_AS(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-11 * s, s}, {0, s}}), sbfdem::invalid_polygon);
+    CHECK_THROWS_AS(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-11 * s, s}, {0, s}}),
+                    sbfdem::invalid_polygon);
     CHECK_NOTHROW(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-8 * s, s}, {0, s}}));
   }
 }

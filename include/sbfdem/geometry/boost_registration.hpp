@@ -6,8 +6,6 @@
 // Mind that Boost.Geometry's default model::polygon / model::ring is clockwise and closed: with
 // this registration bg::area of a convex_polygon is positive. Including this header registers
 // every Eigen::Matrix<Scalar, 2, 1> as a Boost.Geometry point, for the whole program.
-#include <cstddef>
-
 #include <boost/geometry/core/access.hpp>
 #include <boost/geometry/core/closure.hpp>
 #include <boost/geometry/core/coordinate_dimension.hpp>
@@ -17,6 +15,7 @@
 #include <boost/geometry/core/point_order.hpp>
 #include <boost/geometry/core/tags.hpp>
 #include <boost/mpl/int.hpp>
+#include <cstddef>
 
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -40,8 +39,12 @@ struct dimension<sbfdem::point2<Scalar>> : boost::mpl::int_<2> {};
 template <class Scalar, std::size_t Dimension>
 struct access<sbfdem::point2<Scalar>, Dimension> {
   static_assert(Dimension < 2, "sbfdem::point2 has two coordinates");
-  static Scalar get(const sbfdem::point2<Scalar>& p) { return p(static_cast<Eigen::Index>(Dimension)); }
-  static void set(sbfdem::point2<Scalar>& p, const Scalar& v) { p(static_cast<Eigen::Index>(Dimension)) = v; }
+  static Scalar get(const sbfdem::point2<Scalar>& p) {
+    return p(static_cast<Eigen::Index>(Dimension));
+  }
+  static void set(sbfdem::point2<Scalar>& p, const Scalar& v) {
+    p(static_cast<Eigen::Index>(Dimension)) = v;
+  }
 };
 
 template <class Scalar>

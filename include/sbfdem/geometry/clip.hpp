@@ -58,7 +58,8 @@ std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2
 
 // True when every point of the ring is on the left of (or on) the line: the clip changes nothing.
 template <class Scalar>
-bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a, const point2<Scalar>& d) {
+bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
+              const point2<Scalar>& d) {
   for (std::size_t i = 0; i < n; ++i) {
     if (cross<Scalar>(d, in[i] - a) < 0) return false;
   }
@@ -219,21 +220,21 @@ Scalar side(const line<Scalar>& cut, Scalar inv_norm, Scalar snap, const point2<
 // Splits a convex polygon by a line into two convex children whose areas sum to the parent's.
 // Vertices within `snap` * L of the line (L the largest vertex distance from vertex 0) are taken
 // to lie on it and go to both children. The children are convex (their vertices lie on the
-// parent's boundary, in order), and with snap >= 4e-10 no cut point lies within the validation
-// tolerance (1e-10 of the size) of a vertex, so they pass validation (at coordinates near the
-// origin; far from it the rounding term of validate.hpp dominates). The cut points are computed once and shared by both
-// children, so no area is lost or gained beyond round-off (relative 1e-15 for local coordinates;
-// each cut point is rounded to the coordinate grid, so at coordinates X far from the origin the
-// bound is ulp(X) * edge length: keep grains in a local frame if that matters). A sliver result
-// still carries both children; with min_area_fraction = 0 a child may be a sliver too thin to
-// validate (a cut grazing a vertex).
+// parent's boundary, in order); with snap >= 4e-10 no cut point lies within the validation
+// tolerance (1e-10 of the size) of a vertex, so they pass validation (near the origin; far from
+// it the rounding term of validate.hpp dominates). The cut points are computed once and shared
+// by both children, so no area is lost or gained beyond round-off: relative 1e-15 in local
+// coordinates, ulp(X) * edge length at coordinates X far from the origin (each cut point is
+// rounded to the coordinate grid; keep grains in a local frame if that matters). A sliver result
+// still carries both children; with min_area_fraction = 0 a child may be too thin to validate.
 template <class Scalar>
 split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& cut,
                            Scalar min_area_fraction = Scalar(0), Scalar snap = Scalar(1e-9)) {
   const std::size_t n = p.size();
   const Scalar dnorm = cut.direction.norm();
   if (!(dnorm > 0) || !std::isfinite(dnorm) || !cut.point.allFinite()) {
-    throw invalid_parameter("split: the cut line needs a finite point and a non-zero finite direction");
+    throw invalid_parameter(
+        "split: the cut line needs a finite point and a non-zero finite direction");
   }
   if (!(min_area_fraction >= 0 && min_area_fraction < Scalar(0.5)) || !(snap >= 0)) {
     throw invalid_parameter("split: min_area_fraction must be in [0, 0.5) and snap >= 0, got " +
@@ -267,7 +268,8 @@ split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& 
   if (!(al > 0 && ar > 0)) return r;
   r.left = convex_polygon<Scalar>::from_valid_ccw(std::move(left));
   r.right = convex_polygon<Scalar>::from_valid_ccw(std::move(right));
-  r.status = std::min(al, ar) < min_area_fraction * (al + ar) ? split_status::sliver : split_status::split;
+  r.status =
+      std::min(al, ar) < min_area_fraction * (al + ar) ? split_status::sliver : split_status::split;
   return r;
 }
 

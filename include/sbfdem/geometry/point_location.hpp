@@ -25,7 +25,8 @@ struct edge_clearance {
 // The smallest signed distance of q from the edge lines of p, and its edge; for a convex polygon
 // it is positive exactly when q is inside, and is the distance to the boundary then.
 template <class Scalar>
-edge_clearance<Scalar> min_edge_clearance(const convex_polygon<Scalar>& p, const point2<Scalar>& q) {
+edge_clearance<Scalar> min_edge_clearance(const convex_polygon<Scalar>& p,
+                                          const point2<Scalar>& q) {
   edge_clearance<Scalar> c;
   c.distance = std::numeric_limits<Scalar>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -55,7 +56,8 @@ point_location locate(const convex_polygon<Scalar>& p, const point2<Scalar>& q,
 
 // True when q is inside p or on its boundary (within rel_tol * L).
 template <class Scalar>
-bool contains(const convex_polygon<Scalar>& p, const point2<Scalar>& q, Scalar rel_tol = Scalar(1e-12)) {
+bool contains(const convex_polygon<Scalar>& p, const point2<Scalar>& q,
+              Scalar rel_tol = Scalar(1e-12)) {
   return locate(p, q, rel_tol) != point_location::outside;
 }
 

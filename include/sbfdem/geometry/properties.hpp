@@ -54,7 +54,8 @@ Eigen::Matrix<Scalar, 2, 2> second_moment(const convex_polygon<Scalar>& p) {
     const Scalar t = cross<Scalar>(a, b);
     ixx += t * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x());
     iyy += t * (a.y() * a.y() + a.y() * b.y() + b.y() * b.y());
-    ixy += t * (Scalar(2) * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + Scalar(2) * b.x() * b.y());
+    ixy +=
+        t * (Scalar(2) * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + Scalar(2) * b.x() * b.y());
   }
   Eigen::Matrix<Scalar, 2, 2> m;
   m << ixx / Scalar(12), ixy / Scalar(24), ixy / Scalar(24), iyy / Scalar(12);
@@ -105,8 +106,8 @@ Scalar equivalent_diameter(const convex_polygon<Scalar>& p) {
 // Minimum and maximum Feret (caliper) widths.
 template <class Scalar>
 struct feret_widths {
-  Scalar min = Scalar(0);  // the smallest distance between two parallel supporting lines
-  Scalar max = Scalar(0);  // the largest, equal to the diameter (largest vertex distance)
+  Scalar min = Scalar(0);    // the smallest distance between two parallel supporting lines
+  Scalar max = Scalar(0);    // the largest, equal to the diameter (largest vertex distance)
   std::size_t min_edge = 0;  // the edge (vertex i to i+1) flush with a caliper at the minimum
 };
 
