@@ -4,8 +4,7 @@
 // Every length test uses  tol * L + rounding(M)  where L is the polygon size (twice the largest
 // vertex distance from the vertex mean) and rounding(M) = 8 eps M is the representation error of
 // coordinates of magnitude M: a grain of size 1e-3 at 1e6 is judged on what its coordinates can
-// resolve, not rejected for their rounding. All differences are taken from a local origin (vertex
-// 0).
+// resolve, not rejected for their rounding. Differences are taken from a local origin (vertex 0).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
