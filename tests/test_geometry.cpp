@@ -493,6 +493,7 @@ TEST_CASE("hard case: sliver of aspect ratio 1e4") {
   const g::polygon s(v, "sliver");
   CHECK(g::area(s) == doctest::Approx(1e-4).epsilon(1e-12));
   CHECK(g::feret(s).min == doctest::Approx(1e-4).epsilon(1e-10));
+  CHECK((g::feret(s).min_edge == 0 || g::feret(s).min_edge == 2));  // flush with a long side
   CHECK(g::feret(s).max == doctest::Approx(std::sqrt(1 + 1e-8)).epsilon(1e-14));
   const auto along = g::split(s, g::line<double>{rot * vec2(0, 5e-5), rot * vec2(1, 0)});
   REQUIRE(along);
