@@ -1,8 +1,222 @@
-// NOTE TO THE RUNNER ENGINEER (from the DEM engineer, 03:19 UTC): I overwrote your bench_dem.cpp
-// by accident (I had not seen runner.md and wrote a benchmark of my own under the same name).
-// Your original content is lost from the working tree, sorry: please re-create it from your
-// session. The host now has optional stage timers for your stage split: a traits alias
-// `using profiler = X;` with X::begin(sbfdem::dem::stage) / end(stage) (dem/profiler.hpp; the
-// default no_profiler costs nothing), reachable as sim.profiler(). My discarded draft is in
-// /tmp/dem_engineer_bench_dem.cpp if any of it is useful; delete this file's content freely.
-#error "bench_dem.cpp was overwritten by accident: re-create it (see the note above)"
+// DEM step cost on settled piles of N = 1e2 .. 1e5 hexagons (benchmarks/dem_pile.hpp): steps/s,
+// grain-steps/s and contacts/s on one core (`step/N`), and the time split by stage:
+// - `step_stages/N`: the host's own stage hooks (Traits::profiler, dem/profiler.hpp) reading this
+//   thread's CPU clock: broad phase, grain contacts (narrow phase + contact law + friction), wall
+//   contacts, integration; "other" is the rest of the step;
+// - `stage_*/N`: the public functions the host calls, replayed on the settled pile, to split the
+//   grain-contact stage into narrow phase (overlap_polygons on every candidate pair) and forces
+//   (the same plus the area-penalty law and the Coulomb spring), and to time one broad-phase
+//   rebuild (cell_grid::find_pairs on the skin-inflated boxes; the host rebuilds rarely).
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dem_pile.hpp"
+#include "sbfdem/simulation/simulation.hpp"
+
+namespace {
+
+namespace dem = sbfdem::dem;
+using sbfdem::vec2;
+
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// CPU seconds per stage while `enabled` (a branch per stage when off).
+struct stage_clock {
+  static constexpr std::size_t count = std::size_t(dem::stage::count);
+  bool enabled = false;
+  std::array<double, count> started{}, seconds{};
+  void begin(dem::stage s) noexcept {
+    if (enabled) started[std::size_t(s)] = thread_seconds();
+  }
+  void end(dem::stage s) noexcept {
+    if (enabled) seconds[std::size_t(s)] += thread_seconds() - started[std::size_t(s)];
+  }
+};
+
+struct pile_traits : sbfdem::default_traits<> {
+  using damping = dem::local_damping;
+  using profiler = stage_clock;
+};
+using pile_simulation = sbfdem::basic_simulation<pile_traits>;
+
+// Contact stiffness k L^2 = 1e9 N/m for a contact as long as R (rock-like), tangential 1e9 N/m^2,
+// mu = 0.5, local damping 0.7 (a quasi-static pile), Δt = 0.5 x the critical step.
+sbfdem::simulation_params<> pile_params() {
+  sbfdem::simulation_params<> p;
+  p.contact.area_stiffness = 4e9;
+  p.contact.tangential_stiffness = 1e9;
+  p.contact.friction_coefficient = 0.5;
+  p.contact.local_damping = 0.7;
+  p.gravity = vec2(0, -9.81);
+  return p;
+}
+
+// Settling: 1000 steps (N <= 1e4) or 200 (N = 1e5), done once per N and kept for all benchmarks.
+pile_simulation& settled(std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<pile_simulation>> cache;
+  std::unique_ptr<pile_simulation>& sim = cache[n];
+  if (sim) return *sim;
+  const bench::pile p = bench::make_pile(n);
+  sim = std::make_unique<pile_simulation>(pile_params());
+  for (const std::vector<vec2>& g : p.grains) sim->add_grain(sbfdem::geometry::polygon(g), p.density);
+  sim->add_half_plane(vec2(0, 0), vec2(1, 0));
+  sim->add_half_plane(vec2(0, 1), vec2(0, 0));
+  sim->add_half_plane(vec2(p.width, 0), vec2(p.width, 1));
+  sim->params().time_step = 0.5 * sim->critical_time_step();
+  sim->run(n <= 10000 ? 1000 : 200);
+  return *sim;
+}
+
+// Steps per measured repetition: a few seconds at most per N.
+std::size_t steps_for(std::size_t n) { return n <= 100 ? 4000 : n <= 1000 ? 1000 : n <= 10000 ? 200 : 40; }
+
+void step(benchmark::State& state, std::size_t n) {
+  pile_simulation& sim = settled(n);
+  const auto rebuilds0 = sim.stats().broad_phase_rebuilds, steps0 = sim.stats().steps;
+  double contacts = 0;
+  for (auto _ : state) {
+    sim.step();
+    contacts += double(sim.stats().contacts);
+  }
+  const double steps = double(state.iterations());
+  state.counters["grains"] = double(n);
+  state.counters["contacts"] = contacts / steps;
+  state.counters["rebuilds_per_step"] =
+      double(sim.stats().broad_phase_rebuilds - rebuilds0) / double(sim.stats().steps - steps0);
+  state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
+  state.counters["grain_steps_per_s"] = benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
+  state.counters["contacts_per_s"] = benchmark::Counter(contacts, benchmark::Counter::kIsRate);
+  state.counters["dt"] = sim.params().time_step;
+}
+
+// CPU microseconds per step in each host stage.
+void step_stages(benchmark::State& state, std::size_t n) {
+  pile_simulation& sim = settled(n);
+  stage_clock& clock = sim.profiler();
+  clock.seconds.fill(0);
+  clock.enabled = true;
+  double total = 0;
+  for (auto _ : state) {
+    const double t0 = thread_seconds();
+    sim.step();
+    total += thread_seconds() - t0;
+  }
+  clock.enabled = false;
+  const double per_step = 1e6 / double(state.iterations());
+  const char* names[] = {"broad_phase_us", "grain_contacts_us", "wall_contacts_us", "integration_us"};
+  double staged = 0;
+  for (std::size_t s = 0; s < stage_clock::count; ++s) {
+    state.counters[names[s]] = clock.seconds[s] * per_step;
+    staged += clock.seconds[s];
+  }
+  state.counters["other_us"] = (total - staged) * per_step;
+  state.counters["step_us"] = total * per_step;
+}
+
+// The pile's current world state as the host's narrow phase sees it.
+struct snapshot {
+  std::vector<dem::polygon_view<double>> views;
+  std::vector<dem::aabb<double>> inflated;
+  std::vector<dem::index_pair> candidates;
+  dem::overlap_scratch<double> scratch;
+  std::size_t touching = 0;
+  explicit snapshot(const pile_simulation& sim) {
+    double rmax = 0;
+    for (const auto& g : sim.grains()) rmax = std::max(rmax, g.radius);
+    const vec2 h = vec2::Constant(0.1 * rmax / 2);  // the host's default skin, 0.1 x largest radius
+    for (const auto& g : sim.grains()) {
+      const std::vector<vec2>& v = sim.world_vertices(g.id);
+      vec2 lo = v[0], hi = v[0];
+      for (const vec2& x : v) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+      views.push_back({v.data(), v.size(), g.position, {lo, hi}});
+      inflated.push_back({vec2(lo - h), vec2(hi + h)});
+    }
+    dem::cell_grid().find_pairs(inflated, candidates);
+    scratch.reserve(16);
+    for (const dem::index_pair& p : candidates) {
+      dem::overlap<double> ov;
+      touching += dem::overlap_polygons(views[p.first], views[p.second], scratch, ov);
+    }
+  }
+  // The same counters on every stage_* benchmark (Google Benchmark's CSV wants them in every row).
+  void report(benchmark::State& state) const {
+    state.counters["grains"] = double(views.size());
+    state.counters["candidates"] = double(candidates.size());
+    state.counters["touching"] = double(touching);
+  }
+};
+
+void stage_broad_phase(benchmark::State& state, std::size_t n) {
+  const snapshot s(settled(n));
+  dem::cell_grid grid;
+  std::vector<dem::index_pair> out;
+  for (auto _ : state) {
+    grid.find_pairs(s.inflated, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  s.report(state);
+}
+
+template <bool Forces>
+void narrow_phase(benchmark::State& state, std::size_t n) {
+  const pile_simulation& sim = settled(n);
+  snapshot s(sim);
+  const dem::overlap_area_penalty law;
+  const dem::coulomb_spring friction;
+  const dem::contact_params<double>& cp = sim.params().contact;
+  std::vector<vec2> springs(s.candidates.size(), vec2::Zero());
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+      const dem::index_pair& p = s.candidates[k];
+      dem::overlap<double> ov;
+      if (!dem::overlap_polygons(s.views[p.first], s.views[p.second], s.scratch, ov)) continue;
+      if constexpr (Forces) {
+        const dem::normal_response<double> r = law.grain_grain(ov, s.views[p.first], s.views[p.second], cp);
+        const vec2 normal = r.force.normalized();
+        const dem::tangential_response<double> t =
+            friction.apply(springs[k], normal, vec2(1e-9, 0), r.force.norm(), cp);
+        benchmark::DoNotOptimize(t.force.data());
+      }
+      benchmark::DoNotOptimize(ov.area);
+    }
+  }
+  s.report(state);
+}
+void stage_narrow_phase(benchmark::State& state, std::size_t n) { narrow_phase<false>(state, n); }
+void stage_narrow_and_forces(benchmark::State& state, std::size_t n) { narrow_phase<true>(state, n); }
+
+}  // namespace
+
+// Registered by hand: the iteration count (steps) differs per N.
+int main(int argc, char** argv) {
+  using fn = void (*)(benchmark::State&, std::size_t);
+  const std::pair<const char*, fn> benches[] = {{"step", step},
+                                                {"step_stages", step_stages},
+                                                {"stage_broad_phase", stage_broad_phase},
+                                                {"stage_narrow_phase", stage_narrow_phase},
+                                                {"stage_narrow_and_forces", stage_narrow_and_forces}};
+  for (const auto& [name, f] : benches)
+    for (std::size_t n : {100, 1000, 10000, 100000})
+      benchmark::RegisterBenchmark((std::string(name) + "/" + std::to_string(n)).c_str(), f, n)
+          ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
+          ->Unit(benchmark::kMicrosecond);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
