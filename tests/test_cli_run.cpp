@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,6 +86,17 @@ doctest::Approx rel(double expected, double tol) { return doctest::Approx(expect
 
 }  // namespace
 
+TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
+  std::ifstream in(fs::path(__FILE__).parent_path().parent_path() / "README.md");
+  REQUIRE(in.good());
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t marker = readme.find("<!-- scene: examples/scenes/two_squares.json -->\n```json\n");
+  REQUIRE(marker != std::string::npos);
+  const std::size_t begin = readme.find('{', marker), end = readme.find("\n```", begin);
+  REQUIRE(end != std::string::npos);
+  CHECK(json::parse(readme.substr(begin, end - begin)) == read_json(scenes() / "two_squares.json"));
+}
+
 TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
   const fs::path out = out_dir("two_squares");
   const result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + out.string() + "\"");
@@ -126,6 +138,22 @@ TEST_CASE("settling_box.json: the floor carries the pile's weight, the side wall
   CHECK(std::abs(fx) < 1e-6 * weight);
   CHECK(s["walls"][1]["force"][1].get<double>() == 0.0);  // frictionless side walls
   CHECK(s["energy"]["kinetic_translational"].get<double>() < 1e-12);
+}
+
+TEST_CASE("servo_column.json: the servo lid holds its stress; the column compresses as four linear springs") {
+  const fs::path out = out_dir("servo_column");
+  const result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" + out.string() + "\"");
+  REQUIRE(r.status == 0);
+  const json s = read_json(out / "summary.json");
+  const double sigma = 1e5, length = 0.01, mg = 2650 * length * length * 9.81;
+  const json& lid = s["walls"][1];
+  CHECK(lid["normal_force"].get<double>() / length == rel(sigma, 1e-6));
+  CHECK(s["walls"][0]["normal_force"].get<double>() == rel(sigma * length + 3 * mg, 1e-6));  // 1007.799 N/m
+  // A flat contact of length L is a spring k L^2 (area penalty): the gaps close and the four
+  // contacts (lid, two between squares, floor) shorten the 3 cm column by sum F_i / (k L^2).
+  double shortening = 0;
+  for (int i = 0; i < 4; ++i) shortening += (sigma * length + i * mg) / (1e12 * length * length);
+  CHECK(std::abs(lid["a"][1].get<double>() - (0.03 - shortening)) < 1e-3 * shortening);  // 0.02995984
 }
 
 namespace {
