@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <cstdlib>
+#include <new>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -14,6 +16,18 @@
 using sbfdem::vec2;
 namespace dem = sbfdem::dem;
 namespace geo = sbfdem::geometry;
+
+// Counts heap allocations (the whole test binary goes through it; only the count is read).
+namespace {
+std::size_t allocation_count = 0;
+}  // namespace
+void* operator new(std::size_t n) {
+  ++allocation_count;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -298,4 +312,24 @@ TEST_CASE("an optional profiler sees every stage of every step") {
   CHECK(p.begun[std::size_t(dem::stage::wall_contacts)] == 11);
   CHECK(p.begun[std::size_t(dem::stage::broad_phase)] >= 1);
   CHECK(p.begun[std::size_t(dem::stage::integration)] == 3 * 10 + 1);
+}
+
+TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.gravity = vec2(0, -9.81);
+  p.contact.friction_coefficient = 0.5;
+  p.contact.local_damping = 0.3;
+  sbfdem::basic_simulation<quiet_traits> sim(p);
+  sim.add_half_plane({-5, 0}, {5, 0});
+  sim.add_half_plane({-5, 10}, {-5, 0});
+  sim.add_half_plane({5, 0}, {5, 10});
+  for (int i = 0; i < 60; ++i)
+    sim.add_grain(box({-4.4 + 0.8 * (i % 12), 0.4 + 0.8 * (i / 12)}, 0.35, 0.3, 0.3 * i), 1000.0);
+  sim.run(2000);  // warm: buffers reach their working size
+  const std::size_t before = allocation_count;
+  sim.run(1000);
+  CHECK(sim.stats().contacts > 60);
+  // A buffer may still grow (geometrically) while the pile compacts; a per-step allocation
+  // would show up here as >= 1000.
+  CHECK(allocation_count - before <= 2);
 }

@@ -389,7 +389,7 @@ class basic_simulation {
   std::vector<S> ref_angle_;
   std::vector<std::uint32_t> index_of_;
   std::vector<wall_type> walls_;
-  std::vector<slot> pairs_, wall_slots_, slot_buffer_;
+  std::vector<slot> pairs_, slot_buffer_, wall_slots_, wall_buffer_;  // buffers swap in pairs
   std::vector<dem::aabb<S>> inflated_;
   std::vector<vector_type> wall_force_before_;
   std::vector<dem::index_pair> candidates_;
@@ -734,7 +734,7 @@ class basic_simulation {
   }
 
   void wall_contacts(S dt) {
-    slot_buffer_.clear();
+    wall_buffer_.clear();
     for (wall_type& w : walls_) {
       w.force.setZero();
       w.contacts = 0;
@@ -770,14 +770,14 @@ class basic_simulation {
         ++w.contacts;
         s.touching = true;
         s.point = c.point;
-        slot_buffer_.push_back(s);
+        wall_buffer_.push_back(s);
         contacts_.push_back(c);
       }
       w.normal_force = -w.force.dot(wv.normal);
     }
-    std::sort(slot_buffer_.begin(), slot_buffer_.end(),
+    std::sort(wall_buffer_.begin(), wall_buffer_.end(),
               [](const slot& a, const slot& b) { return a.key < b.key; });
-    wall_slots_.swap(slot_buffer_);
+    wall_slots_.swap(wall_buffer_);
   }
 
   S elastic_normal_ = 0, elastic_tangential_ = 0;
