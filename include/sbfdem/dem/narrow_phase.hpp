@@ -109,21 +109,32 @@ bool clip_to_halfplanes(const point2<Scalar>& p, const point2<Scalar>& d, Scalar
   return true;
 }
 
-// Pieces of the boundary of `a` inside `b` (edges whose box misses b's box are skipped).
+// Pieces of the boundary of `a` inside `b`; edges whose box misses `cull` (the overlap's box,
+// which holds every such piece) are skipped.
 template <class Scalar>
 std::size_t pieces_inside(const polygon_view<Scalar>& a, const polygon_view<Scalar>& b,
-                          piece<Scalar>* out) {
+                          const aabb<Scalar>& cull, piece<Scalar>* out) {
   std::size_t m = 0;
   for (std::size_t i = 0; i < a.size; ++i) {
     const point2<Scalar>& p = a.vertices[i];
     const point2<Scalar>& q = a.vertices[i + 1 == a.size ? 0 : i + 1];
     const aabb<Scalar> e{p.cwiseMin(q), p.cwiseMax(q)};
-    if (!overlaps(e, b.box)) continue;
+    if (!overlaps(e, cull)) continue;
     Scalar t0(0), t1(1);
     const point2<Scalar> d = q - p;
     if (clip_to_ring(p, d, t0, t1, b.vertices, b.size)) out[m++] = {p + t0 * d, p + t1 * d};
   }
   return m;
+}
+
+// Bounding box of a ring, widened by a relative 1e-12 so that pieces on its border are kept.
+template <class Scalar>
+aabb<Scalar> ring_box(const point2<Scalar>* r, std::size_t n) {
+  aabb<Scalar> b{r[0], r[0]};
+  for (std::size_t i = 1; i < n; ++i) b = {b.lo.cwiseMin(r[i]), b.hi.cwiseMax(r[i])};
+  const point2<Scalar> pad = point2<Scalar>::Constant(
+      Scalar(1e-12) * std::max((b.hi - b.lo).maxCoeff(), b.hi.cwiseAbs().maxCoeff()));
+  return {b.lo - pad, b.hi + pad};
 }
 
 // Area and centroid of a ring, relative to `origin` to limit cancellation.
@@ -166,8 +177,9 @@ bool overlap_polygons(const polygon_view<Scalar>& a, const polygon_view<Scalar>&
     return false;
   out.ring = s.ring0.data();
   out.ring_size = n;
-  out.a_count = detail::pieces_inside(a, b, s.a.data());
-  out.b_count = detail::pieces_inside(b, a, s.b.data());
+  const aabb<Scalar> cull = detail::ring_box(s.ring0.data(), n);
+  out.a_count = detail::pieces_inside(a, b, cull, s.a.data());
+  out.b_count = detail::pieces_inside(b, a, cull, s.b.data());
   out.a_pieces = s.a.data();
   out.b_pieces = s.b.data();
   return true;
@@ -201,9 +213,12 @@ bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w,
   out.ring = s.ring0.data();
   out.ring_size = k;
   out.a_count = 0;
+  const aabb<Scalar> cull = detail::ring_box(s.ring0.data(), k);
   for (std::size_t i = 0; i < g.size; ++i) {
     const point2<Scalar>& p = g.vertices[i];
-    const point2<Scalar> e = g.vertices[i + 1 == g.size ? 0 : i + 1] - p;
+    const point2<Scalar>& q = g.vertices[i + 1 == g.size ? 0 : i + 1];
+    if (!overlaps(aabb<Scalar>{p.cwiseMin(q), p.cwiseMax(q)}, cull)) continue;
+    const point2<Scalar> e = q - p;
     Scalar t0(0), t1(1);
     if (detail::clip_to_halfplanes(p, e, t0, t1, hp, m)) s.a[out.a_count++] = {p + t0 * e, p + t1 * e};
   }
