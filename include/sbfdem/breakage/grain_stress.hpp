@@ -56,6 +56,11 @@ inline void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, cons
     const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
     const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
+    if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
+      loads.segment<2>(2 * ia) += (1 - t) * f;
+      loads.segment<2>(2 * ib) += t * f;
+      return;
+    }
     const Eigen::VectorXd n = mesh.shape.values(2 * t - 1);
     for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n(j) * f;
     return;

@@ -47,6 +47,15 @@ enum class time_step_rule {
   reduce_time_step,  // split, then lower the time step to the new stable limit
 };
 
+// Stages of a stress check, for a benchmark's profiler (the library never reads a clock).
+enum class stage : std::size_t { contacts, elements, stress, criterion, split, count };
+
+// Requirement of a profiler: begin(stage) and end(stage). The default compiles to nothing.
+struct no_profiler {
+  void begin(stage) noexcept {}
+  void end(stage) noexcept {}
+};
+
 struct model_params {
   std::size_t check_interval = 1;  // k: stresses are checked every k steps
   // Elastic constants of every grain's S-element (the density comes from the grain).
@@ -62,6 +71,7 @@ inline model_params default_model_params() { return model_params{}; }
 struct breakage_event {
   dem::grain_id parent = 0;
   std::array<dem::grain_id, 2> children{};
+  dem::grain<double> parent_state;                         // the parent just before the split
   double time = 0;                                         // simulation time [s]
   voigt3<double> stress = voigt3<double>::Zero();          // centre stress, world frame [Pa]
   decision<double> verdict;                                // the criterion's decision
@@ -82,7 +92,7 @@ struct breakage_stats {
   unsigned long long time_step_reductions = 0;
 };
 
-template <class Criterion, class SplitRule = split_by_failure_mode>
+template <class Criterion, class SplitRule = split_by_failure_mode, class Profiler = no_profiler>
 class stress_breakage {
   static_assert(check_breakage_criterion<Criterion>());
   static_assert(check_split_rule<SplitRule>());
@@ -105,13 +115,16 @@ class stress_breakage {
   // Called with every breakage event, in the order of the splits.
   std::vector<std::function<void(const breakage_event&)>>& observers() noexcept { return observers_; }
   bool is_unbreakable(dem::grain_id id) const { return id < unbreakable_.size() && unbreakable_[id]; }
+  Profiler& profiler() noexcept { return profiler_; }
 
   // The hook basic_simulation calls after each step.
   template <class Sim>
   void after_step(Sim& sim) {
     if (++steps_ % params_.check_interval != 0) return;
     ++stats_.checks;
+    profiler_.begin(stage::contacts);
     gather_contacts(sim);
+    profiler_.end(stage::contacts);
     ids_.clear();
     for (const auto& g : sim.grains()) ids_.push_back(g.id);
     for (const dem::grain_id id : ids_) check_grain(sim, id);
@@ -130,6 +143,7 @@ class stress_breakage {
   SplitRule split_rule_;
   model_params params_;
   breakage_stats stats_{};
+  Profiler profiler_{};
   std::vector<std::function<void(const breakage_event&)>> observers_;
   std::unordered_map<dem::grain_id, stress_element> elements_;
   std::vector<bool> unbreakable_;
@@ -224,14 +238,27 @@ class stress_breakage {
       mark_unbreakable(id);  // the comminution limit: never checked again, no S-element
       return;
     }
+    profiler_.begin(stage::elements);
     const stress_element* e = element_for(g);
+    profiler_.end(stage::elements);
     if (!e) {
       mark_unbreakable(id);
       return;
     }
+    profiler_.begin(stage::stress);
     const loaded_grain<double>& lg = loaded(sim, id, *e);
+    profiler_.end(stage::stress);
+    profiler_.begin(stage::criterion);
     const decision<double> d = criterion_.evaluate(lg);
+    profiler_.end(stage::criterion);
     if (!d.breaks) return;
+    profiler_.begin(stage::split);
+    try_split(sim, id, lg, d);
+    profiler_.end(stage::split);
+  }
+
+  template <class Sim>
+  void try_split(Sim& sim, dem::grain_id id, const loaded_grain<double>& lg, const decision<double>& d) {
     ++stats_.criterion_hits;
     const std::optional<geometry::line<double>> cut = split_rule_.cut(lg, d);
     if (!cut) {
@@ -243,7 +270,7 @@ class stress_breakage {
       ++stats_.refused[static_cast<std::size_t>(f.status)];
       return;
     }
-    if (!time_step_allows(sim, f, g.density, id)) return;
+    if (!time_step_allows(sim, f, sim.grain(id).density, id)) return;
     split(sim, id, lg, d, *cut, f);
   }
 
@@ -290,6 +317,7 @@ class stress_breakage {
              const geometry::line<double>& cut, const fragments<double>& f) {
     breakage_event ev;
     ev.parent = id;
+    ev.parent_state = sim.grain(id);
     ev.time = sim.time();
     ev.stress = lg.centre_stress;
     ev.verdict = d;
