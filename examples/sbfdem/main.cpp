@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "cmd_element.hpp"
 #include "cmd_run.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/version.hpp"
@@ -22,6 +23,7 @@ struct command {
 // One row per subcommand (add yours here).
 const command commands[] = {
     {"run", "run SCENE.json [--out DIR]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run::command},
+    {"element", "element < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element::command},
     {nullptr, nullptr, nullptr, nullptr},
 };
 
