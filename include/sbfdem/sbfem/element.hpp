@@ -112,11 +112,13 @@ modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dyn
   const invariant_subspace sub =
       r > 0 ? positive_subspace(zt.bottomRightCorner(m, m), static_cast<int>(r), s) : invariant_subspace{};
   b.w.leftCols<6>() = e;
-  b.w.rightCols(r) = q.rightCols(m) * sub.basis;
   b.t.diagonal().segment<4>(2).setOnes();
-  b.t.topRightCorner(6, r) =
-      r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(zt.topRightCorner(6, m) * sub.basis));
-  b.t.bottomRightCorner(r, r) = sub.t;
+  if (r > 0) {  // a 3-node (triangle) element has only the six known modes
+    b.w.rightCols(r) = q.rightCols(m) * sub.basis;
+    b.t.topRightCorner(6, r) =
+        r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(zt.topRightCorner(6, m) * sub.basis));
+    b.t.bottomRightCorner(r, r) = sub.t;
+  }
   b.blocks.insert(b.blocks.end(), sub.blocks.begin(), sub.blocks.end());
   return b;
 }
