@@ -10,6 +10,7 @@
 #include "sbfdem/breakage/principal.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/element.hpp"
+#include "sbfdem/sbfem/quasi_static.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
 namespace b = sbfdem::breakage;
@@ -97,10 +98,22 @@ TEST_CASE("d'Alembert load: a single force gives a = F/m and alpha = T/I and bal
   Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
   const vec2 p = poly[2] - sbfdem::geometry::centroid(poly);
   b::add_point_load(e.element.mesh(), p, vec2(3.0, -1.0), f, 0);
+  const Eigen::VectorXd contact_only = f;
   b::add_dalembert_load(e, 40.0, f);  // with a centripetal field, omega = 40 rad/s
   const auto [force, moment] = resultant(e, f);
   CHECK(force.norm() < 1e-13 * 3.2);
   CHECK(std::abs(moment) < 1e-13 * 3.2 * 0.01);
+  // The same load from sbfem's own d'Alembert term with a = F/m, alpha = T/I (rho A, rho J exact).
+  const double m = rho * sbfdem::geometry::area(poly), inertia = rho * sbfdem::geometry::polar_moment(poly);
+  const double torque = sbfdem::cross<double>(p, vec2(3.0, -1.0));
+  const s::rigid_acceleration acc{vec2(3.0, -1.0) / m, torque / inertia, 40.0};
+  const Eigen::VectorXd reference = contact_only + s::inertia_load(e.element, acc);
+  CHECK((f - reference).norm() < 1e-12 * reference.norm());
+  // ... and sbfem's quasi-static solve of it gives the same centre stress, with no residual.
+  const s::quasi_static_result q = s::quasi_static_solve(e.element, contact_only, acc, true);
+  const b::stress_pair st = b::stress_from_loads(e, f);
+  for (int k = 0; k < 3; ++k) CHECK(st.centre[k] == doctest::Approx(q.centre_stress[k]).epsilon(1e-9).scale(q.centre_stress.norm()));
+  for (int k = 0; k < 3; ++k) CHECK(st.average[k] == doctest::Approx(q.average_stress[k]).epsilon(1e-9).scale(q.average_stress.norm()));
 }
 
 TEST_CASE("rotate_stress turns the principal directions by the frame angle") {

@@ -14,6 +14,7 @@
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/sbfem/element.hpp"
+#include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
 
@@ -42,7 +43,8 @@ inline stress_element make_stress_element(sbfem::s_element element) {
 }
 
 // Adds the consistent nodal forces of a point force `f` acting at `p` (body frame, relative to the
-// scaling centre) to `loads`. The point is moved along the ray from the centre onto the boundary
+// scaling centre) to `loads`. Unlike sbfem::add_point_force (a point on the boundary), `p` may lie
+// inside the grain (a DEM contact point): it is moved along the ray from the centre onto the boundary
 // (the scaled boundary coordinate xi = 1) and the force is shared by the shape functions there
 // (method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
 inline void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
@@ -72,7 +74,8 @@ inline void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, cons
 
 // Adds the d'Alembert load -M a_rigid (method.md §1) of the rigid acceleration that the loads cause
 // (a = F/m, angular acceleration T/I about the centre) and of the centripetal field -omega^2 r, so
-// the total is self-equilibrated.
+// the total is self-equilibrated. Same load as sbfem::inertia_load, in O(n) from the precomputed
+// inertia_loads instead of a 2n x 2n product per call.
 inline void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {
   vec2 force = vec2::Zero();
   double torque = 0;
@@ -92,18 +95,11 @@ struct stress_pair {
   voigt3<double> average = voigt3<double>::Zero();
 };
 
-// Centre: the precomputed 3 x 2n map; average: the Love formula of the nodal forces,
-// (1/A) sum sym(x_a ⊗ f_a) (method.md §1).
+// Centre: the precomputed 3 x 2n map; average: the Love formula of the nodal forces
+// (sbfem::love_stress, method.md §1). Equal to sbfem::quasi_static_solve for self-equilibrated
+// loads, without its displacement solve.
 inline stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads) {
-  stress_pair r;
-  r.centre = s.element.centre_stress_per_force() * loads;
-  for (Eigen::Index i = 0; i < loads.size() / 2; ++i) {
-    const vec2& x = s.element.relative_nodes()[static_cast<std::size_t>(i)];
-    const vec2 fi = loads.segment<2>(2 * i);
-    r.average += voigt3<double>(x.x() * fi.x(), x.y() * fi.y(), 0.5 * (x.x() * fi.y() + x.y() * fi.x()));
-  }
-  r.average /= s.element.area();
-  return r;
+  return {s.element.centre_stress_per_force() * loads, sbfem::love_stress(s.element, loads)};
 }
 
 // A Voigt stress given in a frame rotated by `angle` expressed in the fixed frame: R sigma R'.
