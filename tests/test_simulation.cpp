@@ -95,6 +95,14 @@ TEST_CASE("ids are stable and never reused; unknown ids and bad input are refuse
                        sbfdem::invalid_parameter);
   CHECK_THROWS_AS(sim.add_segment({0, 0}, {0, 0}), sbfdem::invalid_parameter);
   CHECK_THROWS_WITH_AS(sim.wall(9), "wall 9 does not exist", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(sim.replace_grain(b, {}), doctest::Contains("grain 1): no children"),
+                       sbfdem::invalid_parameter);
+  CHECK(sim.contains(b));
+  CHECK_THROWS_WITH_AS(sim.set_velocity(c, vec2(std::nan(""), 0), 0),
+                       "set_velocity (grain 2): not finite", sbfdem::invalid_parameter);
+  sim.params().time_step_safety = 0;
+  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("time_step_safety must be positive"),
+                       sbfdem::invalid_parameter);
 }
 
 TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fires observers") {

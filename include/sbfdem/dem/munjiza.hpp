@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/contact_law.hpp"
 #include "sbfdem/dem/narrow_phase.hpp"
@@ -65,11 +67,14 @@ template <class S>
 void integrate_phi(const polygon_view<S>& t, const point2<S>& p, const point2<S>& q, S& i0,
                    point2<S>& i1) {
   constexpr std::size_t max_breaks = 64;
+  if (t.size > max_breaks)
+    throw invalid_parameter("munjiza_potential: a polygon of " + std::to_string(t.size) +
+                            " vertices exceeds the supported 64 (clean or coarsen the grain)");
   std::array<S, max_breaks + 2> ts{};
   std::size_t m = 0;
   ts[m++] = S(0);
   const point2<S> d = q - p, rp = p - t.centroid;
-  for (std::size_t k = 0; k < t.size && m < max_breaks; ++k) {
+  for (std::size_t k = 0; k < t.size; ++k) {
     const point2<S> ray = t.vertices[k] - t.centroid;
     const S den = cross<S>(ray, d);
     if (den == 0) continue;

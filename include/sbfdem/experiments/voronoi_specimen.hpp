@@ -16,8 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
@@ -61,6 +59,13 @@ struct specimen {
 
 namespace detail {
 inline double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+
+// The major principal axis of a symmetric 2x2 second-moment tensor, scaled by sqrt(lambda_max).
+inline vec2 major_axis(const mat2& m) {
+  const double h = 0.5 * (m(0, 0) - m(1, 1)), lmax = 0.5 * (m(0, 0) + m(1, 1)) + std::hypot(h, m(0, 1));
+  const double t = 0.5 * std::atan2(m(0, 1), h);
+  return std::sqrt(lmax) * vec2(std::cos(t), std::sin(t));
+}
 
 // Diameters drawn by number from an area grading linear in log10(d) per segment (number density
 // ~ area density / d^2 ~ d^-3), until their disc areas cover `area`.
@@ -207,8 +212,8 @@ inline geometry::polygon offset_inward(const geometry::polygon& p, double distan
   return q.empty() ? q : geometry::cleaned(q, geometry::cleanup_tolerances<double>{1e-3, 1e-9});
 }
 
-// Generates a specimen (see the file comment). Throws invalid_parameter naming the bad field.
-inline specimen generate_voronoi_specimen(const specimen_params& sp) {
+// Refuses parameters that cannot make a specimen, naming the field.
+inline void validate(const specimen_params& sp) {
   validate_grading(sp.target, "specimen.target");
   const double d_min = sp.target.sizes.front(), d_max = sp.target.sizes.back();
   if (!(sp.width > 0 && sp.height > 0)) throw invalid_parameter("specimen: width and height must be > 0 [m]");
@@ -219,6 +224,13 @@ inline specimen generate_voronoi_specimen(const specimen_params& sp) {
   if (!(d_max < std::min(sp.width, sp.height))) throw invalid_parameter("specimen.target: d_max must be smaller than the box");
   if (!(sp.gap >= 0 && sp.gap < 0.25 * d_min)) throw invalid_parameter("specimen.gap: must be within [0, d_min/4) [m]");
   if (!(sp.seed_fill > 0 && sp.seed_fill < 0.6)) throw invalid_parameter("specimen.seed_fill: must be within (0, 0.6)");
+  if (sp.max_passes < 0) throw invalid_parameter("specimen.max_passes: must be >= 0");
+}
+
+// Generates a specimen (see the file comment). Throws invalid_parameter naming the bad field.
+inline specimen generate_voronoi_specimen(const specimen_params& sp) {
+  validate(sp);
+  const double d_min = sp.target.sizes.front(), d_max = sp.target.sizes.back();
   std::mt19937_64 rng(sp.seed);
   std::vector<double> radii = detail::draw_diameters(sp.target, sp.width * sp.height, rng);
   for (double& r : radii) r *= 0.5 * std::sqrt(sp.seed_fill);
@@ -245,8 +257,7 @@ inline specimen generate_voronoi_specimen(const specimen_params& sp) {
       if (d < d_min) continue;  // merged into its neighbours
       // Too large: two seeds at the centroids of the halves across the cell's major axis.
       const double a = geometry::area(out.cells[i]);
-      Eigen::SelfAdjointEigenSolver<mat2> eig(geometry::second_moment(out.cells[i]));
-      const vec2 axis = eig.eigenvectors().col(1) * (0.866 * std::sqrt(eig.eigenvalues()(1) / a));
+      const vec2 axis = detail::major_axis(geometry::second_moment(out.cells[i])) * (0.866 / std::sqrt(a));
       for (double sgn : {1.0, -1.0}) {
         next.push_back(geometry::centroid(out.cells[i]) + sgn * axis);
         next_r.push_back(r[i] / std::sqrt(2.0));

@@ -82,24 +82,33 @@ inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eig
   return s;
 }
 
-// Solves a11 x - x a22 = c for small blocks (Kronecker form, at most 4 unknowns).
-inline Eigen::MatrixXd small_sylvester(const Eigen::MatrixXd& a11, const Eigen::MatrixXd& a22,
-                                       const Eigen::MatrixXd& c) {
+// Small blocks (at most 2 x 2) and their Kronecker systems, without heap allocation.
+using small_block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+
+// Solves a11 x - x a22 = c for blocks of size 1 or 2 (Kronecker form, at most 4 unknowns).
+template <class A11, class A22, class C>
+small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
   const Eigen::Index p = a11.rows(), q = a22.rows();
-  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(p * q, p * q);
+  if (p == 1 && q == 1) return small_block::Constant(1, 1, c(0, 0) / (a11(0, 0) - a22(0, 0)));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> k =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>::Zero(p * q, p * q);
   for (Eigen::Index j = 0; j < q; ++j) {
     k.block(j * p, j * p, p, p) += a11;
     for (Eigen::Index l = 0; l < q; ++l) k.block(j * p, l * p, p, p).diagonal().array() -= a22(l, j);
   }
-  const Eigen::VectorXd x = k.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(c.data(), p * q));
-  return Eigen::Map<const Eigen::MatrixXd>(x.data(), p, q);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> v(p * q);
+  for (Eigen::Index j = 0; j < q; ++j) v.segment(j * p, p) = c.col(j);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> x = k.fullPivLu().solve(v);
+  small_block out(p, q);
+  for (Eigen::Index j = 0; j < q; ++j) out.col(j) = x.segment(j * p, p);
+  return out;
 }
 
 // Swaps the adjacent diagonal blocks of sizes p, q at offset `off` of the quasi-triangular t,
 // updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
 inline void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
   const Eigen::Index m = t.rows(), s = p + q;
-  const Eigen::MatrixXd x =
+  const small_block x =
       small_sylvester(t.block(off, off, p, p), t.block(off + p, off + p, q, q), t.block(off, off + p, p, q));
   Eigen::MatrixXd g(s, q);
   g << -x, Eigen::MatrixXd::Identity(q, q);
@@ -171,9 +180,9 @@ inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vecto
     const Eigen::Index oj = offs[j], sj = blocks[j];
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const Eigen::Index oi = offs[i], si = blocks[i];
-      const Eigen::MatrixXd rhs = b.block(oi, oj, si, sj) -
-                                  a.block(0, oi, oi, si).transpose() * x.block(0, oj, oi, sj) -
-                                  x.block(oi, 0, si, oj) * a.block(0, oj, oj, sj);
+      small_block rhs = b.block(oi, oj, si, sj);
+      rhs.noalias() -= a.block(0, oi, oi, si).transpose() * x.block(0, oj, oi, sj);
+      rhs.noalias() -= x.block(oi, 0, si, oj) * a.block(0, oj, oj, sj);
       // a_ii' x + x a_jj = rhs  <=>  a_ii' x - x (-a_jj) = rhs
       x.block(oi, oj, si, sj) =
           small_sylvester(a.block(oi, oi, si, si).transpose(), -a.block(oj, oj, sj, sj), rhs);

@@ -104,8 +104,9 @@ template <class Strategy>
 modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dynamic, 6>& e, const Strategy& s) {
   const Eigen::Index n4 = zm.z.rows(), m = n4 - 6, r = n4 / 2 - 6;
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(e);
-  const Eigen::MatrixXd q = qr.householderQ();
-  const Eigen::MatrixXd zt = q.transpose() * zm.z * q;
+  Eigen::MatrixXd zt = zm.z;  // Q' Z Q with the six Householder reflectors of Q = [Q1, Q2]
+  zt.applyOnTheLeft(qr.householderQ().transpose());
+  zt.applyOnTheRight(qr.householderQ());
   const Eigen::Matrix<double, 6, 6> r1 = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
   modal_basis b{Eigen::MatrixXd(n4, n4 / 2), Eigen::MatrixXd::Zero(n4 / 2, n4 / 2), {1, 1, 1, 1, 1, 1},
                 zt.bottomLeftCorner(m, 6).norm() / zm.z.norm()};
@@ -114,7 +115,9 @@ modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dyn
   b.w.leftCols<6>() = e;
   b.t.diagonal().segment<4>(2).setOnes();
   if (r > 0) {  // a 3-node (triangle) element has only the six known modes
-    b.w.rightCols(r) = q.rightCols(m) * sub.basis;
+    b.w.rightCols(r).topRows<6>().setZero();
+    b.w.rightCols(r).bottomRows(m) = sub.basis;
+    b.w.rightCols(r).applyOnTheLeft(qr.householderQ());  // Q2 Y
     b.t.topRightCorner(6, r) =
         r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(zt.topRightCorner(6, m) * sub.basis));
     b.t.bottomRightCorner(r, r) = sub.t;

@@ -174,6 +174,9 @@ class basic_simulation {
   // kept; each contact's history goes to the child containing the contact point.
   std::vector<grain_id> replace_grain(grain_id parent_id, const std::vector<polygon_type>& children) {
     const grain_type parent = grain(parent_id);
+    if (children.empty())
+      throw invalid_parameter("replace_grain (grain " + std::to_string(parent_id) +
+                              "): no children given (use remove_grain to delete a grain)");
     std::vector<grain_id> ids;
     remove_grain(parent_id);
     for (const polygon_type& c : children) {
@@ -200,6 +203,8 @@ class basic_simulation {
   }
   void set_velocity(grain_id id, const vector_type& v, S angular_velocity) {
     grain_type& g = grains_[index(id)];
+    if (!v.allFinite() || !std::isfinite(angular_velocity))
+      throw invalid_parameter("set_velocity (grain " + std::to_string(id) + "): not finite");
     g.velocity = v;
     g.angular_velocity = angular_velocity;
   }
@@ -319,6 +324,9 @@ class basic_simulation {
     if (!(params_.time_step > 0) || !std::isfinite(params_.time_step))
       throw invalid_parameter("time_step must be positive and finite, got " +
                               num(params_.time_step));
+    if (!(params_.time_step_safety > 0) || !std::isfinite(params_.time_step_safety))
+      throw invalid_parameter("time_step_safety must be positive and finite, got " +
+                              num(params_.time_step_safety));
     const auto [crit, who] = critical();
     const S limit = params_.time_step_safety * crit;
     if (!(params_.time_step > limit)) return;
