@@ -47,14 +47,16 @@ std::vector<dem::index_pair> sorted_pairs(BroadPhase& bp, const std::vector<dem:
 
 }  // namespace
 
-TEST_CASE("cell grid and sort-and-sweep equal brute force on random boxes") {
+TEST_CASE("cell grid, hierarchical grid and sort-and-sweep equal brute force on random boxes") {
   for (double range : {1.0, 30.0, 1000.0}) {
     for (unsigned seed = 1; seed <= 3; ++seed) {
       const auto boxes = random_boxes(1500, range, seed);
       dem::brute_force bf;
       dem::cell_grid grid;
       dem::sort_and_sweep sweep;
+      dem::hierarchical_grid levels;
       const auto ref = sorted_pairs(bf, boxes);
+      CHECK(sorted_pairs(levels, boxes) == ref);
       CHECK(ref.size() > 100);
       CHECK(sorted_pairs(grid, boxes) == ref);
       CHECK(sorted_pairs(sweep, boxes) == ref);
@@ -68,7 +70,10 @@ TEST_CASE("cell grid and sort-and-sweep equal brute force on random boxes") {
 
 TEST_CASE("broad phase on degenerate input: empty, one box, all boxes identical") {
   dem::cell_grid grid;
+  dem::hierarchical_grid levels;
   std::vector<dem::index_pair> p;
+  levels.find_pairs(std::vector<dem::aabb<double>>(5, dem::aabb<double>{vec2(0, 0), vec2(1, 1)}), p);
+  CHECK(p.size() == 10);
   grid.find_pairs(std::vector<dem::aabb<double>>{}, p);
   CHECK(p.empty());
   const dem::aabb<double> unit{vec2(0, 0), vec2(1, 1)};
@@ -123,7 +128,7 @@ std::size_t run_gas(Sim& sim) {
 
 }  // namespace
 
-TEST_CASE("inside the simulation: cell grid, sort-and-sweep and brute force give one state") {
+TEST_CASE("inside the simulation: every broad phase gives one state") {
   sbfdem::simulation_params<> p;
   p.contact.area_stiffness = 1e9;
   p.contact.tangential_stiffness = 1e5;
@@ -131,15 +136,18 @@ TEST_CASE("inside the simulation: cell grid, sort-and-sweep and brute force give
   sbfdem::basic_simulation<traits_with<dem::brute_force>> a(p);
   sbfdem::basic_simulation<traits_with<dem::cell_grid>> b(p);
   sbfdem::basic_simulation<traits_with<dem::sort_and_sweep>> c(p);
+  sbfdem::basic_simulation<traits_with<dem::hierarchical_grid>> d(p);
   const std::size_t touching = run_gas(a);
   CHECK(run_gas(b) == touching);
   CHECK(run_gas(c) == touching);
+  CHECK(run_gas(d) == touching);
   CHECK(touching > 1000);
   CHECK(a.stats().grains_removed == 50);
   // The skin keeps rebuilds well below one per step.
   CHECK(b.stats().broad_phase_rebuilds < b.stats().steps / 2);
   CHECK(a.state_hash() == b.state_hash());
   CHECK(a.state_hash() == c.state_hash());
+  CHECK(a.state_hash() == d.state_hash());
   REQUIRE(a.contacts().size() == b.contacts().size());
   for (std::size_t i = 0; i < a.contacts().size(); ++i) {
     CHECK(a.contacts()[i].first == b.contacts()[i].first);

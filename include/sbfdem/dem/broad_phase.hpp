@@ -1,12 +1,14 @@
 #pragma once
 // Broad phase: candidate pairs whose (skin-inflated) bounding boxes overlap. Policies: brute_force
 // (O(N^2), the reference), cell_grid (spatial hash of cell size = largest box, O(N); Munjiza 2004,
-// NBS search) and sort_and_sweep (O(N log N), insensitive to a wide size range).
+// NBS search), hierarchical_grid (one hashed grid per power-of-two size class, for wide size
+// ranges such as fragments next to intact grains) and sort_and_sweep (O(N log N)).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -120,6 +122,102 @@ class cell_grid {
   }
 
   std::vector<std::uint32_t> scratch_;
+};
+
+// Hierarchical hashed grid (Mirtich 1996; Ericson 2005, §7.2): a box of side up to c0 2^l lives
+// in level l, binned by its centre; it meets boxes of its own and of every coarser level in the
+// 3x3 cells around its centre there. All levels share one hash table of 2N buckets.
+class hierarchical_grid {
+ public:
+  template <class Scalar>
+  void find_pairs(const std::vector<aabb<Scalar>>& boxes, std::vector<index_pair>& out) {
+    out.clear();
+    const std::size_t n = boxes.size();
+    if (n < 2) return;
+    Scalar smallest = std::numeric_limits<Scalar>::infinity();
+    origin_ = boxes[0].lo.template cast<double>();
+    for (const aabb<Scalar>& b : boxes) {
+      smallest = std::min(smallest, extent(b));
+      origin_ = origin_.cwiseMin(b.lo.template cast<double>());
+    }
+    c0_ = smallest > 0 ? double(smallest) : 1.0;
+    level_.resize(n);
+    top_ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      int l = 0;
+      while (c0_ * std::ldexp(1.0, l) < double(extent(boxes[i]))) ++l;
+      level_[i] = l;
+      top_ = std::max(top_, l);
+    }
+    used_.assign(static_cast<std::size_t>(top_) + 1, 0);
+    for (int l : level_) used_[static_cast<std::size_t>(l)] = 1;
+    bin(boxes);
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (int m = level_[i]; m <= top_; ++m)
+        if (used_[static_cast<std::size_t>(m)]) scan(boxes, i, m, out);
+  }
+
+ private:
+  std::vector<int> level_;
+  std::vector<char> used_;  // levels holding at least one box
+  std::vector<std::uint32_t> start_, items_, fill_;
+  point2<double> origin_ = point2<double>::Zero();
+  double c0_ = 1;
+  int top_ = 0;
+  std::size_t mask_ = 0;
+
+  template <class Scalar>
+  static Scalar extent(const aabb<Scalar>& b) {
+    return std::max(b.hi.x() - b.lo.x(), b.hi.y() - b.lo.y());
+  }
+  template <class Scalar>
+  std::array<std::int64_t, 2> cell(const aabb<Scalar>& b, int level) const {
+    const point2<double> c = ((b.lo + b.hi).template cast<double>() / 2.0 - origin_) /
+                             (c0_ * std::ldexp(1.0, level));
+    return {static_cast<std::int64_t>(std::floor(c.x())), static_cast<std::int64_t>(std::floor(c.y()))};
+  }
+  std::size_t bucket(int level, std::int64_t x, std::int64_t y) const {
+    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u ^
+                   static_cast<std::uint64_t>(level) * 83492791u;
+    return static_cast<std::size_t>(h) & mask_;
+  }
+  template <class Scalar>
+  void bin(const std::vector<aabb<Scalar>>& boxes) {
+    const std::size_t n = boxes.size();
+    std::size_t table = 1;
+    while (table < 2 * n) table <<= 1;
+    mask_ = table - 1;
+    start_.assign(table + 1, 0);
+    items_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto c = cell(boxes[i], level_[i]);
+      ++start_[bucket(level_[i], c[0], c[1]) + 1];
+    }
+    std::partial_sum(start_.begin(), start_.end(), start_.begin());
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto c = cell(boxes[i], level_[i]);
+      items_[fill_[bucket(level_[i], c[0], c[1])]++] = i;
+    }
+  }
+  template <class Scalar>
+  void scan(const std::vector<aabb<Scalar>>& boxes, std::uint32_t i, int m,
+            std::vector<index_pair>& out) const {
+    const auto c = cell(boxes[i], m);
+    std::array<std::size_t, 9> b{};
+    std::size_t k = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) b[k++] = bucket(m, c[0] + dx, c[1] + dy);
+    std::sort(b.begin(), b.end());
+    const auto nb = static_cast<std::size_t>(std::unique(b.begin(), b.end()) - b.begin());
+    for (std::size_t u = 0; u < nb; ++u)
+      for (std::uint32_t s = start_[b[u]]; s < start_[b[u] + 1]; ++s) {
+        const std::uint32_t j = items_[s];
+        // Same level: each pair once (j > i); coarser level: found from the finer box only.
+        if (level_[j] != m || (m == level_[i] && j <= i)) continue;
+        if (overlaps(boxes[i], boxes[j])) out.emplace_back(std::min(i, j), std::max(i, j));
+      }
+  }
 };
 
 // Sort by the lower x bound, sweep forward while the x-intervals overlap (Baraff 1992).
