@@ -85,9 +85,12 @@ void check_gradient(const body& a, const body& b, double tol) {
   dem::normal_response<double> r;
   REQUIRE(respond<Law>(a, b, r));
   const double h = 1e-6;
-  const double fx = -(energy<Law>(a.moved({h, 0}, 0), b) - energy<Law>(a.moved({-h, 0}, 0), b)) / (2 * h);
-  const double fy = -(energy<Law>(a.moved({0, h}, 0), b) - energy<Law>(a.moved({0, -h}, 0), b)) / (2 * h);
-  const double t = -(energy<Law>(a.moved({0, 0}, h), b) - energy<Law>(a.moved({0, 0}, -h), b)) / (2 * h);
+  const double fx =
+      -(energy<Law>(a.moved({h, 0}, 0), b) - energy<Law>(a.moved({-h, 0}, 0), b)) / (2 * h);
+  const double fy =
+      -(energy<Law>(a.moved({0, h}, 0), b) - energy<Law>(a.moved({0, -h}, 0), b)) / (2 * h);
+  const double t =
+      -(energy<Law>(a.moved({0, 0}, h), b) - energy<Law>(a.moved({0, 0}, -h), b)) / (2 * h);
   const double scale = r.force.norm();
   CHECK(std::abs(r.force.x() - fx) <= tol * scale);
   CHECK(std::abs(r.force.y() - fy) <= tol * scale);
@@ -114,7 +117,8 @@ TEST_CASE("overlap of two offset squares: area, centroid and contact chord exact
   CHECK((r.force - 3.0 * 0.08 * vec2(-0.8, -0.1)).norm() < 1e-14);
   // Separated and touching-at-a-point pairs are no contact.
   CHECK_FALSE(dem::overlap_polygons(a.view(), body{square({3, 3}, 0.5)}.view(), s, ov));
-  CHECK_FALSE(dem::overlap_polygons(a.view(), body{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}}.view(), s, ov));
+  CHECK_FALSE(
+      dem::overlap_polygons(a.view(), body{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}}.view(), s, ov));
 }
 
 TEST_CASE("both laws are conservative: force and torque are minus the potential's gradient") {
@@ -144,18 +148,23 @@ TEST_CASE("grain–wall forces are minus the gradient of the potential, both law
     REQUIRE(r.force.norm() > 0);
     const double h = 1e-6;
     const double fx = -(wall_energy(law, g.moved({h, 0}, 0), w, nullptr) -
-                        wall_energy(law, g.moved({-h, 0}, 0), w, nullptr)) / (2 * h);
+                        wall_energy(law, g.moved({-h, 0}, 0), w, nullptr)) /
+                      (2 * h);
     const double fy = -(wall_energy(law, g.moved({0, h}, 0), w, nullptr) -
-                        wall_energy(law, g.moved({0, -h}, 0), w, nullptr)) / (2 * h);
+                        wall_energy(law, g.moved({0, -h}, 0), w, nullptr)) /
+                      (2 * h);
     const double t = -(wall_energy(law, g.moved({0, 0}, h), w, nullptr) -
-                       wall_energy(law, g.moved({0, 0}, -h), w, nullptr)) / (2 * h);
+                       wall_energy(law, g.moved({0, 0}, -h), w, nullptr)) /
+                     (2 * h);
     CHECK(std::abs(r.force.x() - fx) <= 1e-6 * r.force.norm());
     CHECK(std::abs(r.force.y() - fy) <= 1e-6 * r.force.norm());
     CHECK(std::abs(r.torque - t) <= 1e-6 * r.force.norm());
   };
   const vec2 d = vec2(1, 0.2).normalized();
-  const dem::wall_view<double> floor{{-2, -0.9}, vec2(vec2(-2, -0.9) + d), d, sbfdem::perp(d), false};
-  const dem::wall_view<double> seg{{-0.3, -0.9}, vec2(vec2(-0.3, -0.9) + 0.8 * d), d, sbfdem::perp(d), true};
+  const dem::wall_view<double> floor{
+      {-2, -0.9}, vec2(vec2(-2, -0.9) + d), d, sbfdem::perp(d), false};
+  const dem::wall_view<double> seg{
+      {-0.3, -0.9}, vec2(vec2(-0.3, -0.9) + 0.8 * d), d, sbfdem::perp(d), true};
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const body g{ngon({0, 0}, 1.0, 5 + seed, seed)};
     check(dem::overlap_area_penalty{}, g, floor);
@@ -229,7 +238,8 @@ void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec
     worst = std::max(worst, std::abs(e - e_prev));
     k0 = std::max(k0, sim.energy().kinetic());
     e_prev = e;
-    for (const auto& g : sim.grains()) finite = finite && g.force.allFinite() && std::isfinite(g.torque);
+    for (const auto& g : sim.grains())
+      finite = finite && g.force.allFinite() && std::isfinite(g.torque);
     if (sim.contacts().empty()) {
       n_prev.setZero();
       continue;
@@ -252,8 +262,8 @@ void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec
 TEST_CASE("hard geometry: edge to edge, parallel") {
   watch<frictionless_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0},
                              2e-6, 20000, 1e-6);
-  watch<munjiza_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0},
-                        2e-6, 20000, 1e-6);
+  watch<munjiza_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0}, 2e-6,
+                        20000, 1e-6);
 }
 
 TEST_CASE("hard geometry: vertex on vertex") {

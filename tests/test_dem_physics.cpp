@@ -55,8 +55,10 @@ struct head_on {
     int in_contact = 0;
     for (int i = 0; i < 20000; ++i) {
       sim.step();
-      if (!sim.contacts().empty()) ++in_contact;
-      else if (in_contact > 0) break;
+      if (!sim.contacts().empty())
+        ++in_contact;
+      else if (in_contact > 0)
+        break;
     }
     duration = in_contact * p.time_step;
     e = (sim.grain(b).velocity.x() - sim.grain(a).velocity.x()) / (2 * v);
@@ -94,8 +96,10 @@ TEST_CASE("oblique impact of a square vertex on a wall, gross sliding: impulse t
   bool touched = false;
   for (int i = 0; i < 200000; ++i) {
     sim.step();
-    if (!sim.contacts().empty()) touched = true;
-    else if (touched) break;
+    if (!sim.contacts().empty())
+      touched = true;
+    else if (touched)
+      break;
   }
   REQUIRE(touched);
   const auto& g = sim.grain(id);
@@ -124,7 +128,9 @@ std::pair<double, double> block_on_incline(double theta, double mu, double t1, d
   const vec2 c = 1.5 * d + 0.5 * n;
   const auto id = sim.add_grain(box(c, 0.5, 0.5, theta), 1000.0);
   std::pair<double, double> s;
-  const auto steps = [&](double t) { return static_cast<std::size_t>(std::lround(t / p.time_step)); };
+  const auto steps = [&](double t) {
+    return static_cast<std::size_t>(std::lround(t / p.time_step));
+  };
   sim.run(steps(t1));
   s.first = sim.grain(id).position.dot(d);
   if (v1) *v1 = sim.grain(id).velocity.dot(d);
@@ -142,7 +148,8 @@ struct viscous_traits : sbfdem::default_traits<> {
 }  // namespace
 
 TEST_CASE("block on an incline sticks when tan θ < μ: drift below 1e-6 of its size over 1 s") {
-  const auto s = block_on_incline<sbfdem::basic_simulation<local_traits>>(20 * pi / 180, 0.5, 1.0, 2.0);
+  const auto s =
+      block_on_incline<sbfdem::basic_simulation<local_traits>>(20 * pi / 180, 0.5, 1.0, 2.0);
   CHECK(std::abs(s.second - s.first) < 1e-6);
 }
 
@@ -167,7 +174,8 @@ TEST_CASE("column of ten blocks at rest: overlaps carry the weight above, no dri
   std::vector<sbfdem::dem::grain_id> ids;
   for (int i = 0; i < 10; ++i) ids.push_back(sim.add_grain(box({0, 0.5 + i}, 0.5, 0.5), 1000.0));
   sim.run(10000);
-  // A flat contact of length L = 1 carries F = k A L, so the overlap below block i is (10 - i) m g / k.
+  // A flat contact of length L = 1 carries F = k A L, so the overlap below block i is (10 - i) m g
+  // / k.
   int checked = 0;
   for (const auto& c : sim.contacts()) {
     const auto below = c.second.kind == dem::body_kind::wall ? -1 : static_cast<int>(c.second.id);
@@ -189,7 +197,7 @@ TEST_CASE("column of ten blocks at rest: overlaps carry the weight above, no dri
     for (const auto& gr : sim.grains()) vmax2 = std::max(vmax2, gr.velocity.norm());
   }
   CHECK(std::abs(sim.grain(ids.back()).position.y() - y_top) < 1e-9);
-  CHECK(vmax2 <= vmax1);    // no jitter growth
+  CHECK(vmax2 <= vmax1);  // no jitter growth
   CHECK(vmax1 < 1e-6);
 }
 
@@ -332,8 +340,10 @@ TEST_CASE("Munjiza potential, head-on squares: e = 1 and the duration of the spr
   int in_contact = 0;
   for (int i = 0; i < 20000; ++i) {
     sim.step();
-    if (!sim.contacts().empty()) ++in_contact;
-    else if (in_contact > 0) break;
+    if (!sim.contacts().empty())
+      ++in_contact;
+    else if (in_contact > 0)
+      break;
   }
   CHECK((sim.grain(b).velocity.x() - sim.grain(a).velocity.x()) / (2 * v) == rel(1.0, 1e-3));
   CHECK(in_contact * p.time_step == rel(t_contact, 1e-2));

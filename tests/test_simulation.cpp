@@ -4,9 +4,9 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <new>
-#include <cmath>
 #include <string>
 #include <vector>
 
@@ -109,14 +109,16 @@ TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fire
   sbfdem::simulation sim(soft_params());
   int added = 0, removed = 0;
   sim.observers().grain_added.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++added; });
-  sim.observers().grain_removed.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
+  sim.observers().grain_removed.push_back(
+      [&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
   const auto other = sim.add_grain(box({5, 5}, 0.3, 0.2), 1500.0, 0, vec2(-0.1, 0.2), 0.3);
   const auto id = sim.add_grain(box({0.2, -0.1}, 0.6, 0.4, 0.3), 2650.0, 2, vec2(0.7, -0.4), 3.0);
   sim.step();
   const vec2 p0 = sim.linear_momentum();
   const double l0 = sim.angular_momentum();
   const auto& g = sim.grain(id);
-  const auto parts = geo::split(sim.world_polygon(id), geo::line<double>{g.position + vec2(0.1, 0), vec2(0.3, 1)});
+  const auto parts =
+      geo::split(sim.world_polygon(id), geo::line<double>{g.position + vec2(0.1, 0), vec2(0.3, 1)});
   REQUIRE(parts.status == geo::split_status::split);
   const auto kids = sim.replace_grain(id, {parts.left, parts.right});
   REQUIRE(kids.size() == 2);
@@ -175,7 +177,8 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   // k = area_stiffness (2 r)^2 > k_t; the unit square gives 1.29e-3, the sliver less.
   const double r2 = 0.0625 + 0.0001, crit = 2 * std::sqrt((10 * 4 * r2 / 12 / r2) / (1e8 * 4 * r2));
   CHECK(sim.critical_time_step() == rel(crit, 1e-12));
-  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
+  CHECK_THROWS_WITH_AS(sim.step(),
+                       doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);
   sim.params().auto_time_step = true;
   sim.step();
@@ -286,7 +289,8 @@ TEST_CASE("observers and counters; the same scene twice gives a bitwise-identica
         [&](const sbfdem::simulation&, const dem::contact<double>&) { ++contacts; });
     sim.add_half_plane({-5, 0}, {5, 0});
     for (int i = 0; i < 8; ++i)
-      sim.add_grain(box({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0, vec2(0, -1));
+      sim.add_grain(box({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0,
+                    vec2(0, -1));
     sim.run(3000);
     CHECK(steps == 3000);
     CHECK(sim.stats().steps == 3000);

@@ -79,7 +79,8 @@ class cell_grid {
   std::size_t mask_ = 0;
 
   std::size_t bucket(std::int64_t x, std::int64_t y) const {
-    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u;
+    const auto h =
+        static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u;
     return static_cast<std::size_t>(h) & mask_;
   }
 
@@ -172,12 +173,14 @@ class hierarchical_grid {
   }
   template <class Scalar>
   std::array<std::int64_t, 2> cell(const aabb<Scalar>& b, int level) const {
-    const point2<double> c = ((b.lo + b.hi).template cast<double>() / 2.0 - origin_) /
-                             (c0_ * std::ldexp(1.0, level));
-    return {static_cast<std::int64_t>(std::floor(c.x())), static_cast<std::int64_t>(std::floor(c.y()))};
+    const point2<double> c =
+        ((b.lo + b.hi).template cast<double>() / 2.0 - origin_) / (c0_ * std::ldexp(1.0, level));
+    return {static_cast<std::int64_t>(std::floor(c.x())),
+            static_cast<std::int64_t>(std::floor(c.y()))};
   }
   std::size_t bucket(int level, std::int64_t x, std::int64_t y) const {
-    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u ^
+    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^
+                   static_cast<std::uint64_t>(y) * 19349663u ^
                    static_cast<std::uint64_t>(level) * 83492791u;
     return static_cast<std::size_t>(h) & mask_;
   }

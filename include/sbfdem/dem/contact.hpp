@@ -11,12 +11,12 @@ template <class Scalar = double>
 struct contact {
   using vector_type = point2<Scalar>;
   body_ref first, second;
-  vector_type point = vector_type::Zero();   // world point on the line of action [m]
-  vector_type normal = vector_type::Zero();  // unit, from first towards second
+  vector_type point = vector_type::Zero();             // world point on the line of action [m]
+  vector_type normal = vector_type::Zero();            // unit, from first towards second
   vector_type normal_force = vector_type::Zero();      // on first, elastic + damping [N/m]
   vector_type tangential_force = vector_type::Zero();  // on first, friction [N/m]
-  Scalar overlap = 0;  // overlap area [m^2]
-  Scalar length = 0;   // contact length: the chord of first's boundary inside second [m]
+  Scalar overlap = 0;                                  // overlap area [m^2]
+  Scalar length = 0;  // contact length: the chord of first's boundary inside second [m]
   vector_type force() const { return normal_force + tangential_force; }
 };
 
@@ -30,14 +30,14 @@ struct energy_account {
   Scalar elastic_tangential = 0;  // stored in the friction springs
   Scalar work_gravity = 0;        // done on the grains since the start
   Scalar work_walls = 0;
-  Scalar work_external = 0;         // by user body forces and torques
-  Scalar dissipated_friction = 0;   // by Coulomb slip
-  Scalar dissipated_damping = 0;    // by contact and local damping
+  Scalar work_external = 0;        // by user body forces and torques
+  Scalar dissipated_friction = 0;  // by Coulomb slip
+  Scalar dissipated_damping = 0;   // by contact and local damping
   Scalar kinetic() const { return kinetic_translational + kinetic_rotational; }
   Scalar elastic() const { return elastic_normal + elastic_tangential; }
   Scalar total() const {
-    return kinetic() + elastic() - work_gravity - work_walls - work_external +
-           dissipated_friction + dissipated_damping;
+    return kinetic() + elastic() - work_gravity - work_walls - work_external + dissipated_friction +
+           dissipated_damping;
   }
 };
 

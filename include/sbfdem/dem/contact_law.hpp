@@ -46,8 +46,8 @@ struct overlap_area_penalty {
     return respond(ov, a.centroid, p);
   }
   template <class S>
-  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g,
-                                const wall_view<S>&, const contact_params<S>& p) const {
+  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g, const wall_view<S>&,
+                                const contact_params<S>& p) const {
     return respond(ov, g.centroid, p);
   }
   // A contact chord never exceeds the grain's diameter: k d^2.

@@ -22,8 +22,8 @@ struct tangential_response {
 // the history of the pair).
 template <class F, class S>
 using friction_apply_t = decltype(std::declval<const F&>().apply(
-    std::declval<point2<S>&>(), std::declval<const point2<S>&>(),
-    std::declval<const point2<S>&>(), S(), std::declval<const contact_params<S>&>()));
+    std::declval<point2<S>&>(), std::declval<const point2<S>&>(), std::declval<const point2<S>&>(),
+    S(), std::declval<const contact_params<S>&>()));
 
 struct frictionless {
   template <class S>

@@ -39,10 +39,10 @@ struct grain {
   int material_id = 0;
   Scalar radius = 0;    // bounding radius about the centroid [m]
   Scalar inradius = 0;  // smallest distance from the centroid to an edge line [m]
-  vector_type force = vector_type::Zero();         // last total force [N/m]
-  Scalar torque = 0;                               // last total torque about the centroid [N]
-  vector_type acceleration = vector_type::Zero();  // last linear acceleration [m/s^2]
-  Scalar angular_acceleration = 0;                 // last angular acceleration [rad/s^2]
+  vector_type force = vector_type::Zero();           // last total force [N/m]
+  Scalar torque = 0;                                 // last total torque about the centroid [N]
+  vector_type acceleration = vector_type::Zero();    // last linear acceleration [m/s^2]
+  Scalar angular_acceleration = 0;                   // last angular acceleration [rad/s^2]
   vector_type external_force = vector_type::Zero();  // user body force, kept until changed [N/m]
   Scalar external_torque = 0;                        // user torque, kept until changed [N]
 };

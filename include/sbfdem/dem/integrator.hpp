@@ -12,8 +12,7 @@ namespace sbfdem::dem {
 // dt) completes the velocities from the new acceleration (already stored in the grain), and
 // velocity_estimate(grain, dt) -> {v, ω} at the time of the force evaluation (for damping).
 template <class I, class S>
-using first_half_t =
-    decltype(std::declval<const I&>().first_half(std::declval<grain<S>&>(), S()));
+using first_half_t = decltype(std::declval<const I&>().first_half(std::declval<grain<S>&>(), S()));
 template <class I, class S>
 using second_half_t =
     decltype(std::declval<const I&>().second_half(std::declval<grain<S>&>(), S()));

@@ -145,8 +145,10 @@ struct munjiza_potential {
       };
     };
     // Pass 1: a into b's potential. Pass 2: b into a's; its reaction acts on a.
-    detail::pass(ov.a_pieces, ov.a_count, S(1), p.penalty, a.centroid, phi_of(b), r.force, r.torque);
-    detail::pass(ov.b_pieces, ov.b_count, S(-1), p.penalty, a.centroid, phi_of(a), r.force, r.torque);
+    detail::pass(ov.a_pieces, ov.a_count, S(1), p.penalty, a.centroid, phi_of(b), r.force,
+                 r.torque);
+    detail::pass(ov.b_pieces, ov.b_count, S(-1), p.penalty, a.centroid, phi_of(a), r.force,
+                 r.torque);
     const S xi_a = detail::integrate_xi_area(a, ov.ring, ov.ring_size);
     const S xi_b = detail::integrate_xi_area(b, ov.ring, ov.ring_size);
     r.energy = p.penalty * (S(2) * ov.area - xi_a - xi_b);
@@ -172,7 +174,8 @@ struct munjiza_potential {
       detail::integrate_phi(g, x0, x1, i0, i1);
     };
     detail::pass(ov.a_pieces, ov.a_count, S(1), p.penalty, g.centroid, phi_wall, r.force, r.torque);
-    detail::pass(ov.b_pieces, ov.b_count, S(-1), p.penalty, g.centroid, phi_grain, r.force, r.torque);
+    detail::pass(ov.b_pieces, ov.b_count, S(-1), p.penalty, g.centroid, phi_grain, r.force,
+                 r.torque);
     const S xi_g = detail::integrate_xi_area(g, ov.ring, ov.ring_size);
     r.energy = p.penalty * (ov.area * slope * depth(w, ov.centroid) + ov.area - xi_g);
     r.stiffness = S(2) * p.penalty * chord_length(ov) * slope;

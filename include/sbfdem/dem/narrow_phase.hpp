@@ -84,8 +84,10 @@ bool clip_to_ring(const point2<Scalar>& p, const point2<Scalar>& d, Scalar& t0, 
       continue;
     }
     const Scalar t = -s0 / ds;
-    if (ds > 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (ds > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
     if (!(t0 < t1)) return false;
   }
   return true;
@@ -102,8 +104,10 @@ bool clip_to_halfplanes(const point2<Scalar>& p, const point2<Scalar>& d, Scalar
       continue;
     }
     const Scalar t = -s0 / ds;
-    if (ds > 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (ds > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
     if (!(t0 < t1)) return false;
   }
   return true;
@@ -220,7 +224,8 @@ bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w,
     if (!overlaps(aabb<Scalar>{p.cwiseMin(q), p.cwiseMax(q)}, cull)) continue;
     const point2<Scalar> e = q - p;
     Scalar t0(0), t1(1);
-    if (detail::clip_to_halfplanes(p, e, t0, t1, hp, m)) s.a[out.a_count++] = {p + t0 * e, p + t1 * e};
+    if (detail::clip_to_halfplanes(p, e, t0, t1, hp, m))
+      s.a[out.a_count++] = {p + t0 * e, p + t1 * e};
   }
   out.a_pieces = s.a.data();
   out.b_count = 0;

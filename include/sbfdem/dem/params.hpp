@@ -1,5 +1,6 @@
 #pragma once
-// Run-time numbers of the contact model (normal law, friction, damping), SI units, per unit thickness.
+// Run-time numbers of the contact model (normal law, friction, damping), SI units, per unit
+// thickness.
 namespace sbfdem::dem {
 
 template <class Scalar = double>
@@ -11,8 +12,8 @@ struct contact_params {
   Scalar penalty = Scalar(1e8);
   Scalar tangential_stiffness = Scalar(1e7);  // k_t of the tangential spring [N/m^2 = Pa]
   Scalar friction_coefficient = Scalar(0.5);  // Coulomb μ [-]
-  Scalar restitution = Scalar(1);             // target restitution e in (0, 1] (viscous_restitution)
-  Scalar local_damping = Scalar(0);           // Cundall's local damping coefficient α in [0, 1)
+  Scalar restitution = Scalar(1);    // target restitution e in (0, 1] (viscous_restitution)
+  Scalar local_damping = Scalar(0);  // Cundall's local damping coefficient α in [0, 1)
 };
 
 }  // namespace sbfdem::dem

@@ -35,8 +35,8 @@ struct wall {
   servo_params<Scalar> servo{};
   Scalar friction_coefficient = -1;  // Coulomb μ of this wall; negative: the contact params' μ
   vector_type force = vector_type::Zero();  // total force the grains exert on the wall [N/m]
-  Scalar normal_force = 0;  // compressive normal force, −force·normal [N/m]
-  int contacts = 0;         // grains touching it after the last step
+  Scalar normal_force = 0;                  // compressive normal force, −force·normal [N/m]
+  int contacts = 0;                         // grains touching it after the last step
 
   vector_type direction() const { return (b - a).normalized(); }
   vector_type normal() const { return perp<Scalar>(direction()); }

@@ -1,5 +1,6 @@
 #pragma once
-// Run-time callbacks for output without touching the core; each list is invoked only when non-empty.
+// Run-time callbacks for output without touching the core; each list is invoked only when
+// non-empty.
 #include <functional>
 #include <vector>
 

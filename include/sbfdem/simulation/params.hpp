@@ -7,9 +7,9 @@ namespace sbfdem {
 
 template <class Scalar = double>
 struct simulation_params {
-  Scalar time_step = Scalar(1e-6);                         // Δt [s]
-  point2<Scalar> gravity = point2<Scalar>::Zero();         // [m/s^2]
-  dem::contact_params<Scalar> contact{};                   // normal law, friction, damping
+  Scalar time_step = Scalar(1e-6);                  // Δt [s]
+  point2<Scalar> gravity = point2<Scalar>::Zero();  // [m/s^2]
+  dem::contact_params<Scalar> contact{};            // normal law, friction, damping
   Scalar skin = Scalar(-1);  // Verlet buffer [m]; negative: 0.1 x the largest bounding radius
   // The stable limit is time_step_safety x 2 sqrt(m/k) minimised over the grains (m includes the
   // rotational inertia as I/r^2, k the contact law's stiffness bound); step() refuses a larger Δt.

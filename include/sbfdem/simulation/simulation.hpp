@@ -172,7 +172,8 @@ class basic_simulation {
   // Replaces a grain by children given in world coordinates (a split): each child moves with the
   // parent's rigid motion, v_i = v + ω × (c_i − c), ω_i = ω, so linear and angular momentum are
   // kept; each contact's history goes to the child containing the contact point.
-  std::vector<grain_id> replace_grain(grain_id parent_id, const std::vector<polygon_type>& children) {
+  std::vector<grain_id> replace_grain(grain_id parent_id,
+                                      const std::vector<polygon_type>& children) {
     const grain_type parent = grain(parent_id);
     if (children.empty())
       throw invalid_parameter("replace_grain (grain " + std::to_string(parent_id) +
@@ -252,7 +253,8 @@ class basic_simulation {
     w.control = dem::wall_control::servo;
     w.servo = s;
   }
-  // Coulomb friction coefficient of one wall (0: frictionless platens); negative: params().contact's.
+  // Coulomb friction coefficient of one wall (0: frictionless platens); negative:
+  // params().contact's.
   void set_wall_friction(wall_id id, S mu) { walls_[wall_index(id)].friction_coefficient = mu; }
   // The length over which a servo wall's force acts [m] (e.g. the specimen's current width).
   void set_servo_length(wall_id id, S length) {
@@ -426,7 +428,8 @@ class basic_simulation {
     return index_of_[id];
   }
   std::size_t wall_index(wall_id id) const {
-    if (id >= walls_.size()) throw invalid_parameter("wall " + std::to_string(id) + " does not exist");
+    if (id >= walls_.size())
+      throw invalid_parameter("wall " + std::to_string(id) + " does not exist");
     return id;
   }
 
@@ -447,7 +450,8 @@ class basic_simulation {
     critical_valid_ = false;
   }
 
-  void check_wall_points(const vector_type& a, const vector_type& b, const std::string& where) const {
+  void check_wall_points(const vector_type& a, const vector_type& b,
+                         const std::string& where) const {
     if (!a.allFinite() || !b.allFinite() || !((b - a).norm() > 0))
       throw invalid_parameter(where + ": the two points must be finite and distinct");
   }
@@ -470,12 +474,13 @@ class basic_simulation {
   std::pair<S, grain_id> critical() const {
     const dem::contact_params<S>& c = params_.contact;
     if (critical_valid_ && c.area_stiffness == critical_for_.area_stiffness &&
-        c.penalty == critical_for_.penalty && c.tangential_stiffness == critical_for_.tangential_stiffness)
+        c.penalty == critical_for_.penalty &&
+        c.tangential_stiffness == critical_for_.tangential_stiffness)
       return critical_;
     std::pair<S, grain_id> best{std::numeric_limits<S>::infinity(), 0};
     for (const grain_type& g : grains_) {
-      const S k = std::max(law_.stiffness_bound(S(2) * g.radius, g.inradius, c),
-                           c.tangential_stiffness);
+      const S k =
+          std::max(law_.stiffness_bound(S(2) * g.radius, g.inradius, c), c.tangential_stiffness);
       const S m = std::min(g.mass, g.inertia / (g.radius * g.radius));
       const S t = S(2) * std::sqrt(m / k);
       if (t < best.first) best = {t, g.id};
@@ -521,8 +526,8 @@ class basic_simulation {
       const S a0 = g.angle;
       integrator_.first_half(g, dt);
       if (!g.position.allFinite() || !std::isfinite(g.angle))
-        throw numerical_error("grain " + std::to_string(g.id) + ": position became non-finite at t = " +
-                              num(time_));
+        throw numerical_error("grain " + std::to_string(g.id) +
+                              ": position became non-finite at t = " + num(time_));
       work_g += g.mass * params_.gravity.dot(g.position - x0);
       work_x += g.external_force.dot(g.position - x0) + g.external_torque * (g.angle - a0);
       update_world(i);
@@ -554,7 +559,8 @@ class basic_simulation {
     skin_used_ = params_.skin >= 0 ? params_.skin : S(0.1) * rmax;
     const vector_type h = vector_type::Constant(skin_used_ / S(2));
     inflated_.resize(boxes_.size());
-    for (std::size_t i = 0; i < boxes_.size(); ++i) inflated_[i] = {boxes_[i].lo - h, boxes_[i].hi + h};
+    for (std::size_t i = 0; i < boxes_.size(); ++i)
+      inflated_[i] = {boxes_[i].lo - h, boxes_[i].hi + h};
     broad_phase_.find_pairs(inflated_, candidates_);
     slot_buffer_.clear();
     for (const dem::index_pair& p : candidates_) {
@@ -654,9 +660,10 @@ class basic_simulation {
       c.point = ov.centroid;
     }
     const vector_type ra = c.point - a.centre, rb = c.point - b.centre;
-    const vector_type v_rel = a.velocity + a.omega * perp<S>(ra) - b.velocity - b.omega * perp<S>(rb);
-    const vector_type v_est = a.velocity_est + a.omega_est * perp<S>(ra) - b.velocity_est -
-                              b.omega_est * perp<S>(rb);
+    const vector_type v_rel =
+        a.velocity + a.omega * perp<S>(ra) - b.velocity - b.omega * perp<S>(rb);
+    const vector_type v_est =
+        a.velocity_est + a.omega_est * perp<S>(ra) - b.velocity_est - b.omega_est * perp<S>(rb);
     const S m_eff = b.mass > 0 ? a.mass * b.mass / (a.mass + b.mass) : a.mass;
     const S approach = v_est.dot(c.normal);
     const S fd = damping_.contact_force(m_eff, r.stiffness, approach, cp);
@@ -703,7 +710,8 @@ class basic_simulation {
       const vector_type f0 = g.force;
       const S t0 = g.torque;
       damping_.body(g.force, g.torque, e.linear, e.angular, params_.contact);
-      energy_.dissipated_damping += ((f0 - g.force).dot(e.linear) + (t0 - g.torque) * e.angular) * dt;
+      energy_.dissipated_damping +=
+          ((f0 - g.force).dot(e.linear) + (t0 - g.torque) * e.angular) * dt;
       g.acceleration = g.force / g.mass;
       g.angular_acceleration = g.torque / g.inertia;
     }
