@@ -17,8 +17,8 @@ namespace bench {
 
 struct pile {
   std::vector<std::vector<sbfdem::vec2>> grains;  // world vertices, counter-clockwise
-  double radius = 0.5;   // cell circumradius R [m]
-  double width = 0;      // inner width of the box [m]; walls at x = 0 and x = width, floor y = 0
+  double radius = 0.5;                            // cell circumradius R [m]
+  double width = 0;       // inner width of the box [m]; walls at x = 0 and x = width, floor y = 0
   double density = 2650;  // [kg/m^3]
   double gravity = 9.81;  // [m/s^2]
 };
@@ -33,7 +33,8 @@ inline pile make_pile(std::size_t n, std::uint64_t seed = 1) {
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t c = k % columns, row = k / columns;
     // Pointed at the top and bottom; odd rows shifted by half a cell.
-    const sbfdem::vec2 centre(w / 2 + w * double(c) + (row % 2 ? w / 2 : 0.0), r + 1.5 * r * double(row));
+    const sbfdem::vec2 centre(w / 2 + w * double(c) + (row % 2 ? w / 2 : 0.0),
+                              r + 1.5 * r * double(row));
     std::vector<sbfdem::vec2> v;
     for (int i = 0; i < 6; ++i) {
       const double a = (2 * i + 1) * 3.14159265358979323846 / 6;

@@ -2,7 +2,6 @@
 // the analytical results: restitution of a head-on impact, the floor carrying the weight of a
 // settled pile), and each class of bad scene is refused, before it starts, with its message.
 #include <doctest/doctest.h>
-
 #include <sys/wait.h>
 
 #include <array>
@@ -11,11 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -34,7 +32,8 @@ result sbfdem(const std::string& args) {
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.output.append(buf.data(), n);
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
+    r.output.append(buf.data(), n);
   const int s = pclose(p);
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   return r;
@@ -82,7 +81,9 @@ double shoelace(const json& vertices) {
   return std::abs(a) / 2;
 }
 
-doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
+doctest::Approx rel(double expected, double tol) {
+  return doctest::Approx(expected).epsilon(tol).scale(0);
+}
 
 }  // namespace
 
@@ -90,7 +91,8 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
   std::ifstream in(fs::path(__FILE__).parent_path().parent_path() / "README.md");
   REQUIRE(in.good());
   const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t marker = readme.find("<!-- scene: examples/scenes/two_squares.json -->\n```json\n");
+  const std::size_t marker =
+      readme.find("<!-- scene: examples/scenes/two_squares.json -->\n```json\n");
   REQUIRE(marker != std::string::npos);
   const std::size_t begin = readme.find('{', marker), end = readme.find("\n```", begin);
   REQUIRE(end != std::string::npos);
@@ -99,7 +101,8 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
 
 TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
   const fs::path out = out_dir("two_squares");
-  const result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + out.string() + "\"");
+  const result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
+                          out.string() + "\"");
   REQUIRE(r.status == 0);
   const json summary = read_json(out / "summary.json");
   CHECK(json::parse(r.output) == summary);  // the summary printed is the one written
@@ -119,16 +122,22 @@ TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^
   CHECK(std::abs(summary["linear_momentum"][0].get<double>()) < 1e-12 * 500);
   // Determinism: the same scene gives the same state hash.
   const fs::path again = out_dir("two_squares_again");
-  REQUIRE(sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + again.string() + "\"").status == 0);
+  REQUIRE(sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
+                 again.string() + "\"")
+              .status == 0);
   CHECK(read_json(again / "summary.json")["state_hash"] == summary["state_hash"]);
 }
 
-TEST_CASE("settling_box.json: the floor carries the pile's weight, the side walls balance the floor's friction") {
+TEST_CASE(
+    "settling_box.json: the floor carries the pile's weight, the side walls balance the floor's "
+    "friction") {
   const json scene = read_json(scenes() / "settling_box.json");
   double weight = 0;
-  for (const json& g : scene["grains"]) weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
+  for (const json& g : scene["grains"])
+    weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
   const fs::path out = out_dir("settling_box");
-  const result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" + out.string() + "\"");
+  const result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
+                          out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
   REQUIRE(s["walls"].size() == 3);
@@ -140,20 +149,25 @@ TEST_CASE("settling_box.json: the floor carries the pile's weight, the side wall
   CHECK(s["energy"]["kinetic_translational"].get<double>() < 1e-12);
 }
 
-TEST_CASE("servo_column.json: the servo lid holds its stress; the column compresses as four linear springs") {
+TEST_CASE(
+    "servo_column.json: the servo lid holds its stress; the column compresses as four linear "
+    "springs") {
   const fs::path out = out_dir("servo_column");
-  const result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" + out.string() + "\"");
+  const result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
+                          out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
   const double sigma = 1e5, length = 0.01, mg = 2650 * length * length * 9.81;
   const json& lid = s["walls"][1];
   CHECK(lid["normal_force"].get<double>() / length == rel(sigma, 1e-6));
-  CHECK(s["walls"][0]["normal_force"].get<double>() == rel(sigma * length + 3 * mg, 1e-6));  // 1007.799 N/m
+  CHECK(s["walls"][0]["normal_force"].get<double>() ==
+        rel(sigma * length + 3 * mg, 1e-6));  // 1007.799 N/m
   // A flat contact of length L is a spring k L^2 (area penalty): the gaps close and the four
   // contacts (lid, two between squares, floor) shorten the 3 cm column by sum F_i / (k L^2).
   double shortening = 0;
   for (int i = 0; i < 4; ++i) shortening += (sigma * length + i * mg) / (1e12 * length * length);
-  CHECK(std::abs(lid["a"][1].get<double>() - (0.03 - shortening)) < 1e-3 * shortening);  // 0.02995984
+  CHECK(std::abs(lid["a"][1].get<double>() - (0.03 - shortening)) <
+        1e-3 * shortening);  // 0.02995984
 }
 
 namespace {
@@ -184,7 +198,10 @@ void check_refused(const result& r, const std::string& message) {
 TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("vertex", [](json& s) { s["grains"][1]["vertices"][2] = {1.0}; }),
                 "grains[1].vertices[2]: expected [x, y]");
-  check_refused(refused("unknown_top", [](json& s) { s["gravty"] = {0, -9.81}; }),
+  check_refused(refused("unknown_top",
+                        [](json& s) {
+                          s["gravty"] = {0, -9.81};
+                        }),
                 "gravty: unknown field");
   check_refused(refused("unknown_grain", [](json& s) { s["grains"][0]["colour"] = "red"; }),
                 "grains[0].colour: unknown field");
@@ -194,25 +211,43 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                 "grains[1].density: must be > 0");
   check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
                 "grains[0].velocity: expected [x, y]");
-  check_refused(refused("wall_type", [](json& s) { s["walls"] = {{{"type", "circle"}, {"a", {0, 0}}, {"b", {1, 0}}}}; }),
+  check_refused(refused("wall_type",
+                        [](json& s) {
+                          s["walls"] = {{{"type", "circle"}, {"a", {0, 0}}, {"b", {1, 0}}}};
+                        }),
                 "walls[0].type: expected \"half_plane\" or \"segment\"");
-  check_refused(refused("wall_points", [](json& s) { s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {0, -3}}}}; }),
+  check_refused(refused("wall_points",
+                        [](json& s) {
+                          s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {0, -3}}}};
+                        }),
                 "walls[0].b: must differ from a");
-  check_refused(refused("servo", [](json& s) {
-                  s["walls"] = {{{"type", "half_plane"}, {"a", {0, -3}}, {"b", {1, -3}}, {"servo", {{"target_stress", 1e5}, {"length", 1}}}}};
-                }),
+  check_refused(refused("servo",
+                        [](json& s) {
+                          s["walls"] = {{{"type", "half_plane"},
+                                         {"a", {0, -3}},
+                                         {"b", {1, -3}},
+                                         {"servo", {{"target_stress", 1e5}, {"length", 1}}}}};
+                        }),
                 "walls[0].servo.gain: missing");
-  check_refused(refused("damping", [](json& s) { s["damping"] = {{"model", "rayleigh"}}; }),
+  check_refused(refused("damping",
+                        [](json& s) {
+                          s["damping"] = {{"model", "rayleigh"}};
+                        }),
                 "damping.model: expected \"none\", \"viscous\" or \"local\"");
   check_refused(refused("restitution", [](json& s) { s["damping"]["restitution"] = 1.5; }),
                 "damping.restitution: must be in (0, 1]");
-  check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }), "contact.law: expected \"area_penalty\"");
+  check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }),
+                "contact.law: expected \"area_penalty\"");
   check_refused(refused("steps_and_duration", [](json& s) { s["steps"] = 10; }),
                 "steps: give exactly one of duration (s) and steps");
-  check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }), "time_step: missing");
+  check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }),
+                "time_step: missing");
   check_refused(refused("no_grains", [](json& s) { s["grains"] = json::array(); }),
                 "grains: expected a non-empty list of grains");
-  check_refused(refused("breakage", [](json& s) { s["breakage"] = {{"criterion", "rankine"}}; }),
+  check_refused(refused("breakage",
+                        [](json& s) {
+                          s["breakage"] = {{"criterion", "rankine"}};
+                        }),
                 "breakage: reserved for the breakage model");
 }
 
@@ -232,22 +267,28 @@ TEST_CASE("invalid polygons are refused naming the grain") {
 TEST_CASE("scenes that would blow up are refused before they start") {
   check_refused(refused("time_step", [](json& s) { s["time_step"] = 0.05; }),
                 "time_step: time step 0.05 s exceeds the stable limit");
-  check_refused(refused("overlap", [](json& s) {
-                  s["grains"][1]["vertices"] = {{-0.2, -0.5}, {0.8, -0.5}, {0.8, 0.5}, {-0.2, 0.5}};
-                }),
-                "grains[0]: overlaps grains[1] by 19.9 % of the smaller grain's area");
-  check_refused(refused("wall_overlap", [](json& s) {
-                  s["walls"] = {{{"type", "half_plane"}, {"a", {0, -0.4}}, {"b", {1, -0.4}}}};
-                }),
-                "grains[0]: overlaps walls[0] by 10 % of its area");
+  check_refused(
+      refused("overlap",
+              [](json& s) {
+                s["grains"][1]["vertices"] = {{-0.2, -0.5}, {0.8, -0.5}, {0.8, 0.5}, {-0.2, 0.5}};
+              }),
+      "grains[0]: overlaps grains[1] by 19.9 % of the smaller grain's area");
+  check_refused(
+      refused("wall_overlap",
+              [](json& s) {
+                s["walls"] = {{{"type", "half_plane"}, {"a", {0, -0.4}}, {"b", {1, -0.4}}}};
+              }),
+      "grains[0]: overlaps walls[0] by 10 % of its area");
 }
 
 TEST_CASE("files that are not scenes are refused") {
   const fs::path dir = out_dir("not_json");
   fs::create_directories(dir);
   std::ofstream(dir / "scene.json") << "{\"grains\": [";
-  check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""), (dir / "scene.json").string() + ": not valid JSON");
-  check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""), "cannot open scene file");
+  check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""),
+                (dir / "scene.json").string() + ": not valid JSON");
+  check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""),
+                "cannot open scene file");
   CHECK(sbfdem("run").status == 2);
   CHECK(sbfdem("run --help").status == 0);
 }

@@ -13,11 +13,10 @@
 #include <initializer_list>
 #include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
@@ -149,7 +148,8 @@ inline grain_spec parse_grain(const json& j, const std::string& path) {
   if (!v->is_array() || v->size() < 3)
     fail(field(path, "vertices"), "expected a list of at least 3 points [x, y]");
   std::vector<vec2> ring;
-  for (std::size_t k = 0; k < v->size(); ++k) ring.push_back(point((*v)[k], item(field(path, "vertices"), k)));
+  for (std::size_t k = 0; k < v->size(); ++k)
+    ring.push_back(point((*v)[k], item(field(path, "vertices"), k)));
   g.shape = sbfdem::geometry::polygon(std::move(ring), path);  // names the grain when invalid
   const json* d = find(j, "density");
   if (!d) fail(field(path, "density"), "missing (kg/m^3)");
@@ -188,13 +188,15 @@ inline wall_spec parse_wall(const json& j, const std::string& path) {
     fail(field(path, "type"), "expected \"half_plane\" or \"segment\"");
   w.segment = *t == "segment";
   for (const char* key : {"a", "b"})
-    if (!find(j, key)) fail(field(path, key), "missing (a point [x, y]; grains lie left of a -> b)");
+    if (!find(j, key))
+      fail(field(path, key), "missing (a point [x, y]; grains lie left of a -> b)");
   w.a = point(j["a"], field(path, "a"));
   w.b = point(j["b"], field(path, "b"));
   if (!((w.b - w.a).norm() > 0)) fail(field(path, "b"), "must differ from a");
   w.velocity = point_or(j, "velocity", path, vec2::Zero());
   if (const json* s = find(j, "servo")) {
-    if (find(j, "velocity")) fail(field(path, "servo"), "a wall has either velocity or servo, not both");
+    if (find(j, "velocity"))
+      fail(field(path, "servo"), "a wall has either velocity or servo, not both");
     w.servo = parse_servo(*s, field(path, "servo"));
   }
   if (const json* f = find(j, "friction"))
@@ -206,9 +208,11 @@ inline void parse_contact(const json& j, scene& s) {
   check_object(j, "contact", {"law", "area_stiffness", "tangential_stiffness", "friction", "skin"});
   if (const json* law = find(j, "law"))
     if (!law->is_string() || *law != "area_penalty")
-      fail("contact.law", "expected \"area_penalty\" (the overlap-area penalty of Feng et al. 2012)");
+      fail("contact.law",
+           "expected \"area_penalty\" (the overlap-area penalty of Feng et al. 2012)");
   sbfdem::dem::contact_params<double>& c = s.params.contact;
-  if (const json* k = find(j, "area_stiffness")) c.area_stiffness = positive(*k, "contact.area_stiffness");
+  if (const json* k = find(j, "area_stiffness"))
+    c.area_stiffness = positive(*k, "contact.area_stiffness");
   if (const json* k = find(j, "tangential_stiffness"))
     c.tangential_stiffness = positive(*k, "contact.tangential_stiffness");
   if (const json* f = find(j, "friction"))
@@ -246,7 +250,8 @@ inline void parse_output(const json& j, scene& s) {
   check_object(j, "output", {"every", "interval", "states"});
   if (const json* e = find(j, "every")) s.output.every = count(*e, "output.every");
   if (const json* i = find(j, "interval")) {
-    if (s.output.every) fail("output.interval", "give either every (steps) or interval (s), not both");
+    if (s.output.every)
+      fail("output.interval", "give either every (steps) or interval (s), not both");
     s.output.interval = positive(*i, "output.interval");
   }
   if (const json* st = find(j, "states")) {
@@ -259,8 +264,9 @@ inline void parse_output(const json& j, scene& s) {
 // runner models rigid grains only, so the block must be absent or null.
 inline void parse_breakage(const json& j) {
   if (!j.is_null())
-    fail("breakage", "reserved for the breakage model, which `sbfdem run` does not read yet; "
-                     "remove the block or set it to null");
+    fail("breakage",
+         "reserved for the breakage model, which `sbfdem run` does not read yet; "
+         "remove the block or set it to null");
 }
 
 inline void parse_time(const json& j, scene& s) {
@@ -282,18 +288,21 @@ inline void parse_time(const json& j, scene& s) {
 }
 
 inline scene parse_scene(const json& j) {
-  check_object(j, "", {"description", "grains", "walls", "contact", "damping", "gravity",
-                       "time_step", "time_step_safety", "duration", "steps", "output",
-                       "initial_overlap_tolerance", "breakage"});
+  check_object(
+      j, "",
+      {"description", "grains", "walls", "contact", "damping", "gravity", "time_step",
+       "time_step_safety", "duration", "steps", "output", "initial_overlap_tolerance", "breakage"});
   scene s;
   if (const json* d = find(j, "description"))
     if (!d->is_string()) fail("description", "expected a string");
   const json* g = find(j, "grains");
   if (!g || !g->is_array() || g->empty()) fail("grains", "expected a non-empty list of grains");
-  for (std::size_t i = 0; i < g->size(); ++i) s.grains.push_back(parse_grain((*g)[i], item("grains", i)));
+  for (std::size_t i = 0; i < g->size(); ++i)
+    s.grains.push_back(parse_grain((*g)[i], item("grains", i)));
   if (const json* w = find(j, "walls")) {
     if (!w->is_array()) fail("walls", "expected a list of walls");
-    for (std::size_t i = 0; i < w->size(); ++i) s.walls.push_back(parse_wall((*w)[i], item("walls", i)));
+    for (std::size_t i = 0; i < w->size(); ++i)
+      s.walls.push_back(parse_wall((*w)[i], item("walls", i)));
   }
   if (const json* c = find(j, "contact")) parse_contact(*c, s);
   if (const json* d = find(j, "damping")) parse_damping(*d, s);
@@ -345,7 +354,9 @@ void check_initial_overlaps(const Sim& sim, double tolerance) {
   }
   dem::overlap_scratch<double> scratch;
   scratch.reserve(2 * max_vertices);
-  const auto area = [&](std::size_t i) { return sbfdem::geometry::area(sim.grain(static_cast<dem::grain_id>(i)).body_shape); };
+  const auto area = [&](std::size_t i) {
+    return sbfdem::geometry::area(sim.grain(static_cast<dem::grain_id>(i)).body_shape);
+  };
   std::vector<dem::index_pair> pairs;
   dem::cell_grid().find_pairs(boxes, pairs);
   for (const dem::index_pair& p : pairs) {
@@ -354,8 +365,10 @@ void check_initial_overlaps(const Sim& sim, double tolerance) {
     const double r = ov.area / std::min(area(p.first), area(p.second));
     if (r > tolerance)
       fail(item("grains", p.first), "overlaps grains[" + std::to_string(p.second) + "] by " +
-                                        percent(r) + " of the smaller grain's area at the start "
-                                        "(initial_overlap_tolerance " + percent(tolerance) + ")");
+                                        percent(r) +
+                                        " of the smaller grain's area at the start "
+                                        "(initial_overlap_tolerance " +
+                                        percent(tolerance) + ")");
   }
   for (std::size_t k = 0; k < sim.walls().size(); ++k)
     for (std::size_t i = 0; i < n; ++i) {
@@ -389,10 +402,12 @@ inline json energy_json(const sbfdem::dem::energy_account<double>& e) {
 inline json balance_json(const sbfdem::dem::energy_account<double>& e0,
                          const sbfdem::dem::energy_account<double>& e) {
   const double scale = e0.kinetic() + e0.elastic() + e.kinetic() + e.elastic() +
-                       std::abs(e.work_gravity) + std::abs(e.work_walls) + std::abs(e.work_external) +
-                       e.dissipated_friction + e.dissipated_damping;
+                       std::abs(e.work_gravity) + std::abs(e.work_walls) +
+                       std::abs(e.work_external) + e.dissipated_friction + e.dissipated_damping;
   const double err = e.total() - e0.total();
-  return {{"initial_total", e0.total()}, {"final_total", e.total()}, {"error", err},
+  return {{"initial_total", e0.total()},
+          {"final_total", e.total()},
+          {"error", err},
           {"relative_error", scale > 0 ? err / scale : 0.0}};
 }
 
@@ -418,8 +433,11 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
   for (const auto& c : sim.contacts()) with_walls += c.second.kind == sbfdem::dem::body_kind::wall;
   json walls = json::array();
   for (const auto& w : sim.walls())
-    walls.push_back({{"id", w.id}, {"a", {w.a.x(), w.a.y()}}, {"b", {w.b.x(), w.b.y()}},
-                     {"force", {w.force.x(), w.force.y()}}, {"normal_force", w.normal_force},
+    walls.push_back({{"id", w.id},
+                     {"a", {w.a.x(), w.a.y()}},
+                     {"b", {w.b.x(), w.b.y()}},
+                     {"force", {w.force.x(), w.force.y()}},
+                     {"normal_force", w.normal_force},
                      {"contacts", w.contacts}});
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash()));
@@ -430,9 +448,10 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
           {"time_step", sim.params().time_step},
           {"critical_time_step", sim.critical_time_step()},
           {"grains", sim.grain_count()},
-          {"contacts", {{"total", sim.contacts().size()},
-                        {"grain_grain", sim.contacts().size() - with_walls},
-                        {"grain_wall", with_walls}}},
+          {"contacts",
+           {{"total", sim.contacts().size()},
+            {"grain_grain", sim.contacts().size() - with_walls},
+            {"grain_wall", with_walls}}},
           {"broad_phase_rebuilds", sim.stats().broad_phase_rebuilds},
           {"energy_initial", energy_json(e0)},
           {"energy", energy_json(e)},
@@ -451,11 +470,13 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir) {
     sim.add_grain(g.shape, g.density, g.material, g.velocity, g.angular_velocity);
   for (std::size_t k = 0; k < s.walls.size(); ++k) {
     const wall_spec& w = s.walls[k];
-    const auto id = w.segment ? sim.add_segment(w.a, w.b, w.velocity) : sim.add_half_plane(w.a, w.b, w.velocity);
+    const auto id = w.segment ? sim.add_segment(w.a, w.b, w.velocity)
+                              : sim.add_half_plane(w.a, w.b, w.velocity);
     if (w.servo) sim.set_servo(id, *w.servo);
     if (w.friction >= 0) sim.set_wall_friction(id, w.friction);
   }
-  if (s.auto_time_step) sim.params().time_step = s.params.time_step_safety * sim.critical_time_step();
+  if (s.auto_time_step)
+    sim.params().time_step = s.params.time_step_safety * sim.critical_time_step();
   try {
     sim.check_time_step();
   } catch (const sbfdem::error& e) {
@@ -463,11 +484,12 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir) {
   }
   check_initial_overlaps(sim, s.overlap_tolerance);
   const double dt = sim.params().time_step;
-  const std::uint64_t steps = s.steps ? *s.steps : static_cast<std::uint64_t>(std::ceil(*s.duration / dt - 1e-9));
-  const std::uint64_t every = s.output.every ? *s.output.every
-                              : s.output.interval
-                                  ? std::max<std::uint64_t>(1, std::llround(*s.output.interval / dt))
-                                  : std::max<std::uint64_t>(1, steps / 100);
+  const std::uint64_t steps =
+      s.steps ? *s.steps : static_cast<std::uint64_t>(std::ceil(*s.duration / dt - 1e-9));
+  const std::uint64_t every =
+      s.output.every      ? *s.output.every
+      : s.output.interval ? std::max<std::uint64_t>(1, std::llround(*s.output.interval / dt))
+                          : std::max<std::uint64_t>(1, steps / 100);
   std::filesystem::create_directories(out_dir);
   std::optional<sbfdem::io::csv_writer> states;
   if (s.output.states)
@@ -499,9 +521,12 @@ struct traits : sbfdem::default_traits<> {
 
 inline json run(const scene& s, const std::filesystem::path& out_dir) {
   switch (s.damping) {
-    case damping_model::viscous: return run_scene<traits<sbfdem::dem::viscous_restitution>>(s, out_dir);
-    case damping_model::local: return run_scene<traits<sbfdem::dem::local_damping>>(s, out_dir);
-    case damping_model::none: break;
+    case damping_model::viscous:
+      return run_scene<traits<sbfdem::dem::viscous_restitution>>(s, out_dir);
+    case damping_model::local:
+      return run_scene<traits<sbfdem::dem::local_damping>>(s, out_dir);
+    case damping_model::none:
+      break;
   }
   return run_scene<traits<sbfdem::dem::no_damping>>(s, out_dir);
 }
@@ -511,15 +536,19 @@ inline int command(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: sbfdem run SCENE.json [--out DIR]\n"
-                   "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json and\n"
-                   "  prints the summary (DIR defaults to SCENE_out; format: README, Scene runner)\n";
+      std::cout
+          << "usage: sbfdem run SCENE.json [--out DIR]\n"
+             "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json and\n"
+             "  prints the summary (DIR defaults to SCENE_out; format: README, Scene runner)\n";
       return 0;
     }
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (!a.empty() && a[0] != '-' && scene_path.empty()) scene_path = a;
+    if (a == "--out" && i + 1 < argc)
+      out = argv[++i];
+    else if (!a.empty() && a[0] != '-' && scene_path.empty())
+      scene_path = a;
     else {
-      std::cerr << "sbfdem run: unexpected argument '" << a << "' (usage: sbfdem run SCENE.json [--out DIR])\n";
+      std::cerr << "sbfdem run: unexpected argument '" << a
+                << "' (usage: sbfdem run SCENE.json [--out DIR])\n";
       return 2;
     }
   }
