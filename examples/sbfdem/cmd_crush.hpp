@@ -1,0 +1,101 @@
+// `sbfdem crush [CONFIG.json]`: single-grain crushing between two platens: force-displacement,
+// breakage load, fragments and their size distribution.
+#pragma once
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cmd_biaxial.hpp"
+#include "experiment_config.hpp"
+#include "sbfdem/experiments/breakage_settings.hpp"
+#include "sbfdem/experiments/crushing.hpp"
+
+namespace sbfdem::cli {
+
+struct crush_config {
+  experiments::crush_params test{};
+  experiments::breakage_settings breakage = default_breakage();
+  std::vector<std::vector<double>> vertices;  // [[x, y], ...] [m]; empty: a regular polygon
+
+  // One 20 mm grain of deterministic strength (no random draw) so the breakage load is repeatable.
+  static experiments::breakage_settings default_breakage() {
+    experiments::breakage_settings b;
+    b.random_strength = false;
+    b.check_interval = 1;
+    return b;
+  }
+};
+
+template <class V>
+void visit(V& v, crush_config& c) {
+  experiments::crush_params& p = c.test;
+  v.object("crush", [&](V& s) {
+    s.field("sides", p.sides);
+    s.field("diameter", p.diameter);
+    s.field("vertices", c.vertices);
+    s.field("density", p.density);
+    s.object("contact", [&](V& t) { visit_contact(t, p.contact); });
+    s.field("platen_speed", p.platen_speed);
+    s.field("target_displacement", p.target_displacement);
+    s.field("time_step_fraction", p.time_step_fraction);
+    s.field("size_cut", p.size_cut);
+    s.field("record_every", p.record_every);
+    s.field("vtk_frames", p.vtk_frames);
+    s.field("plots", p.plots);
+  });
+  v.object("breakage", [&](V& s) { visit_breakage(s, c.breakage); });
+}
+
+inline int run_crush_command(int argc, char** argv) {
+  const experiment_options o = parse_options(argc, argv, "crush");
+  if (o.print_default) {
+    std::cout << to_json(crush_config{}).dump(2) << "\n";
+    return 0;
+  }
+  crush_config c = load_config<crush_config>(o);
+  for (std::size_t i = 0; i < c.vertices.size(); ++i) {
+    if (c.vertices[i].size() != 2) {
+      throw config_error("field 'crush.vertices[" + std::to_string(i) + "]' must be [x, y]");
+    }
+    c.test.vertices.emplace_back(c.vertices[i][0], c.vertices[i][1]);
+  }
+  c.test.directory = o.out_dir;
+  experiments::validate(c.test);
+  (void)experiments::crush_grain(c.test);
+  if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
+  std::filesystem::create_directories(o.out_dir);
+  write_json(o.out_dir + "/config.json", to_json(c));
+  std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir
+            << "\n" << std::flush;
+  std::shared_ptr<io::progress_bar> bar;
+  auto progress = progress_for(o, bar);
+  const experiments::crush_result r =
+      c.breakage.enabled
+          ? experiments::run_crush<experiments::breakable_biaxial_traits>(
+                c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress)
+          : experiments::run_crush<experiments::biaxial_traits>(c.test, no_breakage{}, progress);
+  bar->finish();
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "breakage load = %.4g N/m at a platen displacement of %.4g m, peak force = %.4g N/m\n"
+                "breakage events = %zu, fragments = %zu, fragment d50 = %.4g m, %zu steps in %.1f s\n",
+                r.breakage_load, r.displacement_at_break, r.peak_force, r.breakage_events, r.fragments,
+                experiments::size_at_passing(r.fragment_psd, 0.5), r.steps, r.seconds);
+  std::cout << buf;
+  for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
+  json sizes = json::array();
+  for (const auto& s : r.fragment_sizes) sizes.push_back({{"d_eq_m", s.size}, {"area_m2", s.area}});
+  write_json(o.out_dir + "/summary.json",
+             {{"breakage_load_N_per_m", r.breakage_load}, {"displacement_at_break_m", r.displacement_at_break},
+              {"peak_force_N_per_m", r.peak_force}, {"breakage_events", r.breakage_events}, {"fragments", r.fragments},
+              {"fragment_sizes", sizes}, {"grain_area_initial_m2", r.area_initial},
+              {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"warnings", r.warnings}});
+  std::cout << "wrote:\n";
+  for (const std::string& f : r.files) std::cout << "  " << f << "\n";
+  std::cout << "  " << o.out_dir << "/config.json\n  " << o.out_dir << "/summary.json\n";
+  return 0;
+}
+
+}  // namespace sbfdem::cli
