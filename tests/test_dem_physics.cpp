@@ -348,3 +348,18 @@ TEST_CASE("Munjiza potential, head-on squares: e = 1 and the duration of the spr
   CHECK((sim.grain(b).velocity.x() - sim.grain(a).velocity.x()) / (2 * v) == rel(1.0, 1e-3));
   CHECK(in_contact * p.time_step == rel(t_contact, 1e-2));
 }
+
+TEST_CASE("Cundall local damping: a grain falling freely accelerates at (1 − α) g") {
+  // F = m g points along v, so F_d = −α |F| sign(v) leaves (1 − α) m g (Cundall 1987).
+  sbfdem::simulation_params<> p;
+  p.gravity = vec2(0, -9.81);
+  p.contact.local_damping = 0.3;
+  p.contact.area_stiffness = 1e8;
+  p.contact.tangential_stiffness = 1e8;
+  p.time_step = 1e-4;
+  sbfdem::basic_simulation<local_traits> sim(p);
+  const auto id = sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0, 0, vec2(0, -1e-3));
+  sim.run(10000);
+  CHECK(sim.grain(id).velocity.y() == rel(-1e-3 - 0.7 * 9.81 * 1.0, 1e-9));
+  CHECK(sim.energy().dissipated_damping == rel(0.3 / 0.7 * sim.energy().kinetic(), 1e-3));
+}
