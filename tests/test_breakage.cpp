@@ -234,3 +234,16 @@ TEST_CASE("a custom criterion (Tresca) in a few lines, tested on a grain stub") 
   REQUIRE(cut);
   CHECK(std::abs(cut->direction.dot(d.stress.major_direction())) == doctest::Approx(std::sqrt(0.5)).epsilon(1e-14));
 }
+
+TEST_CASE("sampled tensile criterion: the most stressed sample decides, and where") {
+  static_assert(b::wants_stress_samples_v<b::tensile_sampled<double>>);
+  static_assert(!b::wants_stress_samples_v<b::tensile_at_centre<double>>);
+  auto grain = grain_stub(unit_square(), stress(1e6, 0, 0));
+  grain.samples = {{vec2(0.2, 0.1), stress(0, 3e6, 0)}, {vec2(-0.3, 0), rotated(2e6, -1e6, 0.4)}};
+  const b::decision<double> d = b::tensile_sampled<double>{2e6}.evaluate(grain);
+  CHECK(d.value == doctest::Approx(1.5).epsilon(1e-15));
+  CHECK(d.point == vec2(0.2, 0.1));
+  CHECK(d.stress.theta == doctest::Approx(pi / 2).epsilon(1e-15));  // sigma_1 along y there
+  grain.samples.clear();  // without samples it is the centre criterion
+  CHECK(b::tensile_sampled<double>{2e6}.evaluate(grain).value == doctest::Approx(0.5).epsilon(1e-15));
+}

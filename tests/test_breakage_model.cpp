@@ -271,3 +271,22 @@ TEST_CASE("counters: 'none' compiles the hook out; checks every k steps; the com
   none.run(100);
   CHECK(none.state_hash() == limited.state_hash());
 }
+
+TEST_CASE("a criterion that asks for samples gets the centre and the sector mid-lines, in the world frame") {
+  using traits = breakage_traits<b::tensile_sampled<double>>;
+  auto p = sbfdem::default_simulation_params();
+  p.contact.area_stiffness = 1e15;
+  p.time_step = 3e-7;
+  sbfdem::basic_simulation<traits> sim(p, traits::breakage_model{{1e12, {0.5, 1.0}}});
+  const double r = 0.01;
+  const auto id = sim.add_grain(sbfdem::testing::regular_polygon<double>(16, r, pi / 2, vec2(0.3, 0.2)), 2650.0);
+  sim.add_half_plane(vec2(-1, 0.2 - r), vec2(1, 0.2 - r));
+  sim.add_half_plane(vec2(1, 0.2 + r - 1e-5), vec2(-1, 0.2 + r - 1e-5));
+  sim.run(10);
+  const b::loaded_grain<double> lg = sim.breakage().load(sim, id);
+  REQUIRE(lg.samples.size() == 1 + 16 * 2);
+  CHECK((lg.samples[0].point - lg.centre).norm() < 1e-12);
+  CHECK((lg.samples[0].stress - lg.centre_stress).norm() <= 1e-9 * lg.centre_stress.norm());
+  CHECK(lg.centre_stress[1] < 0);  // loaded across the vertical diameter
+  for (const auto& s : lg.samples) CHECK((s.point - vec2(0.3, 0.2)).norm() <= r * (1 + 1e-9));
+}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "sbfdem/breakage/decision.hpp"
 #include "sbfdem/breakage/grain.hpp"
@@ -37,6 +38,28 @@ struct tensile_at_centre {
     const Scalar st = tensile_strength * weibull.factor(g.id, g.size);
     return decide_at_centre(g, p, principal_extremes(p, g.out_of_plane_stress).max / st,
                             failure_mode::tensile);
+  }
+};
+
+// Rankine on the sampled stress field: the largest principal stress over the centre and the sector
+// mid-lines at `levels` (xi in (0, 1]); the decision is placed at the most stressed sample.
+template <class Scalar = double>
+struct tensile_sampled {
+  Scalar tensile_strength = 0;  // sigma_t at the reference size [Pa]
+  std::vector<double> levels{0.5};
+  weibull_strength<Scalar> weibull{};
+
+  std::vector<double> sample_levels() const { return levels; }
+  decision<Scalar> evaluate(const loaded_grain<Scalar>& g) const {
+    detail::require_positive(tensile_strength, "tensile_sampled.tensile_strength");
+    const Scalar st = tensile_strength * weibull.factor(g.id, g.size);
+    decision<Scalar> d = decide_at_centre(g, principal(g.centre_stress), principal(g.centre_stress).sigma1 / st,
+                                          failure_mode::tensile);
+    for (const stress_sample<Scalar>& s : g.samples) {
+      const principal_stress<Scalar> p = principal(s.stress);
+      if (p.sigma1 / st > d.value) d = decide_at(s.point, p, p.sigma1 / st, failure_mode::tensile);
+    }
+    return d;
   }
 };
 

@@ -27,17 +27,24 @@ struct decision {
   Scalar exceedance() const { return value - Scalar(1); }
 };
 
-// A decision for a criterion evaluated at the scaling centre of `g` with principal stresses `p`.
+// A decision for a criterion evaluated at `point` (world) with principal stresses `p` there.
 template <class Scalar>
-decision<Scalar> decide_at_centre(const loaded_grain<Scalar>& g, const principal_stress<Scalar>& p,
-                                  Scalar value, failure_mode mode) {
+decision<Scalar> decide_at(const point2<Scalar>& point, const principal_stress<Scalar>& p, Scalar value,
+                           failure_mode mode) {
   decision<Scalar> d;
   d.breaks = value >= Scalar(1);
   d.value = value;
   d.mode = mode;
-  d.point = g.centre;
+  d.point = point;
   d.stress = p;
   return d;
+}
+
+// A decision for a criterion evaluated at the scaling centre of `g`.
+template <class Scalar>
+decision<Scalar> decide_at_centre(const loaded_grain<Scalar>& g, const principal_stress<Scalar>& p,
+                                  Scalar value, failure_mode mode) {
+  return decide_at(g.centre, p, value, mode);
 }
 
 }  // namespace sbfdem::breakage

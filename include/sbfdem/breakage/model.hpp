@@ -37,6 +37,7 @@
 #include "sbfdem/sbfem/element.hpp"
 #include "sbfdem/sbfem/line_element.hpp"
 #include "sbfdem/sbfem/material.hpp"
+#include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
 
@@ -227,7 +228,18 @@ class stress_breakage {
       grain_.out_of_plane_stress = params_.material.poisson_ratio * (s.centre[0] + s.centre[1]);
     }
     grain_.contacts = contacts_of(id);
+    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g, e);
     return grain_;
+  }
+
+  // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses).
+  void add_samples(const dem::grain<double>& g, const stress_element& e) {
+    const Eigen::VectorXd u = e.element.flexibility() * loads_;
+    const mat2 r = rotation(g.angle);
+    grain_.samples.clear();
+    for (const sbfem::stress_sample& s : sbfem::sampled_stresses(e.element, u, criterion_.sample_levels())) {
+      grain_.samples.push_back({vec2(g.position + r * s.point), rotate_stress(s.stress, g.angle)});
+    }
   }
 
   template <class Sim>
