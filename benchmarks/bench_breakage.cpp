@@ -1,0 +1,177 @@
+// Breakage costs (benchmarks/RESULTS.md, section "Breakage"):
+//  - BM_step/<k>: one DEM step of a packed box of 400 heptagons, without breakage (k = 0) and with
+//    stress checks every k steps (strength too high to break, so the scenes stay identical);
+//  - BM_breakage_event: one split (fragments + replace_grain with contact hand-over) plus the two
+//    children's S-elements;
+//  - after the benchmarks, a crushing run (the test's 10 x 10 box, >= 1000 events) timed by stage,
+//    printed as a table and as CSV.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <vector>
+
+#include "sbfdem/breakage/criteria.hpp"
+#include "sbfdem/breakage/model.hpp"
+#include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/dem/damping.hpp"
+#include "sbfdem/dem/profiler.hpp"
+#include "sbfdem/simulation/simulation.hpp"
+#include "sbfdem/testing/grain_stub.hpp"
+
+namespace b = sbfdem::breakage;
+using sbfdem::vec2;
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+// Accumulated wall time per stage of the DEM step and of the stress checks.
+struct stage_clock {
+  using clock = std::chrono::steady_clock;
+  std::array<double, 9> seconds{};  // DEM stages 0..3, then the breakage stages
+  std::array<clock::time_point, 9> started{};
+  void begin(sbfdem::dem::stage s) { started[std::size_t(s)] = clock::now(); }
+  void end(sbfdem::dem::stage s) { add(std::size_t(s)); }
+  void begin(b::stage s) { started[4 + std::size_t(s)] = clock::now(); }
+  void end(b::stage s) { add(4 + std::size_t(s)); }
+  void add(std::size_t i) { seconds[i] += std::chrono::duration<double>(clock::now() - started[i]).count(); }
+};
+
+struct rigid_traits : sbfdem::default_traits<> {
+  using damping = sbfdem::dem::local_damping;
+};
+template <class Profiler = b::no_profiler>
+struct breaking_traits : rigid_traits {
+  using breakage_model = b::stress_breakage<b::tensile_at_centre<double>, b::split_by_failure_mode, Profiler>;
+};
+struct profiled_traits : breaking_traits<stage_clock> {
+  using profiler = stage_clock;
+};
+
+// `cols` x `cols` heptagons of circumradius `radius` x 1 cm in a box closed by a platen at speed v (m/s).
+template <class Sim>
+void fill_box(Sim& sim, int cols, double v, std::uint64_t seed, double radius = 0.47) {
+  const double cell = 0.01, w = cols * cell;
+  for (int i = 0; i < cols * cols; ++i) {
+    const double turn = b::uniform_open01(seed, std::uint64_t(i)) * 2 * pi;
+    const vec2 centre((i % cols + 0.5) * cell, (i / cols + 0.5) * cell);
+    sim.add_grain(sbfdem::testing::regular_polygon<double>(7, radius * cell, turn, centre), 2650.0);
+  }
+  sim.add_half_plane(vec2(0, 0), vec2(1, 0));
+  sim.add_half_plane(vec2(0, 1), vec2(0, 0));
+  sim.add_half_plane(vec2(w, 0), vec2(w, 1));
+  sim.add_half_plane(vec2(1, w), vec2(0, w), vec2(0, -v));
+}
+
+sbfdem::simulation_params<double> box_params() {
+  auto p = sbfdem::default_simulation_params();
+  p.contact.area_stiffness = 1e13;
+  p.contact.local_damping = 0.3;
+  p.time_step = 4e-6;
+  return p;
+}
+
+// The packed box: 400 grains placed overlapping their neighbours (circumradius 0.55 cell), pushed
+// apart against the walls and pressed by the platen for 1500 steps, then the platen stops.
+template <class Sim>
+void packed_box(Sim& sim) {
+  fill_box(sim, 20, 0.5, 3, 0.55);
+  sim.run(1500);
+  sim.set_wall_velocity(3, vec2::Zero());
+}
+
+void BM_step(benchmark::State& state) {
+  const auto k = static_cast<std::size_t>(state.range(0));
+  b::model_params mp = b::default_model_params();
+  mp.check_interval = k == 0 ? 1 : k;
+  if (k == 0) {
+    sbfdem::basic_simulation<rigid_traits> sim(box_params());
+    packed_box(sim);
+    for (auto _ : state) sim.step();
+    state.counters["stresses/step"] = 0;
+    state.counters["contacts"] = double(sim.contacts().size());
+  } else {
+    using traits = breaking_traits<>;
+    sbfdem::basic_simulation<traits> sim(box_params(), traits::breakage_model({1e12}, {}, mp));
+    packed_box(sim);
+    const auto before = sim.breakage().stats().stress_evaluations;
+    for (auto _ : state) sim.step();
+    state.counters["stresses/step"] =
+        double(sim.breakage().stats().stress_evaluations - before) / double(state.iterations());
+    state.counters["contacts"] = double(sim.contacts().size());
+  }
+}
+BENCHMARK(BM_step)->Arg(0)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// One breakage event in the packed box: fragments along a line through the centroid, the split
+// with contact hand-over (replace_grain), and the S-elements of both children.
+void BM_breakage_event(benchmark::State& state) {
+  sbfdem::basic_simulation<rigid_traits> sim(box_params());
+  packed_box(sim);
+  const b::fragment_guards<double> guards{};
+  const sbfdem::sbfem::material mat{50e9, 0.25, 2650, sbfdem::sbfem::plane::stress};
+  std::vector<sbfdem::dem::grain_id> ids;
+  for (const auto& g : sim.grains()) ids.push_back(g.id);
+  std::size_t next = 0, splits = 0;
+  for (auto _ : state) {
+    const auto id = ids[next++ % ids.size()];
+    if (!sim.contains(id)) continue;
+    const auto& g = sim.grain(id);
+    const sbfdem::geometry::line<double> cut{g.position, vec2(std::cos(0.3 + 0.1 * double(next)), 1.0)};
+    const b::fragments<double> f = b::make_fragments(sim.world_polygon(id), cut, guards);
+    if (!f) continue;
+    const auto children = sim.replace_grain(id, {f.children[0], f.children[1]});
+    for (const auto c : children) {
+      benchmark::DoNotOptimize(b::make_stress_element(sbfdem::sbfem::make_element(sim.grain(c).body_shape, mat)));
+    }
+    ++splits;
+  }
+  state.counters["splits"] = double(splits);
+}
+BENCHMARK(BM_breakage_event)->Iterations(300)->Unit(benchmark::kMicrosecond);
+
+// The crushing run of tests/test_breakage_model.cpp, timed by stage.
+void crushing_by_stage() {
+  b::model_params mp = b::default_model_params();
+  mp.guards.min_size = 0.002;
+  mp.on_unstable_fragments = b::time_step_rule::reduce_time_step;
+  const b::tensile_at_centre<double> crit{2e3, {0.01, 3.0, true, 7}};
+  sbfdem::basic_simulation<profiled_traits> sim(box_params(), profiled_traits::breakage_model(crit, {}, mp));
+  fill_box(sim, 10, 3.0, 7);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(4800);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const stage_clock& d = sim.profiler();
+  const stage_clock& s = sim.breakage().profiler();
+  const auto& st = sim.breakage().stats();
+  const char* names[] = {"DEM broad phase", "DEM grain contacts", "DEM wall contacts", "DEM integration",
+                         "stress: contact gather",
+                         "stress: S-element builds", "stress: loads + solve", "criterion", "split (fragments + replace)"};
+  double listed = 0;
+  std::printf("\ncrushing run: 4800 steps, %llu events, %llu S-elements, %llu stress evaluations, %zu grains at the end\n",
+              st.events, st.elements_built, st.stress_evaluations, sim.grain_count());
+  std::printf("| stage | s | share |\n|---|---|---|\n");
+  for (std::size_t i = 0; i < 9; ++i) {
+    const double v = i < 4 ? d.seconds[i] : s.seconds[i];
+    listed += v;
+    std::printf("| %s | %.3f | %.1f %% |\n", names[i], v, 100 * v / total);
+  }
+  std::printf("| rest (bookkeeping) | %.3f | %.1f %% |\n| total | %.3f | 100 %% |\n", total - listed,
+              100 * (total - listed) / total, total);
+  std::printf("\nstage,seconds\n");
+  for (std::size_t i = 0; i < 9; ++i) std::printf("%s,%.6f\n", names[i], i < 4 ? d.seconds[i] : s.seconds[i]);
+  std::printf("total,%.6f\n", total);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  crushing_by_stage();
+  return 0;
+}
