@@ -1,0 +1,96 @@
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct outcome {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+outcome sbfdem(const std::string& args) {
+  outcome o;
+  FILE* f = popen((std::string(SBFDEM_CLI_PATH) + " " + args + " 2>&1").c_str(), "r");
+  REQUIRE(f);
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, f)) o.out += buf;
+  const int st = pclose(f);
+  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sbfdem_test_cli_biaxial_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+}  // namespace
+
+TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
+  const fs::path d = scratch("run");
+  const std::string cfg = write(d / "tiny.json", R"({
+    "specimen": {"width": 0.12, "height": 0.12, "seed": 2},
+    "biaxial": {"strain_rate": 4.0, "target_axial_strain": 0.02,
+                "output": {"vtk_frames": 2, "plots": false, "psd_strains": [0.0, 0.02]}},
+    "breakage": {"check_interval": 50}
+  })");
+  const outcome o = sbfdem("biaxial " + cfg + " --out " + (d / "out").string());
+  INFO(o.out);
+  REQUIRE(o.code == 0);
+  CHECK(o.out.find("peak q = ") != std::string::npos);
+  CHECK(o.out.find("breakage events = ") != std::string::npos);
+  CHECK(o.out.find("wrote:") != std::string::npos);
+  for (const char* f : {"series.csv", "psd.csv", "biaxial.pvd", "frames/frame_0000.vtp", "config.json", "summary.json"}) {
+    CHECK_MESSAGE(fs::exists(d / "out" / f), f);
+  }
+}
+
+TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") {
+  const outcome o = sbfdem("biaxial --print-default-config");
+  CHECK(o.code == 0);
+  CHECK(o.out.rfind("{", 0) == 0);
+  for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0"}) {
+    CHECK_MESSAGE(o.out.find(k) != std::string::npos, k);
+  }
+}
+
+TEST_CASE("each class of bad biaxial configuration is refused with its message") {
+  const fs::path d = scratch("bad");
+  const struct {
+    const char* json;
+    const char* message;
+  } cases[] = {
+      {R"({"biaxial": {"strain_rat": 1}})", "unknown field 'biaxial.strain_rat'"},
+      {R"({"biaxial": {"strain_rate": "fast"}})", "field 'biaxial.strain_rate' must be a number"},
+      {R"({"biaxial": {"strain_rate": -1}})", "biaxial.strain_rate: must be > 0"},
+      {R"({"specimen": {"tessellation": "hex"}})", "field 'specimen.tessellation' must be one of"},
+      {R"({"specimen": {"target": {"sizes": [0.02, 0.01]}}})", "specimen.target point 1"},
+      {R"({"breakage": {"cohesion": 0}})", "breakage.cohesion: must be > 0"},
+      {R"({"biaxial": {"output": {"vtk_frames": -2}}})", "field 'biaxial.output.vtk_frames' must be a non-negative integer"},
+      {R"({"biaxial": )", "is not valid JSON"},
+  };
+  int k = 0;
+  for (const auto& c : cases) {
+    const std::string cfg = write(d / ("bad" + std::to_string(k++) + ".json"), c.json);
+    const outcome o = sbfdem("biaxial " + cfg + " --out " + (d / "never").string());
+    INFO(c.json, " -> ", o.out);
+    CHECK(o.code == 1);
+    CHECK(o.out.find(c.message) != std::string::npos);
+  }
+  CHECK(sbfdem("biaxial " + (d / "missing.json").string()).out.find("cannot read the configuration file") !=
+        std::string::npos);
+  CHECK(sbfdem("biaxial --bogus").code == 1);
+  CHECK_FALSE(fs::exists(d / "never"));  // nothing is written for a refused configuration
+}
