@@ -88,7 +88,7 @@ def regular(n, phase=0.3):
 
 def median_time(f, min_total=0.3, max_runs=15):
     ts = []
-    while len(ts) < 3 or (sum(ts) < min_total and len(ts) < max_runs):
+    while (len(ts) < 3 and sum(ts) < 5.0) or (sum(ts) < min_total and len(ts) < max_runs):
         a = time.perf_counter()
         f()
         ts.append(time.perf_counter() - a)
