@@ -102,13 +102,18 @@ inline stress_pair stress_from_loads(const stress_element& s, const Eigen::Vecto
   return {s.element.centre_stress_per_force() * loads, sbfem::love_stress(s.element, loads)};
 }
 
-// A Voigt stress given in a frame rotated by `angle` expressed in the fixed frame: R sigma R'.
-inline voigt3<double> rotate_stress(const voigt3<double>& s, double angle) {
-  const mat2 r = rotation(angle);
+// A Voigt stress given in a frame rotated by the rotation matrix `r`, expressed in the fixed
+// frame: R sigma R'.
+inline voigt3<double> rotate_stress(const voigt3<double>& s, const mat2& r) {
   mat2 t;
   t << s[0], s[2], s[2], s[1];
   const mat2 w = r * t * r.transpose();
   return voigt3<double>(w(0, 0), w(1, 1), w(0, 1));
+}
+
+// The same for a frame rotated by `angle` [rad].
+inline voigt3<double> rotate_stress(const voigt3<double>& s, double angle) {
+  return rotate_stress(s, mat2(rotation(angle)));
 }
 
 }  // namespace sbfdem::breakage

@@ -136,7 +136,9 @@ class stress_breakage {
   template <class Sim>
   loaded_grain<double> load(Sim& sim, dem::grain_id id) {
     gather_contacts(sim);
-    return loaded(sim, id, *element_for(sim.grain(id)));
+    const stress_element* e = element_for(sim.grain(id));
+    if (!e) throw numerical_error("grain " + std::to_string(id) + ": its S-element cannot be built");
+    return loaded(sim, id, *e);
   }
 
  private:
@@ -208,8 +210,8 @@ class stress_breakage {
   template <class Sim>
   const loaded_grain<double>& loaded(const Sim& sim, dem::grain_id id, const stress_element& e) {
     const dem::grain<double>& g = sim.grain(id);
-    const mat2 rt = rotation(g.angle).transpose();
-    const vec2 centre = g.position + rotation(g.angle) * e.element.scaling_centre();
+    const mat2 r = rotation(g.angle), rt = r.transpose();
+    const vec2 centre = g.position + r * e.element.scaling_centre();
     loads_.setZero(e.element.dof_count());
     for (const contact_load<double>& c : contacts_of(id)) {
       add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), loads_, id);
@@ -221,24 +223,23 @@ class stress_breakage {
     grain_.shape = sim.world_polygon(id);
     grain_.centre = centre;
     grain_.size = geometry::equivalent_diameter(g.body_shape);
-    grain_.centre_stress = rotate_stress(s.centre, g.angle);
-    grain_.average_stress = rotate_stress(s.average, g.angle);
+    grain_.centre_stress = rotate_stress(s.centre, r);
+    grain_.average_stress = rotate_stress(s.average, r);
     grain_.out_of_plane_stress.reset();
     if (params_.material.condition == sbfem::plane::strain) {
       grain_.out_of_plane_stress = params_.material.poisson_ratio * (s.centre[0] + s.centre[1]);
     }
     grain_.contacts = contacts_of(id);
-    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g, e);
+    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g.position, r, e);
     return grain_;
   }
 
   // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses).
-  void add_samples(const dem::grain<double>& g, const stress_element& e) {
+  void add_samples(const vec2& position, const mat2& r, const stress_element& e) {
     const Eigen::VectorXd u = e.element.flexibility() * loads_;
-    const mat2 r = rotation(g.angle);
     grain_.samples.clear();
     for (const sbfem::stress_sample& s : sbfem::sampled_stresses(e.element, u, criterion_.sample_levels())) {
-      grain_.samples.push_back({vec2(g.position + r * s.point), rotate_stress(s.stress, g.angle)});
+      grain_.samples.push_back({vec2(position + r * s.point), rotate_stress(s.stress, r)});
     }
   }
 
