@@ -158,31 +158,41 @@ int main(int argc, char** argv) {
               "| nodes | eigen [ms] | schur [ms] | schur / eigen |\n|---|---|---|---|\n");
   std::ofstream out(dir + "/sbfem_build_time.csv");
   out << "nodes,eigen_ms,schur_ms\n";
-  std::vector<double> ln, le, ls;
+  std::vector<double> ln, ls, lne, le;
   for (const int n : {4, 8, 16, 32, 64, 128, 256}) {
     const sbfdem::geometry::polygon p = regular(n, 0.3);
     const sb::material mat{1.0, 0.25, 1.0, sb::plane::stress};
-    const double te = median_time([&] { sb::make_element(p, mat, sb::linear_edges{}, sb::eigen_decomposition{}); });
+    // The eigen route refuses regular polygons whose repeated eigenvalues make the eigenvector
+    // basis singular (numerical_error); that is reported as NaN, and left out of the fit.
+    double te = std::nan("");
+    try {
+      te = median_time([&] { sb::make_element(p, mat, sb::linear_edges{}, sb::eigen_decomposition{}); });
+    } catch (const sbfdem::numerical_error&) {
+    }
     const double tsch = median_time([&] { sb::make_element(p, mat, sb::linear_edges{}, sb::schur_decomposition{}); });
     std::printf("| %d | %.4f | %.4f | %.2f |\n", n, 1e3 * te, 1e3 * tsch, tsch / te);
     out << n << "," << 1e3 * te << "," << 1e3 * tsch << "\n";
     if (n >= 32) {
       ln.push_back(std::log(n));
-      le.push_back(std::log(te));
       ls.push_back(std::log(tsch));
+      if (std::isfinite(te)) {
+        lne.push_back(std::log(n));
+        le.push_back(std::log(te));
+      }
     }
   }
-  auto slope = [&](const std::vector<double>& y) {
-    const double mx = std::accumulate(ln.begin(), ln.end(), 0.0) / ln.size(),
+  auto slope = [](const std::vector<double>& x, const std::vector<double>& y) {
+    if (x.size() < 2) return std::nan("");
+    const double mx = std::accumulate(x.begin(), x.end(), 0.0) / x.size(),
                  my = std::accumulate(y.begin(), y.end(), 0.0) / y.size();
     double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < ln.size(); ++i) {
-      sxy += (ln[i] - mx) * (y[i] - my);
-      sxx += (ln[i] - mx) * (ln[i] - mx);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      sxy += (x[i] - mx) * (y[i] - my);
+      sxx += (x[i] - mx) * (x[i] - mx);
     }
     return sxy / sxx;
   };
-  std::printf("\nFitted exponent (least squares on log-log, nodes 32..256): eigen %.2f, schur %.2f\n", slope(le),
-              slope(ls));
+  std::printf("\nFitted exponent (least squares on log-log, nodes 32..256): eigen %.2f, schur %.2f\n", slope(lne, le),
+              slope(ln, ls));
   return 0;
 }
