@@ -1,13 +1,11 @@
 // sbfdem: one command-line tool, a subcommand per capability. JSON in, files and JSON out.
-// Each subcommand lives in its own header cmd_<name>.hpp and is listed once in `commands` below.
+// Each subcommand lives in cmd_<name>.hpp (compiled alone in cmd_<name>.cpp), is declared in
+// commands.hpp and is listed once in `commands` below.
 #include <exception>
 #include <iostream>
 #include <string>
 
-#include "cmd_biaxial.hpp"
-#include "cmd_crush.hpp"
-#include "cmd_element.hpp"
-#include "cmd_run.hpp"
+#include "commands.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/version.hpp"
 
@@ -24,10 +22,10 @@ struct command {
 
 // One row per subcommand (add yours here).
 const command commands[] = {
-    {"run", "run SCENE.json [--out DIR]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run::command},
-    {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--quiet]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem::cli::run_biaxial_command},
-    {"element", "element < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element::command},
-    {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--quiet]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem::cli::run_crush_command},
+    {"run", "run SCENE.json [--out DIR]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
+    {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--quiet]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem_cli::biaxial_command},
+    {"element", "element < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element_command},
+    {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--quiet]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
     {nullptr, nullptr, nullptr, nullptr},
 };
 
