@@ -209,6 +209,7 @@ bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w,
   for (std::size_t i = 0; i < m && k > 0; ++i) {
     k = geometry::detail::clip_ring_left(s.ring0.data(), k, hp[i][0], hp[i][1], s.ring1.data(),
                                          s.ring1.size());
+    if (k > s.ring1.size()) geometry::detail::throw_clip_overflow(s.ring1.size());
     s.ring0.swap(s.ring1);
   }
   if (k < 3) return false;
