@@ -17,7 +17,7 @@ set(consumer_args -DSBFDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${package
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}")
 
-if(SBFDEM_INSTALL)
+if(SBFDEM_PACKAGE_TESTS AND SBFDEM_INSTALL)
   # cmake --install of this build tree into a fresh prefix, then a find_package consumer.
   set(prefix ${package_work}/prefix)
   add_test(NAME package_install
@@ -31,9 +31,11 @@ if(SBFDEM_INSTALL)
                    -P ${package_dir}/consumer.cmake)
   set_tests_properties(package_find_package PROPERTIES FIXTURES_REQUIRED sbfdem_installed)
 endif()
-add_test(NAME package_add_subdirectory
-         COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory ${consumer_args}
-                 -P ${package_dir}/consumer.cmake)
+if(SBFDEM_PACKAGE_TESTS)
+  add_test(NAME package_add_subdirectory
+           COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory ${consumer_args}
+                   -P ${package_dir}/consumer.cmake)
+endif()
 
 if(SBFDEM_HEADER_CHECKS)
   include(${package_dir}/header_checks.cmake)
