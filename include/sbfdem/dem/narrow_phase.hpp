@@ -70,6 +70,18 @@ struct overlap_scratch {
 };
 
 namespace detail {
+// One Cyrus–Beck constraint s0 + t ds >= 0 applied to [t0, t1]; false when the interval empties.
+template <class Scalar>
+bool restrict_interval(Scalar s0, Scalar ds, Scalar& t0, Scalar& t1) {
+  if (ds == 0) return !(s0 < 0);
+  const Scalar t = -s0 / ds;
+  if (ds > 0)
+    t0 = std::max(t0, t);
+  else
+    t1 = std::min(t1, t);
+  return t0 < t1;
+}
+
 // Cyrus–Beck: restricts t in [t0, t1] so that p + t d stays left of (or on) every edge line of the
 // convex ring v. Returns false when nothing (or a single point) is left.
 template <class Scalar>
@@ -78,17 +90,7 @@ bool clip_to_ring(const point2<Scalar>& p, const point2<Scalar>& d, Scalar& t0, 
   for (std::size_t k = 0; k < n; ++k) {
     const point2<Scalar>& a = v[k];
     const point2<Scalar> e = v[k + 1 == n ? 0 : k + 1] - a;
-    const Scalar s0 = cross<Scalar>(e, p - a), ds = cross<Scalar>(e, d);
-    if (ds == 0) {
-      if (s0 < 0) return false;
-      continue;
-    }
-    const Scalar t = -s0 / ds;
-    if (ds > 0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
-    if (!(t0 < t1)) return false;
+    if (!restrict_interval(cross<Scalar>(e, p - a), cross<Scalar>(e, d), t0, t1)) return false;
   }
   return true;
 }
@@ -98,17 +100,9 @@ template <class Scalar>
 bool clip_to_halfplanes(const point2<Scalar>& p, const point2<Scalar>& d, Scalar& t0, Scalar& t1,
                         const point2<Scalar> (*hp)[2], std::size_t m) {
   for (std::size_t k = 0; k < m; ++k) {
-    const Scalar s0 = cross<Scalar>(hp[k][1], p - hp[k][0]), ds = cross<Scalar>(hp[k][1], d);
-    if (ds == 0) {
-      if (s0 < 0) return false;
-      continue;
-    }
-    const Scalar t = -s0 / ds;
-    if (ds > 0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
-    if (!(t0 < t1)) return false;
+    const point2<Scalar>& a = hp[k][0];
+    const point2<Scalar>& e = hp[k][1];
+    if (!restrict_interval(cross<Scalar>(e, p - a), cross<Scalar>(e, d), t0, t1)) return false;
   }
   return true;
 }
