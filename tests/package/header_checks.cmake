@@ -25,6 +25,8 @@ add_library(sbfdem_header_checks OBJECT ${alone_sources})
 # doctest: only for the helpers under sbfdem/testing/ (checked by the `headers_umbrella` test).
 target_link_libraries(sbfdem_header_checks PRIVATE sbfdem::sbfdem doctest::doctest)
 sbfdem_test_options(sbfdem_header_checks)
+# Compile-only checks: optimising would only cost CI time.
+target_compile_options(sbfdem_header_checks PRIVATE -O0)
 
 foreach(tu IN ITEMS a b)
   file(CONFIGURE OUTPUT ${generated}/link_${tu}.cpp @ONLY
@@ -37,4 +39,5 @@ target_compile_definitions(sbfdem_headers_link PRIVATE
   SBFDEM_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} SBFDEM_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR}
   SBFDEM_PROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH} SBFDEM_PROJECT_VERSION_STRING="${PROJECT_VERSION}")
 sbfdem_test_options(sbfdem_headers_link)
+target_compile_options(sbfdem_headers_link PRIVATE -O0)
 add_test(NAME headers_link COMMAND sbfdem_headers_link)
