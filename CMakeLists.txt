@@ -40,6 +40,15 @@ endif()
 
 if(SBFDEM_BUILD_TESTS OR SBFDEM_BUILD_EXAMPLES OR SBFDEM_BUILD_BENCHMARKS)
   include(cmake/sbfdem_warnings.cmake)
+  # Our own programs compile the S-element kernels once (SBFDEM_SEPARATE_COMPILATION, see
+  # include/sbfdem/core/config.hpp) instead of in each of their translation units; the header-only
+  # mode users get by default is checked by the header checks and the package tests.
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/sbfdem_src.cpp
+       CONTENT "#include <sbfdem/src.hpp>\n")
+  add_library(sbfdem_compiled STATIC ${CMAKE_CURRENT_BINARY_DIR}/sbfdem_src.cpp)
+  target_link_libraries(sbfdem_compiled PUBLIC sbfdem::sbfdem)
+  target_compile_definitions(sbfdem_compiled PUBLIC SBFDEM_SEPARATE_COMPILATION)
+  sbfdem_test_options(sbfdem_compiled)  # -ffp-contract=off, as the tests that link it
 endif()
 if(SBFDEM_BUILD_TESTS)
   enable_testing()

@@ -4,13 +4,13 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
                           sbfdem/cmd_biaxial.cpp sbfdem/cmd_crush.cpp)
 set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
-target_link_libraries(sbfdem_cli PRIVATE sbfdem::sbfdem nlohmann_json::nlohmann_json)
+target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)
 
 # A custom experiment (own loading path and breakage criterion) in under 60 lines; CI runs it with
 # a tiny step count.
 add_executable(custom_experiment custom_experiment.cpp)
-target_link_libraries(custom_experiment PRIVATE sbfdem::sbfdem)
+target_link_libraries(custom_experiment PRIVATE sbfdem_compiled)
 sbfdem_project_options(custom_experiment)
 if(SBFDEM_BUILD_TESTS)
   add_test(NAME custom_experiment COMMAND custom_experiment 200)

@@ -3,7 +3,7 @@ find_package(doctest REQUIRED)
 # One doctest main shared by every test executable (tests are built from sources, never from a
 # static library, so no test case is silently dropped).
 add_library(sbfdem_test_main OBJECT main.cpp)
-target_link_libraries(sbfdem_test_main PUBLIC sbfdem::sbfdem doctest::doctest)
+target_link_libraries(sbfdem_test_main PUBLIC sbfdem_compiled doctest::doctest)
 sbfdem_test_options(sbfdem_test_main)
 
 # One file per module: tests/test_<module>.cpp becomes the executable test_<module>, registered
@@ -13,7 +13,7 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   string(REGEX REPLACE "^test_" "" module ${name})
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE sbfdem_test_main sbfdem::sbfdem doctest::doctest)
+  target_link_libraries(${name} PRIVATE sbfdem_test_main sbfdem_compiled doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   sbfdem_test_options(${name})
   add_test(NAME ${module} COMMAND ${name})

@@ -1,7 +1,8 @@
 # cmake -DINCLUDE_DIR=<include/> -P check_includes.cmake
 # Fails unless
-# - include/sbfdem/sbfdem.hpp includes every public header (all but sbfdem/testing/ and any
-#   detail/ directory), so a new header cannot be forgotten;
+# - include/sbfdem/sbfdem.hpp includes every public header (all but sbfdem/testing/, any
+#   detail/ directory and sbfdem/src.hpp, the compiled part of SBFDEM_SEPARATE_COMPILATION), so a
+#   new header cannot be forgotten;
 # - no library header includes the umbrella, nlohmann/json (CLI only), or doctest (testing/ only).
 cmake_minimum_required(VERSION 3.25)
 file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.hpp)
@@ -28,7 +29,8 @@ foreach(h IN LISTS headers)
       list(APPEND problems "${h} includes doctest (allowed under sbfdem/testing/ only)")
     endif()
   endforeach()
-  if(NOT h MATCHES "^sbfdem/testing/" AND NOT h MATCHES "/detail/" AND NOT h IN_LIST included)
+  if(NOT h MATCHES "^sbfdem/testing/" AND NOT h MATCHES "/detail/" AND NOT h STREQUAL "sbfdem/src.hpp"
+     AND NOT h IN_LIST included)
     list(APPEND problems "sbfdem/sbfdem.hpp misses ${h}: add #include \"${h}\" (sorted)")
   endif()
 endforeach()

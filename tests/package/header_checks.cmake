@@ -9,6 +9,8 @@ set(include_dir ${PROJECT_SOURCE_DIR}/include)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/header_checks)
 file(GLOB_RECURSE SBFDEM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${include_dir}
      ${include_dir}/sbfdem/*.hpp)
+# src.hpp is the compiled part of SBFDEM_SEPARATE_COMPILATION, built by sbfdem_compiled.
+list(REMOVE_ITEM SBFDEM_PUBLIC_HEADERS sbfdem/src.hpp)
 
 set(alone_sources "")
 set(include_all "")
@@ -25,8 +27,11 @@ add_library(sbfdem_header_checks OBJECT ${alone_sources})
 # doctest: only for the helpers under sbfdem/testing/ (checked by the `headers_umbrella` test).
 target_link_libraries(sbfdem_header_checks PRIVATE sbfdem::sbfdem doctest::doctest)
 sbfdem_test_options(sbfdem_header_checks)
-# Compile-only checks: optimising would only cost CI time.
+# Compile-only checks: optimising would only cost CI time. The headers alone are checked in the
+# separate-compilation mode (declarations only: seconds per header instead of a minute); the link
+# test below includes everything in the default header-only mode, kernels included.
 target_compile_options(sbfdem_header_checks PRIVATE -O0)
+target_compile_definitions(sbfdem_header_checks PRIVATE SBFDEM_SEPARATE_COMPILATION)
 
 foreach(tu IN ITEMS a b)
   file(CONFIGURE OUTPUT ${generated}/link_${tu}.cpp @ONLY

@@ -5,22 +5,16 @@
 // Method (Song 2018, ch. 2-3; method.md §1), with one refinement: the six modes known in closed
 // form (two translations, lambda = 0; three constant strains and the rotation, lambda = 1) are
 // deflated exactly from Z before the decomposition, so only the remaining 2n-6 modes are
-// computed, and the centre stress comes from the exact constant-strain modes.
-#include <Eigen/Cholesky>
+// computed, and the centre stress comes from the exact constant-strain modes. The kernels are in
+// impl/element.ipp (see core/config.hpp for compiling them once).
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/QR>
-#include <algorithm>
-#include <cmath>
-#include <complex>
-#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
 
+#include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -42,123 +36,21 @@ struct element_options {
 };
 
 namespace detail {
-
-// The preconditioned Z matrix (method.md §1, steps 1-2) and the scaling p with E_k <- P E_k P.
-struct z_matrix {
-  Eigen::MatrixXd z, e0, e1;
-  Eigen::VectorXd p;
-};
-
-inline z_matrix build_z(const coefficient_matrices& c) {
-  const Eigen::Index n = c.e0.rows();
-  z_matrix r{Eigen::MatrixXd(2 * n, 2 * n), {}, {}, c.e0.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse()};
-  const auto p = r.p.asDiagonal();
-  r.e0 = p * c.e0 * p;
-  r.e1 = p * c.e1 * p;
-  const Eigen::MatrixXd e2 = p * c.e2 * p;
-  const Eigen::LLT<Eigen::MatrixXd> llt(r.e0);
-  if (llt.info() != Eigen::Success) throw numerical_error("S-element: E0 is not positive definite");
-  const Eigen::MatrixXd e0inv = llt.solve(Eigen::MatrixXd::Identity(n, n));
-  const Eigen::MatrixXd e0inv_e1t = e0inv * r.e1.transpose();
-  r.z.topLeftCorner(n, n) = -e0inv_e1t;
-  r.z.topRightCorner(n, n) = e0inv;
-  r.z.bottomLeftCorner(n, n) = e2 - r.e1 * e0inv_e1t;
-  r.z.bottomRightCorner(n, n) = e0inv_e1t.transpose();  // E1 E0^-1 (E0 symmetric)
-  return r;
-}
-
-// The six exact modes [u; q] in scaled variables: translations (lambda = 0, q = 0), and the
-// linear fields with unit eps_x, eps_y, gamma_xy and the unit rotation (lambda = 1,
-// q = (E0 + E1') phi, Song 2018, ch. 2).
-inline Eigen::Matrix<double, Eigen::Dynamic, 6> known_modes(const boundary_mesh& mesh, const z_matrix& zm) {
-  const Eigen::Index n = mesh.dof_count();
-  Eigen::Matrix<double, Eigen::Dynamic, 6> phi = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6);
-  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
-    const Eigen::Index r = 2 * static_cast<Eigen::Index>(i);
-    const double x = mesh.nodes[i].x(), y = mesh.nodes[i].y();
-    phi.row(r) << 1.0, 0.0, x, 0.0, 0.5 * y, -y;
-    phi.row(r + 1) << 0.0, 1.0, 0.0, y, 0.5 * x, x;
-  }
-  const Eigen::Matrix<double, Eigen::Dynamic, 6> us = zm.p.cwiseInverse().asDiagonal() * phi;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> e(2 * n, 6);
-  e.topRows(n) = us;
-  e.bottomRows(n) = (zm.e0 + zm.e1.transpose()) * us;
-  e.bottomRows(n).leftCols(2).setZero();
-  return e;
-}
-
-inline std::vector<vec2> relative_vertices(const geometry::polygon& poly, const vec2& centre) {
-  std::vector<vec2> v;
-  for (const vec2& p : poly) v.push_back(p - centre);
-  return v;
-}
-
-// Everything after the decomposition: W = [E, Q2 Y], T = [[D, T12], [0, T22]] with Z W = W T.
-struct modal_basis {
-  Eigen::MatrixXd w, t;
-  std::vector<int> blocks;
-  double zt21 = 0.0;  // |Q2' Z Q1| / |Z|: how exactly the known modes are invariant
-};
-
-template <class Strategy>
-modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dynamic, 6>& e, const Strategy& s) {
-  const Eigen::Index n4 = zm.z.rows(), m = n4 - 6, r = n4 / 2 - 6;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(e);
-  Eigen::MatrixXd zt = zm.z;  // Q' Z Q with the six Householder reflectors of Q = [Q1, Q2]
-  zt.applyOnTheLeft(qr.householderQ().transpose());
-  zt.applyOnTheRight(qr.householderQ());
-  const Eigen::Matrix<double, 6, 6> r1 = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
-  modal_basis b{Eigen::MatrixXd(n4, n4 / 2), Eigen::MatrixXd::Zero(n4 / 2, n4 / 2), {1, 1, 1, 1, 1, 1},
-                zt.bottomLeftCorner(m, 6).norm() / zm.z.norm()};
-  const invariant_subspace sub =
-      r > 0 ? positive_subspace(zt.bottomRightCorner(m, m), static_cast<int>(r), s) : invariant_subspace{};
-  b.w.leftCols<6>() = e;
-  b.t.diagonal().segment<4>(2).setOnes();
-  if (r > 0) {  // a 3-node (triangle) element has only the six known modes
-    b.w.rightCols(r).topRows<6>().setZero();
-    b.w.rightCols(r).bottomRows(m) = sub.basis;
-    b.w.rightCols(r).applyOnTheLeft(qr.householderQ());  // Q2 Y
-    b.t.topRightCorner(6, r) =
-        r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(zt.topRightCorner(6, m) * sub.basis));
-    b.t.bottomRightCorner(r, r) = sub.t;
-  }
-  b.blocks.insert(b.blocks.end(), sub.blocks.begin(), sub.blocks.end());
-  return b;
-}
-
-// Sorted eigenvalues: 0 (x2), 1 (x4) and those of the quasi-triangular block.
-inline Eigen::VectorXcd collect_eigenvalues(const modal_basis& b) {
-  std::vector<std::complex<double>> lam(2, 0.0);
-  lam.insert(lam.end(), 4, 1.0);
-  Eigen::Index o = 0;
-  for (const int s : b.blocks) {
-    if (s == 1) {
-      if (o >= 6) lam.emplace_back(b.t(o, o));
-    } else {
-      const double a = b.t(o, o), d = b.t(o + 1, o + 1), bc = b.t(o, o + 1) * b.t(o + 1, o);
-      const std::complex<double> disc = std::sqrt(std::complex<double>(0.25 * (a - d) * (a - d) + bc));
-      lam.push_back(0.5 * (a + d) + disc);
-      lam.push_back(0.5 * (a + d) - disc);
-    }
-    o += s;
-  }
-  std::sort(lam.begin(), lam.end(), [](const std::complex<double>& x, const std::complex<double>& y) {
-    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
-  });
-  return Eigen::Map<const Eigen::VectorXcd>(lam.data(), static_cast<Eigen::Index>(lam.size()));
-}
-
-// 1-norm condition number of wu with unit columns, from its inverse.
-inline double basis_condition(const Eigen::MatrixXd& wu, const Eigen::MatrixXd& wu_inv) {
-  const Eigen::VectorXd norms = wu.colwise().norm().transpose();
-  const double a = (wu * norms.cwiseInverse().asDiagonal()).cwiseAbs().colwise().sum().maxCoeff();
-  const double b = (norms.asDiagonal() * wu_inv).cwiseAbs().colwise().sum().maxCoeff();
-  return a * b;
-}
-
+struct z_matrix;
+struct modal_basis;
+// The strategy make_element was asked for.
+enum class requested_strategy { eigen, schur, automatic };
 }  // namespace detail
 
 class s_element;
+
+namespace detail {
+// The body of make_element (impl/element.ipp), for a validated discretisation.
+SBFDEM_DECL s_element build_element(const geometry::polygon& poly, const material& mat, int order,
+                                    int elements_per_edge, requested_strategy requested,
+                                    double max_condition, const std::optional<vec2>& centre,
+                                    const element_options& opt);
+}  // namespace detail
 
 // Builds the S-element of a convex polygon. The scaling centre is the centroid unless given.
 // Throws invalid_parameter (material, discretisation), invalid_polygon (an edge that does not see
@@ -228,97 +120,27 @@ class s_element {
 
   // Critical time step 2/omega_max with omega_max^2 the largest eigenvalue of (K, M); infinite
   // for a massless element.
-  double critical_time_step() const {
-    if (material_.density == 0.0) return std::numeric_limits<double>::infinity();
-    const Eigen::MatrixXd ks = 0.5 * (k_ + k_.transpose()), ms = 0.5 * (m_ + m_.transpose());
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(ks, ms, Eigen::EigenvaluesOnly);
-    if (ges.info() != Eigen::Success) {
-      throw numerical_error("S-element: the mass matrix is not positive definite");
-    }
-    return 2.0 / std::sqrt(ges.eigenvalues().maxCoeff());  // Song 2018, ch. 3; method.md §1
-  }
+  double critical_time_step() const;
 
   // Self-weight nodal loads M * (g at every node) for a body acceleration g [m/s^2].
-  Eigen::VectorXd body_load(const vec2& g) const {
-    Eigen::VectorXd a(dof_count());
-    for (Eigen::Index i = 0; i < a.size() / 2; ++i) a.segment<2>(2 * i) = g;
-    return m_ * a;  // method.md §1: body loads as M times the translation mode
-  }
+  Eigen::VectorXd body_load(const vec2& g) const;
 
  private:
-  template <class Discretisation, class Strategy>
-  friend s_element make_element(const geometry::polygon&, const material&, const Discretisation&,
-                                const Strategy&, const std::optional<vec2>&, const element_options&);
+  friend s_element detail::build_element(const geometry::polygon&, const material&, int, int,
+                                         detail::requested_strategy, double,
+                                         const std::optional<vec2>&, const element_options&);
 
   // K, M and the stress-recovery data from the modal basis Z W = W T (method.md §1, steps 5-6).
   void assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
-                const element_options& opt) {
-    const Eigen::Index n = dof_count(), r = n - 6;
-    const Eigen::MatrixXd wu = b.w.topRows(n);
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(wu);
-    const Eigen::MatrixXd wu_inv = lu.inverse();
-    conditioning_ = detail::basis_condition(wu, wu_inv);
-    if (!(conditioning_ <= opt.max_condition) || !(b.zt21 < 1e-6)) {
-      throw numerical_error(std::string(opt.label) + ": the " + to_string(strategy_) +
-                            " decomposition is untrustworthy (condition number of the mode basis " +
-                            std::to_string(conditioning_) + ", invariance error of the exact modes " +
-                            std::to_string(b.zt21) + ")");
-    }
-    const Eigen::VectorXd pinv = zm.p.cwiseInverse();
-    // K = Phi_q Phi_u^-1, undoing the preconditioning (method.md §1, step 5)
-    k_ = pinv.asDiagonal() * (b.w.bottomRows(n) * wu_inv) * pinv.asDiagonal();
-    // Wu' M Wu = X with (T+I)' X + X (T+I) = Wu' M0 Wu (Song 2018, ch. 3, in a non-modal basis)
-    const Eigen::MatrixXd a = b.t + Eigen::MatrixXd::Identity(n, n);
-    const Eigen::MatrixXd x = detail::solve_lyapunov(
-        a, b.blocks, wu.transpose() * (zm.p.asDiagonal() * m0 * zm.p.asDiagonal()) * wu);
-    m_ = pinv.asDiagonal() * (wu_inv.transpose() * x * wu_inv) * pinv.asDiagonal();
-    eigenvalues_ = detail::collect_eigenvalues(b);
-    gap_ = r > 0 ? eigenvalues_(r - 1).real() : std::numeric_limits<double>::infinity();
-    higher_blocks_.assign(b.blocks.begin() + 6, b.blocks.end());
-    separate_modes(b, wu, wu_inv * pinv.asDiagonal(), zm.p);
-    make_flexibility();
-  }
+                const element_options& opt);
 
   // Spectral separation D Y - Y T22 = -T12 so that [E, R + E Y] block-diagonalises T; the
   // coefficients of the exact modes then give the centre strain (method.md §1, stress recovery).
   void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
-                      const Eigen::VectorXd& p) {
-    const Eigen::Index n = dof_count(), r = n - 6;
-    Eigen::MatrixXd y(6, r);
-    if (r > 0) {
-      const Eigen::MatrixXd t22 = b.t.bottomRightCorner(r, r), t12 = b.t.topRightCorner(6, r);
-      const Eigen::PartialPivLU<Eigen::MatrixXd> lu0(t22.transpose());
-      const Eigen::PartialPivLU<Eigen::MatrixXd> lu1(Eigen::MatrixXd::Identity(r, r) - t22.transpose());
-      y.topRows<2>() = lu0.solve(Eigen::MatrixXd(t12.topRows<2>().transpose())).transpose();
-      y.bottomRows<4>() = -lu1.solve(Eigen::MatrixXd(t12.bottomRows<4>().transpose())).transpose();
-      t_r_ = t22;
-    } else {
-      t_r_.resize(0, 0);
-    }
-    const Eigen::MatrixXd ce = c.topRows<6>() - y * c.bottomRows(r);
-    exact_coefficients_ = ce;
-    centre_strain_ = ce.middleRows<3>(2);
-    c_r_ = c.bottomRows(r);
-    phi_r_ = p.asDiagonal() * (wu.rightCols(r) + wu.leftCols<6>() * y);
-  }
+                      const Eigen::VectorXd& p);
 
   // K^+ = (K + a R R')^-1 - R R'/a for the orthonormal rigid modes R, and the centre-stress map.
-  void make_flexibility() {
-    const Eigen::Index n = dof_count();
-    Eigen::Matrix<double, Eigen::Dynamic, 3> rigid(n, 3);
-    for (Eigen::Index i = 0; i < n / 2; ++i) {
-      const vec2& x = mesh_.nodes[static_cast<std::size_t>(i)];
-      rigid.row(2 * i) << 1.0, 0.0, -x.y();
-      rigid.row(2 * i + 1) << 0.0, 1.0, x.x();
-    }
-    rigid_ = Eigen::HouseholderQR<Eigen::MatrixXd>(rigid).householderQ() * Eigen::MatrixXd::Identity(n, 3);
-    const Eigen::MatrixXd ks = 0.5 * (k_ + k_.transpose());
-    const double alpha = ks.trace() / static_cast<double>(n);
-    const Eigen::MatrixXd rr = rigid_ * rigid_.transpose();
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(ks + alpha * rr);
-    k_plus_ = ldlt.solve(Eigen::MatrixXd::Identity(n, n)) - rr / alpha;
-    centre_stress_force_ = d_ * centre_strain_ * k_plus_;
-  }
+  void make_flexibility();
 
   vec2 centre_ = vec2::Zero();
   boundary_mesh mesh_;
@@ -344,37 +166,20 @@ s_element make_element(const geometry::polygon& poly, const material& mat, const
                     std::is_same_v<Strategy, automatic_decomposition>,
                 "make_element: the strategy must be eigen_decomposition, schur_decomposition or "
                 "automatic_decomposition");
-  validate(mat, opt.label);
   validate_discretisation(disc);
-  if (poly.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
-  s_element el;
-  el.centre_ = centre ? *centre : geometry::centroid(poly);
-  if (!std::isfinite(el.centre_.x()) || !std::isfinite(el.centre_.y())) {
-    throw invalid_parameter(std::string(opt.label) + ": the scaling centre is not finite");
-  }
-  detail::check_scaling_centre(poly, el.centre_, opt.min_centre_distance, opt.label);
-  el.mesh_ = make_boundary_mesh(poly, el.centre_, disc.order(), disc.elements_per_edge);
-  el.material_ = mat;
-  el.d_ = elasticity_matrix(mat);
-  el.area_ = geometry::area(poly);
-  el.size_ = detail::element_size(poly, el.centre_);
-  const coefficient_matrices c = coefficients(el.mesh_, el.d_, mat.density);
-  const detail::z_matrix zm = detail::build_z(c);
-  const Eigen::Matrix<double, Eigen::Dynamic, 6> e = detail::known_modes(el.mesh_, zm);
   if constexpr (std::is_same_v<Strategy, automatic_decomposition>) {
-    try {
-      el.strategy_ = strategy::eigen;
-      el.assemble(detail::decompose(zm, e, eigen_decomposition{}), zm, c.m0, opt);
-      if (el.conditioning_ <= strat.max_condition) return el;
-    } catch (const numerical_error&) {
-    }
-    el.strategy_ = strategy::schur;
-    el.assemble(detail::decompose(zm, e, schur_decomposition{}), zm, c.m0, opt);
+    return detail::build_element(poly, mat, disc.order(), disc.elements_per_edge,
+                                 detail::requested_strategy::automatic, strat.max_condition, centre, opt);
   } else {
-    el.strategy_ = std::is_same_v<Strategy, eigen_decomposition> ? strategy::eigen : strategy::schur;
-    el.assemble(detail::decompose(zm, e, strat), zm, c.m0, opt);
+    const detail::requested_strategy r = std::is_same_v<Strategy, eigen_decomposition>
+                                             ? detail::requested_strategy::eigen
+                                             : detail::requested_strategy::schur;
+    return detail::build_element(poly, mat, disc.order(), disc.elements_per_edge, r, 0.0, centre, opt);
   }
-  return el;
 }
 
 }  // namespace sbfdem::sbfem
+
+#if !defined(SBFDEM_SEPARATE_COMPILATION)
+#include "sbfdem/sbfem/impl/element.ipp"
+#endif

@@ -1,0 +1,183 @@
+#pragma once
+// Kernels of the decomposition strategies (decomposition.hpp): the invariant subspace of the
+// eigenvalues with positive real part, by eigenvectors or by an ordered real Schur form, and the
+// Lyapunov solve of the mass equation. Used only by impl/element.ipp.
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/sbfem/decomposition.hpp"
+
+namespace sbfdem::sbfem {
+
+namespace detail {
+
+// Threshold separating the wanted eigenvalues (Re >= 1 for a closed convex S-element) from the
+// unwanted ones (Re <= 0) after the exact lambda = 0, 1 modes are deflated.
+inline constexpr double wanted_threshold = 0.5;
+
+// A basis y (m x r) of an invariant subspace of a, with a y = y t, t quasi-upper-triangular
+// (diagonal blocks of the listed sizes, 1 or 2).
+struct invariant_subspace {
+  Eigen::MatrixXd basis, t;
+  std::vector<int> blocks;
+};
+
+inline void check_wanted_count(int found, int expected, const char* route) {
+  if (found != expected) {
+    throw numerical_error(std::string("S-element (") + route + " route): found " +
+                          std::to_string(found) + " eigenvalues with Re > 1/2, expected " +
+                          std::to_string(expected) + " (Z has lost its +/- pairing)");
+  }
+}
+
+// Eigenvectors of the wanted eigenvalues as a real basis: [Re v, Im v] for a complex pair, with
+// the block [[a, b], [-b, a]] for lambda = a + ib.
+inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eigen_decomposition) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(a, true);
+  if (es.info() != Eigen::Success) throw numerical_error("S-element: EigenSolver did not converge");
+  const Eigen::VectorXcd& lam = es.eigenvalues();
+  const Eigen::MatrixXcd& v = es.eigenvectors();
+  int found = 0;
+  for (Eigen::Index i = 0; i < lam.size(); ++i) found += lam(i).real() > wanted_threshold ? 1 : 0;
+  check_wanted_count(found, r, "eigen");
+  invariant_subspace s{Eigen::MatrixXd(a.rows(), r), Eigen::MatrixXd::Zero(r, r), {}};
+  int c = 0;
+  for (Eigen::Index i = 0; i < lam.size(); ++i) {
+    if (!(lam(i).real() > wanted_threshold) || lam(i).imag() < 0.0) continue;
+    const int size = lam(i).imag() > 0.0 ? 2 : 1;
+    const double scale = 1.0 / v.col(i).norm();
+    s.basis.col(c) = scale * v.col(i).real();
+    s.t(c, c) = lam(i).real();
+    if (size == 2) {
+      s.basis.col(c + 1) = scale * v.col(i).imag();
+      s.t(c + 1, c + 1) = lam(i).real();
+      s.t(c, c + 1) = lam(i).imag();
+      s.t(c + 1, c) = -lam(i).imag();
+    }
+    s.blocks.push_back(size);
+    c += size;
+  }
+  return s;
+}
+
+// Small blocks (at most 2 x 2) and their Kronecker systems, without heap allocation.
+using small_block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+
+// Solves a11 x - x a22 = c for blocks of size 1 or 2 (Kronecker form, at most 4 unknowns).
+template <class A11, class A22, class C>
+small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
+  const Eigen::Index p = a11.rows(), q = a22.rows();
+  if (p == 1 && q == 1) return small_block::Constant(1, 1, c(0, 0) / (a11(0, 0) - a22(0, 0)));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> k =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>::Zero(p * q, p * q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    k.block(j * p, j * p, p, p) += a11;
+    for (Eigen::Index l = 0; l < q; ++l) k.block(j * p, l * p, p, p).diagonal().array() -= a22(l, j);
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> v(p * q);
+  for (Eigen::Index j = 0; j < q; ++j) v.segment(j * p, p) = c.col(j);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> x = k.fullPivLu().solve(v);
+  small_block out(p, q);
+  for (Eigen::Index j = 0; j < q; ++j) out.col(j) = x.segment(j * p, p);
+  return out;
+}
+
+// Swaps the adjacent diagonal blocks of sizes p, q at offset `off` of the quasi-triangular t,
+// updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
+inline void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
+  const Eigen::Index m = t.rows(), s = p + q;
+  const small_block x =
+      small_sylvester(t.block(off, off, p, p), t.block(off + p, off + p, q, q), t.block(off, off + p, p, q));
+  Eigen::MatrixXd g(s, q);
+  g << -x, Eigen::MatrixXd::Identity(q, q);
+  const Eigen::MatrixXd qs = Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ();
+  t.block(off, off, s, m - off) = qs.transpose() * t.block(off, off, s, m - off);
+  t.block(0, off, off + s, s) = t.block(0, off, off + s, s) * qs;
+  u.middleCols(off, s) = u.middleCols(off, s) * qs;
+  t.block(off + q, off, p, q).setZero();
+}
+
+inline double block_real_part(const Eigen::MatrixXd& t, Eigen::Index off, int size) {
+  return size == 1 ? t(off, off) : 0.5 * (t(off, off) + t(off + 1, off + 1));
+}
+
+// Real Schur form a = u t u', reordered so the wanted eigenvalues lead; the basis is the leading
+// r Schur vectors (Song CMAME 2004; the ordering as LAPACK dtrsen).
+inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition) {
+  const Eigen::RealSchur<Eigen::MatrixXd> rs(a, true);
+  if (rs.info() != Eigen::Success) throw numerical_error("S-element: RealSchur did not converge");
+  Eigen::MatrixXd t = rs.matrixT(), u = rs.matrixU();
+  const Eigen::Index m = t.rows();
+  std::vector<int> sizes;
+  for (Eigen::Index k = 0; k < m;) {
+    const int size = (k + 1 < m && t(k + 1, k) != 0.0) ? 2 : 1;
+    sizes.push_back(size);
+    k += size;
+  }
+  // Bubble each wanted block up past the unwanted ones before it.
+  std::vector<char> wanted;
+  Eigen::Index off = 0;
+  for (const int size : sizes) {
+    wanted.push_back(block_real_part(t, off, size) > wanted_threshold);
+    off += size;
+  }
+  std::size_t lead = 0;
+  Eigen::Index lead_off = 0;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    if (!wanted[b]) continue;
+    Eigen::Index pos = lead_off;
+    for (std::size_t k = lead; k < b; ++k) pos += sizes[k];
+    for (std::size_t k = b; k > lead; --k) {
+      pos -= sizes[k - 1];
+      swap_blocks(t, u, pos, sizes[k - 1], sizes[k]);
+      std::swap(sizes[k - 1], sizes[k]);
+      std::swap(wanted[k - 1], wanted[k]);
+    }
+    lead_off += sizes[lead];
+    ++lead;
+  }
+  check_wanted_count(static_cast<int>(lead_off), r, "schur");
+  invariant_subspace s{u.leftCols(r), t.topLeftCorner(r, r), {}};
+  s.blocks.assign(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(lead));
+  return s;
+}
+
+// Solves a' x + x a = b for quasi-upper-triangular a with the given diagonal blocks
+// (Bartels-Stewart; the mass equation of Song 2018, ch. 3, in a non-modal basis).
+inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vector<int>& blocks,
+                                      const Eigen::MatrixXd& b) {
+  const Eigen::Index n = a.rows();
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, n);
+  std::vector<Eigen::Index> offs;
+  Eigen::Index o = 0;
+  for (const int s : blocks) {
+    offs.push_back(o);
+    o += s;
+  }
+  for (std::size_t j = 0; j < blocks.size(); ++j) {
+    const Eigen::Index oj = offs[j], sj = blocks[j];
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const Eigen::Index oi = offs[i], si = blocks[i];
+      small_block rhs = b.block(oi, oj, si, sj);
+      rhs.noalias() -= a.block(0, oi, oi, si).transpose() * x.block(0, oj, oi, sj);
+      rhs.noalias() -= x.block(oi, 0, si, oj) * a.block(0, oj, oj, sj);
+      // a_ii' x + x a_jj = rhs  <=>  a_ii' x - x (-a_jj) = rhs
+      x.block(oi, oj, si, sj) =
+          small_sylvester(a.block(oi, oi, si, si).transpose(), -a.block(oj, oj, sj, sj), rhs);
+    }
+  }
+  return x;
+}
+
+}  // namespace detail
+
+}  // namespace sbfdem::sbfem
