@@ -177,6 +177,11 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   // k = area_stiffness (2 r)^2 > k_t; the unit square gives 1.29e-3, the sliver less.
   const double r2 = 0.0625 + 0.0001, crit = 2 * std::sqrt((10 * 4 * r2 / 12 / r2) / (1e8 * 4 * r2));
   CHECK(sim.critical_time_step() == rel(crit, 1e-12));
+  // The same limit predicted for a shape not (yet) added, anywhere and at any angle: the formula
+  // in the body frame about the centroid.
+  const geo::polygon sliver_elsewhere = box({-7, 2}, 0.25, 0.01, 0.3);
+  CHECK(sim.critical_time_step(sliver_elsewhere, 1000.0) == rel(crit, 1e-12));
+  CHECK(sim.critical_time_step(box({0, 0}, 0.5, 0.5), 1000.0) > crit);
   CHECK_THROWS_WITH_AS(sim.step(),
                        doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);

@@ -220,7 +220,7 @@ class stress_breakage {
     const stress_pair s = stress_from_loads(e, loads_);
     ++stats_.stress_evaluations;
     grain_.id = id;
-    grain_.shape = sim.world_polygon(id);
+    grain_.shape.assign_valid_ccw(sim.world_vertices(id));
     grain_.centre = centre;
     grain_.size = geometry::equivalent_diameter(g.body_shape);
     grain_.centre_stress = rotate_stress(s.centre, r);
@@ -235,10 +235,13 @@ class stress_breakage {
   }
 
   // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses).
+  // No levels (a criterion_variant holding a centre criterion): no samples, no work.
   void add_samples(const vec2& position, const mat2& r, const stress_element& e) {
-    const Eigen::VectorXd u = e.element.flexibility() * loads_;
     grain_.samples.clear();
-    for (const sbfem::stress_sample& s : sbfem::sampled_stresses(e.element, u, criterion_.sample_levels())) {
+    const std::vector<double> levels = criterion_.sample_levels();
+    if (levels.empty()) return;
+    const Eigen::VectorXd u = e.element.flexibility() * loads_;
+    for (const sbfem::stress_sample& s : sbfem::sampled_stresses(e.element, u, levels)) {
       grain_.samples.push_back({vec2(position + r * s.point), rotate_stress(s.stress, r)});
     }
   }
@@ -291,8 +294,8 @@ class stress_breakage {
   template <class Sim>
   bool time_step_allows(Sim& sim, const fragments<double>& f, double density, dem::grain_id id) {
     const double limit = sim.params().time_step_safety *
-                         std::min(predicted_critical_step(sim, f.children[0], density),
-                                  predicted_critical_step(sim, f.children[1], density));
+                         std::min(sim.critical_time_step(f.children[0], density),
+                                  sim.critical_time_step(f.children[1], density));
     if (!(sim.params().time_step > limit)) return true;
     switch (params_.on_unstable_fragments) {
       case time_step_rule::reduce_time_step:
@@ -305,24 +308,6 @@ class stress_breakage {
     }
     ++stats_.refused_time_step;
     return false;
-  }
-
-  // The host's per-grain limit 2 sqrt(min(m, I/r^2) / max(k_bound, k_t)) (simulation.hpp) for a
-  // grain not yet added.
-  template <class Sim>
-  static double predicted_critical_step(const Sim& sim, const geometry::polygon& child, double density) {
-    const vec2 c = geometry::centroid(child);
-    double r = 0, inradius = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < child.size(); ++i) {
-      const vec2 e = child.vertex(i + 1) - child[i];
-      r = std::max(r, (child[i] - c).norm());
-      inradius = std::min(inradius, cross<double>(child[i] - c, e) / e.norm());
-    }
-    const auto& cp = sim.params().contact;
-    const typename Sim::contact_law_type law{};
-    const double k = std::max(law.stiffness_bound(2 * r, inradius, cp), cp.tangential_stiffness);
-    const double m = std::min(geometry::mass(child, density), geometry::rotational_inertia(child, density) / (r * r));
-    return 2 * std::sqrt(m / k);
   }
 
   template <class Sim>

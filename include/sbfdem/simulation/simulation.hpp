@@ -319,6 +319,20 @@ class basic_simulation {
   // stiffness bound, tangential stiffness) (Cundall & Strack 1979; O'Sullivan & Bray 2004).
   // Infinite when there are no grains.
   S critical_time_step() const { return critical().first; }
+  // The critical step the grain `world_shape` of `density` would have if it were added (the same
+  // formula), so that a caller can check a grain before adding it (breakage checks fragments).
+  S critical_time_step(const polygon_type& world_shape, S density) const {
+    grain_type g;
+    const vector_type c = geometry::centroid(world_shape);
+    std::vector<vector_type> body;
+    body.reserve(world_shape.size());
+    for (const vector_type& v : world_shape) body.push_back(v - c);
+    g.body_shape = polygon_type::from_valid_ccw(std::move(body));
+    g.mass = geometry::mass(g.body_shape, density);
+    g.inertia = geometry::rotational_inertia(g.body_shape, density);
+    set_radii(g);
+    return grain_critical_step(g);
+  }
   // Throws numerical_error naming the limiting grain when Δt exceeds time_step_safety x the
   // critical step, unless auto_time_step is set (then Δt is lowered). Breakage calls it after
   // each split.
@@ -479,16 +493,22 @@ class basic_simulation {
       return critical_;
     std::pair<S, grain_id> best{std::numeric_limits<S>::infinity(), 0};
     for (const grain_type& g : grains_) {
-      const S k =
-          std::max(law_.stiffness_bound(S(2) * g.radius, g.inradius, c), c.tangential_stiffness);
-      const S m = std::min(g.mass, g.inertia / (g.radius * g.radius));
-      const S t = S(2) * std::sqrt(m / k);
+      const S t = grain_critical_step(g);
       if (t < best.first) best = {t, g.id};
     }
     critical_ = best;
     critical_for_ = c;
     critical_valid_ = true;
     return best;
+  }
+
+  // 2 sqrt(m_eff / k) of one grain (see critical_time_step).
+  S grain_critical_step(const grain_type& g) const {
+    const dem::contact_params<S>& c = params_.contact;
+    const S k =
+        std::max(law_.stiffness_bound(S(2) * g.radius, g.inradius, c), c.tangential_stiffness);
+    const S m = std::min(g.mass, g.inertia / (g.radius * g.radius));
+    return S(2) * std::sqrt(m / k);
   }
 
   // World vertices and bounding box of grain i from its body shape and pose.
