@@ -14,6 +14,7 @@
 #include "sbfdem/breakage/fragments.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/breakage/strength.hpp"
+#include "sbfdem/breakage/variant.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
@@ -246,4 +247,24 @@ TEST_CASE("sampled tensile criterion: the most stressed sample decides, and wher
   CHECK(d.stress.theta == doctest::Approx(pi / 2).epsilon(1e-15));  // sigma_1 along y there
   grain.samples.clear();  // without samples it is the centre criterion
   CHECK(b::tensile_sampled<double>{2e6}.evaluate(grain).value == doctest::Approx(0.5).epsilon(1e-15));
+}
+
+TEST_CASE("criterion_variant and split_rule_variant decide and cut exactly as the policy they hold") {
+  using any = b::criterion_variant<b::tensile_at_centre<>, b::tensile_sampled<>, b::mohr_coulomb<>>;
+  using any_rule = b::split_rule_variant<b::split_along_major_compression, b::split_at_shear_angle>;
+  static_assert(b::is_breakage_criterion_v<any> && b::is_split_rule_v<any_rule>);
+  const b::mohr_coulomb<> mc{2e6, 0.5, 1e6};
+  const auto grain = grain_stub(unit_square(), rotated(-1e6, -9e6, 0.3));
+  const b::decision<double> direct = mc.evaluate(grain), held = any{mc}.evaluate(grain);
+  CHECK(held.value == direct.value);  // bitwise: the variant only forwards
+  CHECK(held.mode == direct.mode);
+  CHECK(held.shear_angle == direct.shear_angle);
+  // Sample levels come from the held criterion; a centre criterion asks for none.
+  CHECK(any{b::tensile_sampled<>{1e6, {0.25, 0.75}}}.sample_levels() == std::vector<double>{0.25, 0.75});
+  CHECK(any{b::tensile_at_centre<>{1e6}}.sample_levels().empty());
+  const auto line = any_rule{b::split_at_shear_angle{}}.cut(grain, direct);
+  const auto expected = b::split_at_shear_angle{}.cut(grain, direct);
+  REQUIRE(line);
+  CHECK((line->direction - expected->direction).norm() == 0.0);
+  CHECK((line->point - expected->point).norm() == 0.0);
 }

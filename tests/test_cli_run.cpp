@@ -172,6 +172,55 @@ TEST_CASE(
 
 namespace {
 
+// The rows of a CSV file after its header, as numbers.
+std::vector<std::vector<double>> csv_rows(const fs::path& csv, std::string& header) {
+  std::ifstream in(csv);
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> r;
+    std::stringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) r.push_back(std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
+    "logged in breakage.csv") {
+  const fs::path out = out_dir("brazilian_disc");
+  const result r = sbfdem("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
+                          out.string() + "\"");
+  REQUIRE(r.status == 0);
+  const json s = read_json(out / "summary.json");
+  const json& b = s["breakage"];
+  CHECK(b["events"] == 1);
+  CHECK(s["grains"] == 2);
+  CHECK(b["elements_built"] == 3);  // the disc, then each half once it is checked
+  CHECK(b["time_step_reductions"] == 1);  // "reduce_time_step": the halves are stiffer
+  CHECK(s["time"].get<double>() == rel(0.003, 1e-3));  // the duration, at the lowered step
+  CHECK(std::abs(b["area_relative_change"].get<double>()) < 1e-12);
+  std::string header;
+  const std::vector<std::vector<double>> log = csv_rows(out / "breakage.csv", header);
+  CHECK(header.rfind("step,time,parent,child_a,child_b,", 0) == 0);
+  REQUIRE(log.size() == 1);
+  const std::vector<double>& e = log[0];
+  // Columns: sigma1 (14), sigma2 (15), criterion (16), mode (17), cut direction (20, 21).
+  CHECK(e[16] >= 1.0);
+  CHECK(e[16] < 1.001);                 // checked every step while loading slowly
+  CHECK(e[14] == rel(1e6, 1e-3));       // sigma_1 = sigma_t
+  CHECK(e[15] / e[14] == rel(-3.0, 0.05));  // Hondros: sigma_y / sigma_x = -3 at a disc's centre
+  CHECK(e[17] == 1);                    // tensile
+  CHECK(std::abs(e[20]) < std::sin(3.14159265358979 / 180));  // the cut is the loaded diameter
+  CHECK(e[9] == rel(e[10], 1e-9));      // mirror halves
+  CHECK(e[9] + e[10] == rel(e[8], 1e-12));
+}
+
+namespace {
+
 // Writes a variant of two_squares.json changed by `edit`, runs it, and returns the result; the
 // run must not have started (no summary).
 template <class Edit>
@@ -244,11 +293,48 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                 "time_step: missing");
   check_refused(refused("no_grains", [](json& s) { s["grains"] = json::array(); }),
                 "grains: expected a non-empty list of grains");
-  check_refused(refused("breakage",
-                        [](json& s) {
-                          s["breakage"] = {{"criterion", "rankine"}};
-                        }),
-                "breakage: reserved for the breakage model");
+}
+
+TEST_CASE("malformed breakage blocks are refused with a message naming the field") {
+  const json tensile = {{"type", "tensile"}, {"tensile_strength", 1e6}};
+  const auto with = [&](json b) { return [b](json& s) { s["breakage"] = b; }; };
+  check_refused(refused("br_not_object", with("rankine")),
+                "breakage: expected an object");
+  check_refused(refused("br_no_criterion", with(json::object())), "breakage.criterion: missing");
+  check_refused(refused("br_type", with({{"criterion", {{"type", "rankine"}}}})),
+                "breakage.criterion.type: unknown criterion \"rankine\"");
+  check_refused(refused("br_strength", with({{"criterion", {{"type", "tensile"}}}})),
+                "breakage.criterion.tensile_strength: missing");
+  check_refused(refused("br_negative",
+                        with({{"criterion", {{"type", "octahedral_shear"}, {"shear_strength", -1}}}})),
+                "breakage.criterion.shear_strength: must be > 0");
+  check_refused(
+      refused("br_foreign_key",
+              with({{"criterion", {{"type", "tensile"}, {"tensile_strength", 1e6}, {"cohesion", 1e6}}}})),
+      "breakage.criterion.cohesion: unknown field");
+  check_refused(refused("br_phi", with({{"criterion",
+                                         {{"type", "mohr_coulomb"},
+                                          {"cohesion", 1e6},
+                                          {"friction_angle_deg", 95},
+                                          {"tensile_cutoff", 1e6}}}})),
+                "breakage.criterion.friction_angle_deg: must be in [0, 90) [deg]");
+  check_refused(refused("br_weibull",
+                        with({{"criterion",
+                               {{"type", "tensile"}, {"tensile_strength", 1e6}, {"weibull", {{"random", true}}}}}})),
+                "breakage.criterion.weibull.modulus: missing");
+  check_refused(refused("br_rule", with({{"criterion", tensile}, {"split_rule", "zigzag"}})),
+                "breakage.split_rule: unknown split rule \"zigzag\"");
+  check_refused(refused("br_fraction",
+                        with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
+                "breakage.guards.min_area_fraction: must be in [0, 0.5)");
+  check_refused(refused("br_interval", with({{"criterion", tensile}, {"check_interval", 0}})),
+                "breakage.check_interval: expected an integer >= 1");
+  check_refused(refused("br_rule_ts", with({{"criterion", tensile}, {"time_step_rule", "shrink"}})),
+                "breakage.time_step_rule: expected \"refuse_split\"");
+  check_refused(refused("br_plane", with({{"criterion", tensile}, {"material", {{"plane", "3d"}}}})),
+                "breakage.material.plane: expected \"stress\" or \"strain\"");
+  check_refused(refused("br_order", with({{"criterion", tensile}, {"element_order", 11}})),
+                "breakage.element_order: expected an integer in [1, 10]");
 }
 
 TEST_CASE("invalid polygons are refused naming the grain") {

@@ -37,6 +37,11 @@ struct damped_traits : sbfdem::default_traits<> {
   using damping = dem::viscous_restitution;
 };
 
+struct combined_traits : sbfdem::default_traits<> {
+  using friction = dem::frictionless;
+  using damping = dem::viscous_and_local_damping;
+};
+
 // Two unit squares (m = 1000 kg/m) meeting face to face at relative speed 1 m/s; the flat contact
 // is a linear spring of stiffness K = k L^2 = k.
 template <class Sim>
@@ -77,6 +82,14 @@ TEST_CASE("head-on elastic impact: restitution 1 and the linear-spring contact d
 TEST_CASE("viscous damping set for e = 0.5 gives e = 0.5 within 1 %") {
   const head_on<sbfdem::basic_simulation<damped_traits>> h(0.5);
   CHECK(h.e == rel(0.5, 1e-2));
+}
+
+TEST_CASE("viscous_and_local_damping is exactly no damping at e = 1 and the dashpot at e < 1") {
+  // Bitwise: with restitution 1 the dashpot force is 0 and local damping (alpha = 0) is skipped.
+  const head_on<sbfdem::basic_simulation<combined_traits>> elastic(1.0), damped(0.5);
+  CHECK(elastic.e == head_on<sbfdem::basic_simulation<frictionless_traits>>(1.0).e);
+  CHECK(elastic.duration == head_on<sbfdem::basic_simulation<frictionless_traits>>(1.0).duration);
+  CHECK(damped.e == head_on<sbfdem::basic_simulation<damped_traits>>(0.5).e);
 }
 
 TEST_CASE("oblique impact of a square vertex on a wall, gross sliding: impulse theory within 2 %") {

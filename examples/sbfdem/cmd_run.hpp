@@ -1,8 +1,9 @@
 #pragma once
 // `sbfdem run SCENE.json [--out DIR]`: reads a scene (grains, walls, contact model, damping, time
 // step, duration, gravity, output cadence), refuses a malformed or unstable scene before it starts,
-// runs it, writes DIR/states.csv (per-grain states at the cadence), DIR/walls.csv and
-// DIR/summary.json, and prints the summary. The scene format is documented in README.md
+// runs it (with grain breakage when the scene has a "breakage" block), writes DIR/states.csv
+// (per-grain states at the cadence), DIR/walls.csv, DIR/breakage.csv (one row per breakage event)
+// and DIR/summary.json, and prints the summary. The scene format is documented in README.md
 // ("Scene runner").
 #include <cmath>
 #include <cstddef>
@@ -13,17 +14,25 @@
 #include <initializer_list>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
+#include "sbfdem/breakage/criteria.hpp"
+#include "sbfdem/breakage/model.hpp"
+#include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/breakage/variant.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
 #include "sbfdem/dem/narrow_phase.hpp"
 #include "sbfdem/geometry/polygon.hpp"
 #include "sbfdem/geometry/properties.hpp"
+#include "sbfdem/io/breakage_log.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 
@@ -105,8 +114,6 @@ inline vec2 point_or(const json& obj, const char* key, const std::string& path, 
 
 // ---- the scene ---------------------------------------------------------------------------------
 
-enum class damping_model { none, viscous, local };
-
 struct grain_spec {
   sbfdem::geometry::polygon shape;
   double density = 0;
@@ -122,6 +129,23 @@ struct wall_spec {
   std::optional<sbfdem::dem::servo_params<double>> servo;
 };
 
+namespace br = sbfdem::breakage;
+// Every criterion and split rule of the library, chosen at run time (one simulation type).
+using any_criterion = br::criterion_variant<br::tensile_at_centre<>, br::tensile_sampled<>,
+                                            br::mohr_coulomb<>, br::hoek_brown<>,
+                                            br::octahedral_shear<>>;
+using any_split_rule =
+    br::split_rule_variant<br::split_along_major_compression, br::split_at_shear_angle,
+                           br::split_by_failure_mode, br::split_through_loaded_contacts<>>;
+using breakage_model = br::stress_breakage<any_criterion, any_split_rule>;
+
+struct breakage_spec {
+  any_criterion criterion;
+  any_split_rule split_rule;
+  br::model_params params = br::default_model_params();
+  bool log = true;  // write breakage.csv
+};
+
 struct output_spec {
   std::optional<std::uint64_t> every;  // steps between rows
   std::optional<double> interval;      // or seconds between rows
@@ -133,11 +157,11 @@ struct scene {
   std::vector<wall_spec> walls;
   sbfdem::simulation_params<double> params = sbfdem::default_simulation_params<double>();
   bool auto_time_step = false;
-  damping_model damping = damping_model::none;
   std::optional<double> duration;
   std::optional<std::uint64_t> steps;
   double overlap_tolerance = 1e-3;  // largest initial overlap / smaller grain's area
   output_spec output;
+  std::optional<breakage_spec> breakage;  // absent: rigid grains, no S-element is ever built
 };
 
 inline grain_spec parse_grain(const json& j, const std::string& path) {
@@ -225,22 +249,18 @@ inline void parse_damping(const json& j, scene& s) {
   const json* m = find(j, "model");
   if (!m || !m->is_string() || (*m != "none" && *m != "viscous" && *m != "local"))
     fail("damping.model", "expected \"none\", \"viscous\" or \"local\"");
-  s.damping = *m == "viscous" ? damping_model::viscous
-              : *m == "local" ? damping_model::local
-                              : damping_model::none;
+  const bool viscous = *m == "viscous", local = *m == "local";
   const json* e = find(j, "restitution");
   const json* a = find(j, "coefficient");
-  if (e && s.damping != damping_model::viscous)
-    fail("damping.restitution", "only used by model \"viscous\"");
-  if (a && s.damping != damping_model::local)
-    fail("damping.coefficient", "only used by model \"local\"");
-  if (s.damping == damping_model::viscous) {
+  if (e && !viscous) fail("damping.restitution", "only used by model \"viscous\"");
+  if (a && !local) fail("damping.coefficient", "only used by model \"local\"");
+  if (viscous) {
     if (!e) fail("damping.restitution", "missing (model \"viscous\" needs e in (0, 1])");
     const double r = number_in(*e, "damping.restitution", 0, 1, "in (0, 1]");
     if (!(r > 0)) fail("damping.restitution", "must be in (0, 1], got 0");
     s.params.contact.restitution = r;
   }
-  if (s.damping == damping_model::local) {
+  if (local) {
     if (!a) fail("damping.coefficient", "missing (model \"local\" needs alpha in [0, 1))");
     s.params.contact.local_damping = number_in(*a, "damping.coefficient", 0, 0.999999, "in [0, 1)");
   }
@@ -260,13 +280,182 @@ inline void parse_output(const json& j, scene& s) {
   }
 }
 
-// Reserved for the breakage model (grain stress, criterion, split rule): this version of the
-// runner models rigid grains only, so the block must be absent or null.
-inline void parse_breakage(const json& j) {
-  if (!j.is_null())
-    fail("breakage",
-         "reserved for the breakage model, which `sbfdem run` does not read yet; "
-         "remove the block or set it to null");
+// ---- the breakage block ---------------------------------------------------------------------
+
+inline constexpr double degree = 3.14159265358979323846 / 180;
+
+inline const json& need(const json& obj, const char* key, const std::string& path,
+                        const char* what) {
+  const json* x = find(obj, key);
+  if (!x) fail(field(path, key), std::string("missing (") + what + ")");
+  return *x;
+}
+
+inline br::weibull_strength<double> parse_weibull(const json& j, const std::string& path) {
+  check_object(j, path, {"reference_size", "modulus", "random", "seed"});
+  br::weibull_strength<double> w;
+  if (const json* d = find(j, "reference_size"))
+    w.reference_size = number_in(*d, field(path, "reference_size"), 0, HUGE_VAL, ">= 0 [m]");
+  if (const json* r = find(j, "random")) {
+    if (!r->is_boolean()) fail(field(path, "random"), "expected true or false");
+    w.random = r->get<bool>();
+  }
+  if (const json* sd = find(j, "seed")) {
+    if (!sd->is_number_integer() || sd->get<std::int64_t>() < 0)
+      fail(field(path, "seed"), "expected an integer >= 0");
+    w.seed = sd->get<std::uint64_t>();
+  }
+  if (w.reference_size > 0 || w.random)
+    w.modulus = positive(need(j, "modulus", path, "the Weibull modulus m > 0"), field(path, "modulus"));
+  else if (const json* m = find(j, "modulus"))
+    w.modulus = positive(*m, field(path, "modulus"));
+  return w;
+}
+
+// {"type": ..., strengths in Pa, angles in degrees, "weibull": {...}}
+inline any_criterion parse_criterion(const json& j, const std::string& path) {
+  if (!j.is_object()) fail(path, "expected an object {\"type\": ..., ...}");
+  const json* t = find(j, "type");
+  const std::string types =
+      "\"tensile\", \"tensile_sampled\", \"mohr_coulomb\", \"hoek_brown\" or "
+      "\"octahedral_shear\"";
+  if (!t || !t->is_string()) fail(field(path, "type"), "expected " + types);
+  const std::string type = t->get<std::string>();
+  const auto weibull = [&] {
+    const json* w = find(j, "weibull");
+    return w ? parse_weibull(*w, field(path, "weibull")) : br::weibull_strength<double>{};
+  };
+  const auto pos = [&](const char* key, const char* what) {
+    return positive(need(j, key, path, what), field(path, key));
+  };
+  if (type == "tensile") {
+    check_object(j, path, {"type", "tensile_strength", "weibull"});
+    return {br::tensile_at_centre<>{pos("tensile_strength", "sigma_t [Pa]"), weibull()}};
+  }
+  if (type == "tensile_sampled") {
+    check_object(j, path, {"type", "tensile_strength", "levels", "weibull"});
+    br::tensile_sampled<> c;
+    c.tensile_strength = pos("tensile_strength", "sigma_t [Pa]");
+    if (const json* l = find(j, "levels")) {
+      if (!l->is_array() || l->empty())
+        fail(field(path, "levels"), "expected a non-empty list of xi in (0, 1]");
+      c.levels.clear();
+      for (std::size_t k = 0; k < l->size(); ++k)
+        c.levels.push_back(number_in((*l)[k], item(field(path, "levels"), k), 1e-12, 1, "in (0, 1]"));
+    }
+    c.weibull = weibull();
+    return {c};
+  }
+  if (type == "mohr_coulomb") {
+    check_object(j, path, {"type", "cohesion", "friction_angle_deg", "tensile_cutoff", "weibull"});
+    br::mohr_coulomb<> c;
+    c.cohesion = pos("cohesion", "c [Pa]");
+    c.friction_angle =
+        degree * number_in(need(j, "friction_angle_deg", path, "phi [deg]"),
+                           field(path, "friction_angle_deg"), 0, 89.999, "in [0, 90) [deg]");
+    c.tensile_cutoff = pos("tensile_cutoff", "the tensile strength [Pa]");
+    c.weibull = weibull();
+    return {c};
+  }
+  if (type == "hoek_brown") {
+    check_object(j, path, {"type", "sigma_ci", "m_b", "s", "a", "weibull"});
+    br::hoek_brown<> c;
+    c.sigma_ci = pos("sigma_ci", "the uniaxial compressive strength [Pa]");
+    c.m_b = pos("m_b", "the constant m_b > 0");
+    if (const json* x = find(j, "s")) c.s = number_in(*x, field(path, "s"), 1e-12, 1, "in (0, 1]");
+    if (const json* x = find(j, "a")) c.a = number_in(*x, field(path, "a"), 1e-12, 0.999999, "in (0, 1)");
+    c.weibull = weibull();
+    return {c};
+  }
+  if (type == "octahedral_shear") {
+    check_object(j, path, {"type", "shear_strength", "weibull"});
+    return {br::octahedral_shear<>{pos("shear_strength", "tau_f [Pa]"), weibull()}};
+  }
+  fail(field(path, "type"), "unknown criterion \"" + type + "\" (expected " + types + ")");
+}
+
+inline any_split_rule parse_split_rule(const json& j, const std::string& path) {
+  if (!j.is_string())
+    fail(path, "expected \"major_compression\", \"shear_angle\", \"failure_mode\" or "
+               "\"loaded_contacts\"");
+  const std::string r = j.get<std::string>();
+  if (r == "major_compression") return {br::split_along_major_compression{}};
+  if (r == "shear_angle") return {br::split_at_shear_angle{}};
+  if (r == "failure_mode") return {br::split_by_failure_mode{}};
+  if (r == "loaded_contacts") return {br::split_through_loaded_contacts<>{}};
+  fail(path, "unknown split rule \"" + r +
+                 "\" (expected \"major_compression\", \"shear_angle\", \"failure_mode\" or "
+                 "\"loaded_contacts\")");
+}
+
+inline void parse_guards(const json& j, br::fragment_guards<double>& g) {
+  const std::string path = "breakage.guards";
+  check_object(j, path, {"min_size", "min_area_fraction", "min_angle_deg", "min_edge_length"});
+  if (const json* x = find(j, "min_size"))
+    g.min_size = number_in(*x, field(path, "min_size"), 0, HUGE_VAL, ">= 0 [m]");
+  if (const json* x = find(j, "min_area_fraction"))
+    g.min_area_fraction =
+        number_in(*x, field(path, "min_area_fraction"), 0, 0.499999, "in [0, 0.5)");
+  if (const json* x = find(j, "min_angle_deg"))
+    g.min_angle = degree * number_in(*x, field(path, "min_angle_deg"), 0, 59.999, "in [0, 60) [deg]");
+  if (const json* x = find(j, "min_edge_length"))
+    g.min_edge_length = number_in(*x, field(path, "min_edge_length"), 0, HUGE_VAL, ">= 0 [m]");
+}
+
+inline void parse_grain_material(const json& j, sbfdem::sbfem::material& m) {
+  const std::string path = "breakage.material";
+  check_object(j, path, {"youngs_modulus", "poisson_ratio", "plane"});
+  if (const json* x = find(j, "youngs_modulus"))
+    m.youngs_modulus = positive(*x, field(path, "youngs_modulus"));
+  if (const json* x = find(j, "poisson_ratio"))
+    m.poisson_ratio = number_in(*x, field(path, "poisson_ratio"), -0.999999, 0.499999, "in (-1, 0.5)");
+  if (const json* x = find(j, "plane")) {
+    if (!x->is_string() || (*x != "stress" && *x != "strain"))
+      fail(field(path, "plane"), "expected \"stress\" or \"strain\"");
+    m.condition = *x == "strain" ? sbfdem::sbfem::plane::strain : sbfdem::sbfem::plane::stress;
+  }
+}
+
+inline br::time_step_rule parse_time_step_rule(const json& j) {
+  const char* path = "breakage.time_step_rule";
+  if (j == "refuse_split") return br::time_step_rule::refuse_split;
+  if (j == "mark_unbreakable") return br::time_step_rule::mark_unbreakable;
+  if (j == "reduce_time_step") return br::time_step_rule::reduce_time_step;
+  fail(path, "expected \"refuse_split\", \"mark_unbreakable\" or \"reduce_time_step\"");
+}
+
+inline int element_count(const json& j, const std::string& path, int hi) {
+  if (!j.is_number_integer() || j.get<std::int64_t>() < 1 || j.get<std::int64_t>() > hi)
+    fail(path, "expected an integer in [1, " + std::to_string(hi) + "]");
+  return j.get<int>();
+}
+
+// The breakage model (README, "Scene runner"): absent or null means rigid grains.
+inline std::optional<breakage_spec> parse_breakage(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  const std::string path = "breakage";
+  check_object(j, path,
+               {"criterion", "split_rule", "check_interval", "material", "element_order",
+                "elements_per_edge", "guards", "time_step_rule", "log"});
+  breakage_spec b;
+  b.criterion = parse_criterion(need(j, "criterion", path, "{\"type\": ..., strengths}"),
+                                field(path, "criterion"));
+  if (const json* r = find(j, "split_rule")) b.split_rule = parse_split_rule(*r, field(path, "split_rule"));
+  else b.split_rule = {br::split_by_failure_mode{}};
+  if (const json* k = find(j, "check_interval"))
+    b.params.check_interval = count(*k, field(path, "check_interval"));
+  if (const json* m = find(j, "material")) parse_grain_material(*m, b.params.material);
+  if (const json* o = find(j, "element_order"))
+    b.params.discretisation.element_order = element_count(*o, field(path, "element_order"), 10);
+  if (const json* n = find(j, "elements_per_edge"))
+    b.params.discretisation.elements_per_edge = element_count(*n, field(path, "elements_per_edge"), 64);
+  if (const json* g = find(j, "guards")) parse_guards(*g, b.params.guards);
+  if (const json* t = find(j, "time_step_rule")) b.params.on_unstable_fragments = parse_time_step_rule(*t);
+  if (const json* l = find(j, "log")) {
+    if (!l->is_boolean()) fail(field(path, "log"), "expected true or false");
+    b.log = l->get<bool>();
+  }
+  return b;
 }
 
 inline void parse_time(const json& j, scene& s) {
@@ -311,7 +500,7 @@ inline scene parse_scene(const json& j) {
   if (const json* o = find(j, "output")) parse_output(*o, s);
   if (const json* t = find(j, "initial_overlap_tolerance"))
     s.overlap_tolerance = number_in(*t, "initial_overlap_tolerance", 0, 1, "in [0, 1]");
-  if (const json* b = find(j, "breakage")) parse_breakage(*b);
+  if (const json* b = find(j, "breakage")) s.breakage = parse_breakage(*b);
   return s;
 }
 
@@ -428,6 +617,36 @@ void write_walls(sbfdem::io::csv_writer& out, const Sim& sim, std::uint64_t step
 }
 
 template <class Sim>
+double total_area(const Sim& sim) {
+  double a = 0;
+  for (const auto& g : sim.grains()) a += sbfdem::geometry::area(g.body_shape);
+  return a;
+}
+
+// The breakage counters, the area balance (splits keep the area to round-off) and the log.
+inline json breakage_json(const br::breakage_stats& st, double area0, double area,
+                          const sbfdem::io::breakage_log* log) {
+  static const char* const reasons[] = {"split", "below_comminution_limit", "misses", "sliver",
+                                        "sharp_angle", "short_edge"};
+  json refused = json::object();
+  for (std::size_t k = 1; k < st.refused.size(); ++k) refused[reasons[k]] = st.refused[k];
+  refused["time_step"] = st.refused_time_step;
+  refused["no_cut"] = st.no_cut;
+  return {{"events", st.events},
+          {"checks", st.checks},
+          {"elements_built", st.elements_built},
+          {"element_failures", st.element_failures},
+          {"stress_evaluations", st.stress_evaluations},
+          {"criterion_hits", st.criterion_hits},
+          {"refused", refused},
+          {"time_step_reductions", st.time_step_reductions},
+          {"area_initial", area0},
+          {"area_final", area},
+          {"area_relative_change", (area - area0) / area0},
+          {"log", log ? json(log->path()) : json(nullptr)}};
+}
+
+template <class Sim>
 json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0) {
   std::size_t with_walls = 0;
   for (const auto& c : sim.contacts()) with_walls += c.second.kind == sbfdem::dem::body_kind::wall;
@@ -464,8 +683,9 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
 
 // Builds the simulation, refuses it if unstable or overlapping, runs it and writes the outputs.
 template <class Traits>
-json run_scene(const scene& s, const std::filesystem::path& out_dir) {
-  sbfdem::basic_simulation<Traits> sim(s.params);
+json run_scene(const scene& s, const std::filesystem::path& out_dir,
+               typename Traits::breakage_model model) {
+  sbfdem::basic_simulation<Traits> sim(s.params, std::move(model));
   for (const grain_spec& g : s.grains)
     sim.add_grain(g.shape, g.density, g.material, g.velocity, g.angular_velocity);
   for (std::size_t k = 0; k < s.walls.size(); ++k) {
@@ -484,8 +704,13 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir) {
   }
   check_initial_overlaps(sim, s.overlap_tolerance);
   const double dt = sim.params().time_step;
+  // Steps at the initial time step (the cadence); a run given a duration lasts that long even when
+  // breakage lowers the time step.
   const std::uint64_t steps =
       s.steps ? *s.steps : static_cast<std::uint64_t>(std::ceil(*s.duration / dt - 1e-9));
+  const auto done = [&](std::uint64_t i) {
+    return s.steps ? i >= steps : sim.time() >= *s.duration - 1e-6 * sim.params().time_step;
+  };
   const std::uint64_t every =
       s.output.every      ? *s.output.every
       : s.output.interval ? std::max<std::uint64_t>(1, std::llround(*s.output.interval / dt))
@@ -500,35 +725,48 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir) {
                                {"step", "time", "id", "ax", "ay", "bx", "by", "vx", "vy", "fx",
                                 "fy", "normal_force", "contacts"});
   const sbfdem::dem::energy_account<double> e0 = sim.energy();
+  const double area0 = total_area(sim);
+  std::shared_ptr<sbfdem::io::breakage_log> log;
+  if constexpr (!std::is_same_v<typename Traits::breakage_model, sbfdem::no_breakage>) {
+    if (s.breakage->log) {
+      log = std::make_shared<sbfdem::io::breakage_log>((out_dir / "breakage.csv").string());
+      sim.breakage().observers().push_back([&sim, log](const br::breakage_event& e) { log->write(sim, e); });
+    }
+  }
   const auto write = [&](std::uint64_t step) {
     if (states) write_states(*states, sim, step);
     write_walls(walls, sim, step);
   };
   write(0);
-  for (std::uint64_t i = 1; i <= steps; ++i) {
+  for (std::uint64_t i = 1;; ++i) {
     sim.step();
-    if (i % every == 0 || i == steps) write(i);
+    if (done(i)) {
+      write(i);
+      break;
+    }
+    if (i % every == 0) write(i);
   }
-  const json summary = summary_json(sim, e0);
+  json summary = summary_json(sim, e0);
+  if constexpr (!std::is_same_v<typename Traits::breakage_model, sbfdem::no_breakage>)
+    summary["breakage"] = breakage_json(sim.breakage().stats(), area0, total_area(sim), log.get());
   std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
   return summary;
 }
 
-template <class Damping>
-struct traits : sbfdem::default_traits<> {
-  using damping = Damping;
+// The damping model is chosen by the parameters (restitution < 1, local_damping > 0), so two
+// simulation types serve every scene: rigid grains, and grains that break.
+struct rigid_traits : sbfdem::default_traits<> {
+  using damping = sbfdem::dem::viscous_and_local_damping;
+};
+struct breakage_traits : rigid_traits {
+  using breakage_model = run::breakage_model;
 };
 
 inline json run(const scene& s, const std::filesystem::path& out_dir) {
-  switch (s.damping) {
-    case damping_model::viscous:
-      return run_scene<traits<sbfdem::dem::viscous_restitution>>(s, out_dir);
-    case damping_model::local:
-      return run_scene<traits<sbfdem::dem::local_damping>>(s, out_dir);
-    case damping_model::none:
-      break;
-  }
-  return run_scene<traits<sbfdem::dem::no_damping>>(s, out_dir);
+  if (s.breakage)
+    return run_scene<breakage_traits>(
+        s, out_dir, breakage_model(s.breakage->criterion, s.breakage->split_rule, s.breakage->params));
+  return run_scene<rigid_traits>(s, out_dir, sbfdem::no_breakage{});
 }
 
 inline int command(int argc, char** argv) {
@@ -538,8 +776,9 @@ inline int command(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::cout
           << "usage: sbfdem run SCENE.json [--out DIR]\n"
-             "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json and\n"
-             "  prints the summary (DIR defaults to SCENE_out; format: README, Scene runner)\n";
+             "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json (and\n"
+             "  DIR/breakage.csv when the scene has a breakage block) and prints the summary\n"
+             "  (DIR defaults to SCENE_out; format: README, Scene runner)\n";
       return 0;
     }
     if (a == "--out" && i + 1 < argc)

@@ -2,7 +2,8 @@
 // sbfdem: everything in one include, for users (sbfdem's own headers never include this file).
 // One line per public header, sorted; the ctest `headers_umbrella` fails when one is missing.
 // Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
-// explicitly) and any detail/ directory (internals, pulled in by the headers that need them).
+// explicitly), any detail/ directory (internals, pulled in by the headers that need them) and
+// sbfdem/src.hpp (the compiled part of SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/criterion.hpp"
 #include "sbfdem/breakage/decision.hpp"
@@ -13,6 +14,8 @@
 #include "sbfdem/breakage/principal.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/breakage/strength.hpp"
+#include "sbfdem/breakage/variant.hpp"
+#include "sbfdem/core/config.hpp"
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
@@ -45,6 +48,7 @@
 #include "sbfdem/geometry/polygon.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/geometry/validate.hpp"
+#include "sbfdem/io/breakage_log.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/io/gnuplot.hpp"
 #include "sbfdem/io/progress.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Damping policies: none, contact viscous damping tuned to a restitution coefficient, Cundall's
-// local non-viscous damping (for quasi-static loading).
+// local non-viscous damping (for quasi-static loading), and both together.
 #include <cmath>
 #include <utility>
 
@@ -65,6 +65,20 @@ struct local_damping {
   template <class S>
   static S sign(S x) {
     return S((x > 0) - (x < 0));
+  }
+};
+
+// Both at once: the viscous contact dashpot (acting when restitution < 1) and local damping
+// (acting when local_damping > 0), so that a driver choosing its damping at run time instantiates
+// one simulation. With restitution = 1 and local_damping = 0 it is exactly no_damping.
+struct viscous_and_local_damping {
+  template <class S>
+  S contact_force(S m_eff, S k, S approach_velocity, const contact_params<S>& p) const {
+    return viscous_restitution{}.contact_force(m_eff, k, approach_velocity, p);
+  }
+  template <class S>
+  void body(point2<S>& f, S& t, const point2<S>& v, S w, const contact_params<S>& p) const {
+    if (p.local_damping > S(0)) local_damping{}.body(f, t, v, w, p);
   }
 };
 
