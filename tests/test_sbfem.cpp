@@ -420,10 +420,10 @@ TEST_CASE("stress field: the volume integral of the recovered stress equals the 
   const double ett = t.x() * t.x() * eps(0) + t.y() * t.y() * eps(1) + t.x() * t.y() * eps(2);
   CHECK(std::abs(ett - t.dot(du)) <= 1e-10 * du.norm());
   // Principal stresses: invariants and the direction.
-  const principal_stress ps = principal_stresses(voigt3<double>(3.0, -1.0, 2.0));
+  const sbfdem::principal_stress<double> ps = sbfdem::principal(voigt3<double>(3.0, -1.0, 2.0));
   CHECK(ps.sigma1 + ps.sigma2 == doctest::Approx(2.0).epsilon(1e-15));
   CHECK(ps.sigma1 * ps.sigma2 == doctest::Approx(-3.0 - 4.0).epsilon(1e-14));
-  const vec2 n(std::cos(ps.angle), std::sin(ps.angle));
+  const vec2 n = ps.major_direction();
   Eigen::Matrix2d s;
   s << 3, 2, 2, -1;
   CHECK((s * n - ps.sigma1 * n).norm() < 1e-14);

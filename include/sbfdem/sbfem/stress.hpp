@@ -1,7 +1,7 @@
 #pragma once
 // Displacement and stress recovery inside an S-element from its boundary displacements: at any
-// point, at the scaling centre, the volume average (Love formula), principal stresses, and a
-// sampled field for breakage criteria.
+// point, at the scaling centre, the volume average (Love formula), and a sampled field for
+// breakage criteria (principal stresses: core/principal.hpp).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,7 @@
 
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/core/principal.hpp"
 #include "sbfdem/sbfem/coefficients.hpp"
 #include "sbfdem/sbfem/element.hpp"
 
@@ -21,12 +22,6 @@ struct sector_point {
   int element = 0;
   double xi = 0.0;
   double eta = 0.0;
-};
-
-struct principal_stress {
-  double sigma1 = 0.0;  // major (most tensile)
-  double sigma2 = 0.0;  // minor
-  double angle = 0.0;   // of the sigma1 direction from the x axis [rad]
 };
 
 namespace detail {
@@ -184,12 +179,6 @@ inline voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f)
 inline voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u) {
   detail::check_displacements(el, u, "S-element displacements");
   return love_stress(el, el.stiffness() * u);
-}
-
-// sigma_1,2 = (sx + sy)/2 +- sqrt(((sx - sy)/2)^2 + t^2), angle = atan2(2t, sx - sy)/2 (method.md §1).
-inline principal_stress principal_stresses(const voigt3<double>& s) {
-  const double c = 0.5 * (s(0) + s(1)), r = std::hypot(0.5 * (s(0) - s(1)), s(2));
-  return {c + r, c - r, 0.5 * std::atan2(2.0 * s(2), s(0) - s(1))};
 }
 
 struct stress_sample {
