@@ -93,16 +93,32 @@ small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
 
 // Swaps the adjacent diagonal blocks of sizes p, q at offset `off` of the quasi-triangular t,
 // updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
+// The s x s rotation (s <= 4) is applied a column (row) at a time through fixed-capacity vectors:
+// no heap allocation and no dense-product dispatch per swap, which dominate at this size.
 inline void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
+  using block4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using column4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  using row4 = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 4>;
   const Eigen::Index m = t.rows(), s = p + q;
   const small_block x =
       small_sylvester(t.block(off, off, p, p), t.block(off + p, off + p, q, q), t.block(off, off + p, p, q));
-  Eigen::MatrixXd g(s, q);
-  g << -x, Eigen::MatrixXd::Identity(q, q);
-  const Eigen::MatrixXd qs = Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ();
-  t.block(off, off, s, m - off) = qs.transpose() * t.block(off, off, s, m - off);
-  t.block(0, off, off + s, s) = t.block(0, off, off + s, s) * qs;
-  u.middleCols(off, s) = u.middleCols(off, s) * qs;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2> g(s, q);
+  g.topRows(p) = -x;
+  g.bottomRows(q).setIdentity();
+  const block4 qs = Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2>>(g)
+                        .householderQ();
+  for (Eigen::Index j = off; j < m; ++j) {
+    const column4 c = qs.transpose() * t.col(j).segment(off, s);
+    t.col(j).segment(off, s) = c;
+  }
+  const auto rotate_rows = [&](Eigen::MatrixXd& a, Eigen::Index rows) {
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const row4 r = a.row(i).segment(off, s) * qs;
+      a.row(i).segment(off, s) = r;
+    }
+  };
+  rotate_rows(t, off + s);
+  rotate_rows(u, u.rows());
   t.block(off + q, off, p, q).setZero();
 }
 
