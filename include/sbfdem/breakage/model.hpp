@@ -48,8 +48,9 @@ enum class time_step_rule {
   reduce_time_step,  // split, then lower the time step to the new stable limit
 };
 
-// Stages of a stress check, for a benchmark's profiler (the library never reads a clock).
-enum class stage : std::size_t { contacts, elements, stress, criterion, split, count };
+// Stages of a stress check, for a benchmark's profiler (the library never reads a clock): `check`
+// spans a whole checking step (it contains the others, splits included).
+enum class stage : std::size_t { contacts, elements, stress, criterion, split, check, count };
 
 // Requirement of a profiler: begin(stage) and end(stage). The default compiles to nothing.
 struct no_profiler {
@@ -123,21 +124,30 @@ class stress_breakage {
   void after_step(Sim& sim) {
     if (++steps_ % params_.check_interval != 0) return;
     ++stats_.checks;
+    profiler_.begin(stage::check);
     profiler_.begin(stage::contacts);
     gather_contacts(sim);
     profiler_.end(stage::contacts);
     ids_.clear();
     for (const auto& g : sim.grains()) ids_.push_back(g.id);
     for (const dem::grain_id id : ids_) check_grain(sim, id);
+    profiler_.end(stage::check);
   }
 
   // The stress of one grain from the contacts of the last step (world frame), exposed so tests
   // and post-processing see what the criterion sees. Builds the grain's S-element if needed.
   template <class Sim>
   loaded_grain<double> load(Sim& sim, dem::grain_id id) {
+    std::optional<loaded_grain<double>> g = try_load(sim, id);
+    if (!g) throw numerical_error("grain " + std::to_string(id) + ": its S-element cannot be built");
+    return *std::move(g);
+  }
+  // The same, or nothing when the grain's S-element cannot be built (for output of every grain).
+  template <class Sim>
+  std::optional<loaded_grain<double>> try_load(Sim& sim, dem::grain_id id) {
     gather_contacts(sim);
     const stress_element* e = element_for(sim.grain(id));
-    if (!e) throw numerical_error("grain " + std::to_string(id) + ": its S-element cannot be built");
+    if (!e) return std::nullopt;
     return loaded(sim, id, *e);
   }
 

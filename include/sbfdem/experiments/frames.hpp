@@ -24,18 +24,20 @@ struct grain_stress_report {
 
 namespace detail {
 template <class Model, class Sim>
-using load_t = decltype(std::declval<Model&>().load(std::declval<Sim&>(), dem::grain_id{}));
+using try_load_t = decltype(std::declval<Model&>().try_load(std::declval<Sim&>(), dem::grain_id{}));
 }  // namespace detail
 
 // The stress and criterion value of grain `id` as the breakage model sees them (zero without a
-// stress-based breakage model: nothing is computed then).
+// stress-based breakage model, and for a grain whose S-element cannot be built: nothing is
+// computed then).
 template <class Simulation>
 grain_stress_report stress_report(Simulation& sim, dem::grain_id id) {
   using model = typename Simulation::breakage_model;
-  if constexpr (is_detected_v<detail::load_t, model, Simulation>) {
-    const auto lg = sim.breakage().load(sim, id);
-    const auto p = breakage::principal(lg.centre_stress);
-    return {p.sigma1, p.sigma2, double(sim.breakage().criterion().evaluate(lg).value)};
+  if constexpr (is_detected_v<detail::try_load_t, model, Simulation>) {
+    const auto lg = sim.breakage().try_load(sim, id);
+    if (!lg) return {};
+    const auto p = breakage::principal(lg->centre_stress);
+    return {p.sigma1, p.sigma2, double(sim.breakage().criterion().evaluate(*lg).value)};
   } else {
     return {};
   }
