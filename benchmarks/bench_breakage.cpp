@@ -31,8 +31,8 @@ constexpr double pi = 3.14159265358979323846;
 // Accumulated wall time per stage of the DEM step and of the stress checks.
 struct stage_clock {
   using clock = std::chrono::steady_clock;
-  std::array<double, 9> seconds{};  // DEM stages 0..3, then the breakage stages
-  std::array<clock::time_point, 9> started{};
+  std::array<double, 10> seconds{};  // DEM stages 0..3, then the breakage stages
+  std::array<clock::time_point, 10> started{};
   void begin(sbfdem::dem::stage s) { started[std::size_t(s)] = clock::now(); }
   void end(sbfdem::dem::stage s) { add(std::size_t(s)); }
   void begin(b::stage s) { started[4 + std::size_t(s)] = clock::now(); }

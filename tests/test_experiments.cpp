@@ -8,6 +8,7 @@
 #include "sbfdem/experiments/granular_measures.hpp"
 #include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
+#include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/geometry/validate.hpp"
 
 namespace ex = sbfdem::experiments;
@@ -148,6 +149,40 @@ TEST_CASE("specimen: tiles the box, convex CCW cells, within the grading, reprod
   sp.seed = 7;
   CHECK(other.grains[0].vertices() != s.grains[0].vertices());
   }
+}
+
+TEST_CASE("loose specimen: the porosity asked for, the same grains spread and turned, none overlapping") {
+  ex::specimen_params sp = small_specimen(5);
+  const ex::specimen dense = ex::generate_voronoi_specimen(sp);
+  sp.initial_porosity = 0.45;
+  const ex::specimen s = ex::generate_voronoi_specimen(sp);
+  CHECK(s.porosity == doctest::Approx(0.45).epsilon(1e-12));
+  // The box grows by 1/s: (1 - 0.45) W' H' = (1 - n_dense) W H, with the same aspect ratio.
+  CHECK(s.width * s.height * 0.55 == doctest::Approx(dense.box_area * (1 - dense.porosity)).epsilon(1e-12));
+  CHECK(s.width / s.height == doctest::Approx(sp.width / sp.height).epsilon(1e-14));
+  REQUIRE(s.grains.size() == dense.grains.size());
+  std::size_t turned = 0;
+  for (std::size_t i = 0; i < s.grains.size(); ++i) {
+    CHECK(g::area(s.grains[i]) == doctest::Approx(g::area(dense.grains[i])).epsilon(1e-12));  // same grading
+    const vec2 e0 = dense.grains[i][1] - dense.grains[i][0], e1 = s.grains[i][1] - s.grains[i][0];
+    turned += std::abs(std::atan2(sbfdem::cross<double>(e0, e1), e0.dot(e1))) > 0.1;
+    for (const vec2& v : s.grains[i]) {
+      CHECK(v.x() >= 0);
+      CHECK(v.y() >= 0);
+      CHECK(v.x() <= s.width);
+      CHECK(v.y() <= s.height);
+    }
+    for (std::size_t j = 0; j < i; ++j) CHECK(g::overlap(s.grains[i], s.grains[j]).area == 0.0);
+  }
+  CHECK(turned > s.grains.size() / 2);  // most turned by more than 0.1 rad (the rest had no room)
+  const ex::specimen again = ex::generate_voronoi_specimen(sp);
+  CHECK(again.grains.back().vertices() == s.grains.back().vertices());
+  CHECK_THROWS_WITH_AS(ex::generate_voronoi_specimen([&] {
+                         ex::specimen_params bad = sp;
+                         bad.initial_porosity = 0.7;
+                         return bad;
+                       }()),
+                       doctest::Contains("specimen.initial_porosity"), sbfdem::invalid_parameter);
 }
 
 TEST_CASE("Laguerre cells follow the target grading more closely than plain Voronoi cells") {

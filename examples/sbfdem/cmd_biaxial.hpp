@@ -1,6 +1,8 @@
 // `sbfdem biaxial [CONFIG.json]`: the biaxial test (with a parametric study over several sigma3
 // when test.confining_stresses lists them), writing CSV, VTK and PNG files and a summary.
 #pragma once
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,11 +22,15 @@ struct biaxial_config {
   experiments::breakage_settings breakage{};
   std::vector<double> confining_stresses;  // a parametric study when not empty [Pa]
 
-  // The main job: ~500 grains of 10-40 mm, sigma3 = 500 kPa, breakage on, to 10 % axial strain.
+  // The main job: ~500 grains of 10-40 mm generated loose (porosity 0.3: spread and turned, see
+  // voronoi_specimen.hpp) and consolidated with fast servo walls, sigma3 = 500 kPa, breakage on,
+  // to 10 % axial strain.
   static experiments::biaxial_params default_test() {
     experiments::biaxial_params p;
     p.specimen.width = 0.25;
     p.specimen.height = 0.5;
+    p.specimen.initial_porosity = 0.3;
+    p.consolidation.max_wall_speed = 1.0;
     return p;
   }
 };
@@ -70,6 +76,8 @@ void visit(V& v, biaxial_config& c) {
     s.field("seed_fill", p.specimen.seed_fill);
     s.field("seed", p.specimen.seed);
     s.field("max_passes", p.specimen.max_passes);
+    s.field("initial_porosity", p.specimen.initial_porosity);
+    s.field("max_rotation_deg", p.specimen.max_rotation_deg);
     s.choice("tessellation", p.specimen.tessellation,
              {{"laguerre", experiments::tessellation::laguerre}, {"voronoi", experiments::tessellation::voronoi}});
   });
@@ -105,6 +113,19 @@ void visit(V& v, biaxial_config& c) {
 }
 
 namespace detail {
+// Steps (consolidation + shearing) per second of their wall time.
+inline double steps_per_second(const experiments::biaxial_result& r) {
+  const double t = r.times.consolidation + r.times.shearing;
+  return t > 0 ? double(r.consolidation_steps + r.shearing_steps) / t : 0.0;
+}
+
+// Peak resident memory of this process so far (getrusage; Linux reports KiB).
+inline double peak_memory_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
 inline json summary_json(const experiments::biaxial_result& r) {
   return {{"confining_stress_Pa", r.confining_stress}, {"peak_q_Pa", r.peak_q}, {"axial_strain_at_peak", r.peak_axial_strain},
           {"peak_friction_angle_deg", r.peak_friction_angle}, {"final_friction_angle_deg", r.final_friction_angle},
@@ -116,20 +137,29 @@ inline json summary_json(const experiments::biaxial_result& r) {
           {"max_inertial_number", r.max_inertial_number}, {"grain_area_initial_m2", r.area_initial},
           {"grain_area_final_m2", r.area_final}, {"warnings", r.warnings},
           {"seconds", {{"specimen", r.times.specimen}, {"consolidation", r.times.consolidation},
-                       {"shearing", r.times.shearing}, {"output", r.times.output}}}};
+                       {"shearing", r.times.shearing}, {"output", r.times.output}}},
+          {"seconds_by_work", {{"dem", r.times.dem}, {"stress_checks", r.times.stress_checks},
+                               {"breakage", r.times.breakage}, {"output", r.times.output},
+                               {"other", r.times.other}}},
+          {"steps_per_second", steps_per_second(r)},
+          {"peak_memory_MB", peak_memory_mb()}};
 }
 
 inline void print_summary(std::ostream& out, const experiments::biaxial_result& r) {
-  char buf[512];
+  char buf[768];
   std::snprintf(buf, sizeof buf,
                 "sigma3 = %.0f kPa: peak q = %.1f kPa at eps_a = %.2f %%, peak friction angle = %.1f deg "
                 "(%.1f deg at the end)\n  breakage events = %zu, grains %zu -> %zu, Hardin B_r = %.4f, Einav B = %.4f, "
                 "max inertial number = %.1e\n  porosity %.3f (specimen) %.3f (consolidated), %zu + %zu steps, "
-                "%.1f s consolidation + %.1f s shearing + %.1f s output\n",
+                "%.1f s consolidation + %.1f s shearing + %.1f s output\n"
+                "  by work: DEM %.1f s, stress checks %.1f s, breakage %.2f s, output %.1f s, other %.1f s; "
+                "%.0f steps/s, peak memory %.0f MB\n",
                 r.confining_stress / 1e3, r.peak_q / 1e3, 100 * r.peak_axial_strain, r.peak_friction_angle,
                 r.final_friction_angle, r.breakage_events, r.initial_grains, r.final_grains, r.hardin_br, r.einav_b,
                 r.max_inertial_number, r.specimen_porosity, r.consolidated_porosity, r.consolidation_steps,
-                r.shearing_steps, r.times.consolidation, r.times.shearing, r.times.output);
+                r.shearing_steps, r.times.consolidation, r.times.shearing, r.times.output, r.times.dem,
+                r.times.stress_checks, r.times.breakage, r.times.output, r.times.other, steps_per_second(r),
+                peak_memory_mb());
   out << buf;
   for (const std::string& w : r.warnings) out << "  warning: " << w << "\n";
 }

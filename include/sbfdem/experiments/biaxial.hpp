@@ -14,9 +14,11 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/dem/params.hpp"
 #include "sbfdem/experiments/breakage_indices.hpp"
@@ -25,6 +27,7 @@
 #include "sbfdem/experiments/granular_measures.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/experiments/psd.hpp"
+#include "sbfdem/experiments/stage_timer.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/io/gnuplot.hpp"
@@ -102,9 +105,13 @@ struct psd_snapshot {
   grading psd;
 };
 
-// Wall-clock seconds by stage.
+// Wall-clock seconds by stage: the protocol's stages, and the same time by kind of work (DEM
+// steps, stress checks, breakage splits, output; "other" is the rest: servo, records, checks of
+// the consolidation criteria). The work split needs the stage_timer profilers of biaxial_traits
+// and default_breakage_model; with other traits its entries stay 0.
 struct stage_times {
   double specimen = 0, consolidation = 0, shearing = 0, output = 0;
+  double dem = 0, stress_checks = 0, breakage = 0, other = 0;
 };
 
 struct biaxial_result {
@@ -177,7 +184,7 @@ class biaxial_cell {
   biaxial_cell(const biaxial_params& bp, const specimen& sp, typename Traits::breakage_model model)
       : bp_(bp), sim_(make_params(bp), std::move(model)), lineage_(std::make_shared<lineage>()) {
     for (const geometry::polygon& g : sp.grains) sim_.add_grain(g, bp.density);
-    const double w = bp.specimen.width, h = bp.specimen.height;
+    const double w = sp.width, h = sp.height;
     walls_[bottom] = sim_.add_half_plane(vec2(0, 0), vec2(1, 0));
     walls_[right] = sim_.add_half_plane(vec2(w, 0), vec2(w, 1));
     walls_[top] = sim_.add_half_plane(vec2(1, h), vec2(0, h));
@@ -282,10 +289,21 @@ class biaxial_cell {
 };
 }  // namespace detail
 
-// Rigid grains, Cundall's local damping for the quasi-static loading, no breakage.
+// Rigid grains, Cundall's local damping for the quasi-static loading, no breakage; the DEM stages
+// timed for the report.
 struct biaxial_traits : default_traits<> {
   using damping = dem::local_damping;
+  using profiler = stage_timer;
 };
+
+namespace detail {
+template <class M>
+using profiler_ref_t = decltype(std::declval<M&>().profiler());
+template <class M, bool = is_detected_v<profiler_ref_t, M>>
+inline constexpr bool timed_by_stage_v = false;
+template <class M>
+inline constexpr bool timed_by_stage_v<M, true> = std::is_same_v<profiler_ref_t<M>, stage_timer&>;
+}  // namespace detail
 
 // The same with the default breakage model (breakage_settings.hpp).
 struct breakable_biaxial_traits : biaxial_traits {
@@ -454,6 +472,7 @@ class biaxial_test {
     r.area_final = cell_.grain_area();
     r.breakage_events = cell_.lin().events;
     r.time_step = cell_.sim().params().time_step;
+    work_split(r.times);
     for (const biaxial_record& x : r.records) {
       if (x.q > r.peak_q) {
         r.peak_q = x.q;
@@ -472,6 +491,19 @@ class biaxial_test {
                            detail::fixed(bp_.inertial_limit, 5) + ": not quasi-static, lower strain_rate");
     }
     write_outputs();
+  }
+
+  // DEM, stress checks and splits from the profilers; the rest of consolidation + shearing is "other".
+  void work_split(stage_times& t) {
+    auto& sim = cell_.sim();
+    if constexpr (detail::timed_by_stage_v<typename detail::biaxial_cell<Traits>::simulation_type>) {
+      t.dem = sim.profiler().dem_seconds();
+    }
+    if constexpr (detail::timed_by_stage_v<typename Traits::breakage_model>) {
+      t.stress_checks = sim.breakage().profiler().check_seconds();
+      t.breakage = sim.breakage().profiler().split_seconds();
+    }
+    t.other = std::max(0.0, t.consolidation + t.shearing - t.dem - t.stress_checks - t.breakage);
   }
 
   void write_outputs() {

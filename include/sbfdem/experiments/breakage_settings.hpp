@@ -11,11 +11,13 @@
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/experiments/stage_timer.hpp"
 
 namespace sbfdem::experiments {
 
+// Timed by stage_timer (whole stress checks and splits), for the experiments' stage report.
 using default_breakage_model =
-    breakage::stress_breakage<breakage::mohr_coulomb<>, breakage::split_by_failure_mode>;
+    breakage::stress_breakage<breakage::mohr_coulomb<>, breakage::split_by_failure_mode, stage_timer>;
 
 struct breakage_settings {
   bool enabled = true;

@@ -5,6 +5,11 @@
 // reached by the seed density (random sequential addition of discs sized from the grading) and by
 // merging cells that are too small into their neighbours (removing their seed) and splitting cells
 // that are too large (two seeds); then each cell is shrunk by half a gap so neighbours do not touch.
+// A tessellation has no voids and, compressed, closes up again like a puzzle. For a loose
+// specimen (initial_porosity) the grains are spread apart (centroids scaled away from the box
+// origin, which keeps convex neighbours disjoint: each pair moves apart along the normal of a
+// line separating them) over a box grown to the porosity asked for, and each is turned by a random
+// angle (halved while it would overlap): consolidation then makes a disordered packing.
 #include <boost/polygon/voronoi.hpp>
 
 #include <algorithm>
@@ -43,6 +48,12 @@ struct specimen_params {
   double seed_fill = 0.5;    // area fraction of the seed discs placed by sequential addition [-]
   std::uint64_t seed = 1;    // random seed: the same seed gives the same specimen, bitwise
   int max_passes = 40;       // merge/split passes to bring every cell within the grading
+  // 0: the tessellation (porosity from the gap only). Otherwise the porosity [-] of the generated
+  // specimen: the box grows by 1/s per side, the grains (shapes and grading unchanged) spread with
+  // it and turn by a random angle within +-max_rotation_deg (halved while it would overlap).
+  // From about 0.45 on, most grains have room for any orientation.
+  double initial_porosity = 0;
+  double max_rotation_deg = 180;
   experiments::tessellation tessellation = experiments::tessellation::laguerre;
 };
 
@@ -50,7 +61,8 @@ struct specimen_params {
 struct specimen {
   std::vector<geometry::polygon> cells;   // the tessellation: tiles the box exactly
   std::vector<geometry::polygon> grains;  // the cells shrunk by gap/2 on every side
-  double box_area = 0;                    // [m^2]
+  double width = 0, height = 0;           // the box the grains fill: [0, width] x [0, height] [m]
+  double box_area = 0;                    // width x height [m^2]
   double porosity = 0;                    // 1 - (grain area)/(box area) [-]
   grading cell_grading;                   // achieved grading of the cells at 9 log sieves
   std::size_t out_of_grading = 0;         // cells still outside [d_min, d_max] after the passes
@@ -225,7 +237,73 @@ inline void validate(const specimen_params& sp) {
   if (!(sp.gap >= 0 && sp.gap < 0.25 * d_min)) throw invalid_parameter("specimen.gap: must be within [0, d_min/4) [m]");
   if (!(sp.seed_fill > 0 && sp.seed_fill < 0.6)) throw invalid_parameter("specimen.seed_fill: must be within (0, 0.6)");
   if (sp.max_passes < 0) throw invalid_parameter("specimen.max_passes: must be >= 0");
+  if (!(sp.initial_porosity >= 0 && sp.initial_porosity < 0.6))
+    throw invalid_parameter("specimen.initial_porosity: must be within [0, 0.6) (0: the tessellation)");
+  if (!(sp.max_rotation_deg >= 0 && sp.max_rotation_deg <= 180))
+    throw invalid_parameter("specimen.max_rotation_deg: must be within [0, 180] [deg]");
 }
+
+namespace detail {
+// The polygon p turned by `angle` about its centroid.
+inline geometry::polygon turned(const geometry::polygon& p, double angle) {
+  const vec2 c = geometry::centroid(p);
+  const mat2 r = rotation(angle);
+  std::vector<vec2> v;
+  v.reserve(p.size());
+  for (const vec2& x : p) v.push_back(c + r * (x - c));
+  return geometry::polygon::from_valid_ccw(std::move(v));
+}
+
+// Whether grain i of `grains` (boxes in `lo`, `hi`) overlaps another or leaves [0, w] x [0, h].
+inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std::vector<vec2>& lo,
+                         const std::vector<vec2>& hi, std::size_t i, double w, double h) {
+  if (lo[i].x() < 0 || lo[i].y() < 0 || hi[i].x() > w || hi[i].y() > h) return true;
+  for (std::size_t j = 0; j < grains.size(); ++j) {
+    if (j == i || lo[j].x() > hi[i].x() || hi[j].x() < lo[i].x() || lo[j].y() > hi[i].y() ||
+        hi[j].y() < lo[i].y())
+      continue;
+    if (geometry::overlap(grains[i], grains[j]).area > 0) return true;
+  }
+  return false;
+}
+
+// Spreads the grains over a box grown by 1/s (s^2 = (1 - target) / (1 - porosity now)) and turns
+// each by a random angle, halved while it would overlap (after 6 tries it stays unturned).
+inline void loosen(const specimen_params& sp, std::mt19937_64& rng, specimen& out) {
+  double grain_area = 0;
+  for (const geometry::polygon& g : out.grains) grain_area += geometry::area(g);
+  const double porosity = 1 - grain_area / out.box_area;
+  if (!(sp.initial_porosity > porosity)) return;  // the gap alone already leaves that much void
+  const double grow = std::sqrt((1 - porosity) / (1 - sp.initial_porosity));
+  out.width *= grow;
+  out.height *= grow;
+  out.box_area = out.width * out.height;
+  std::vector<vec2> lo(out.grains.size()), hi(out.grains.size());
+  const auto bound = [&](std::size_t i) {
+    lo[i] = hi[i] = out.grains[i][0];
+    for (const vec2& x : out.grains[i]) lo[i] = lo[i].cwiseMin(x), hi[i] = hi[i].cwiseMax(x);
+  };
+  for (std::size_t i = 0; i < out.grains.size(); ++i) {
+    const vec2 shift = (grow - 1) * geometry::centroid(out.grains[i]);
+    std::vector<vec2> v(out.grains[i].begin(), out.grains[i].end());
+    for (vec2& x : v) x += shift;
+    out.grains[i] = geometry::polygon::from_valid_ccw(std::move(v));
+    bound(i);
+  }
+  const double max_turn = sp.max_rotation_deg * 3.14159265358979323846 / 180;
+  for (std::size_t i = 0; i < out.grains.size(); ++i) {
+    const geometry::polygon straight = out.grains[i];
+    double angle = (2 * uniform01(rng) - 1) * max_turn;
+    for (int tries = 0; tries < 6 && angle != 0; ++tries, angle /= 2) {
+      out.grains[i] = turned(straight, angle);
+      bound(i);
+      if (!overlaps_any(out.grains, lo, hi, i, out.width, out.height)) break;
+      out.grains[i] = straight;
+      bound(i);
+    }
+  }
+}
+}  // namespace detail
 
 // Generates a specimen (see the file comment). Throws invalid_parameter naming the bad field.
 inline specimen generate_voronoi_specimen(const specimen_params& sp) {
@@ -267,14 +345,16 @@ inline specimen generate_voronoi_specimen(const specimen_params& sp) {
     seeds.swap(next);
     r.swap(next_r);
   }
+  out.width = sp.width;
+  out.height = sp.height;
   out.box_area = sp.width * sp.height;
-  double grain_area = 0;
   for (const geometry::polygon& c : out.cells) {
     geometry::polygon g = offset_inward(c, 0.5 * sp.gap);
-    if (g.empty()) continue;
-    grain_area += geometry::area(g);
-    out.grains.push_back(std::move(g));
+    if (!g.empty()) out.grains.push_back(std::move(g));
   }
+  if (sp.initial_porosity > 0) detail::loosen(sp, rng, out);
+  double grain_area = 0;
+  for (const geometry::polygon& g : out.grains) grain_area += geometry::area(g);
   out.porosity = 1 - grain_area / out.box_area;
   out.cell_grading = psd_by_area(size_samples(out.cells), log_sieves(d_min, d_max, 9));
   for (std::size_t i = 0; i < out.cell_grading.sizes.size(); ++i) {
