@@ -27,4 +27,12 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   endif()
 endforeach()
 
+# With no timing history (a fresh build), ctest -j starts the costliest tests first so that the
+# long ones overlap instead of finishing last.
+foreach(slow IN ITEMS sbfem experiments_biaxial breakage_model)
+  if(TEST ${slow})
+    set_tests_properties(${slow} PROPERTIES COST 50)
+  endif()
+endforeach()
+
 include(package_tests.cmake OPTIONAL)

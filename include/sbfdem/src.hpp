@@ -7,4 +7,7 @@
 #error "<sbfdem/src.hpp> is only for programs built with SBFDEM_SEPARATE_COMPILATION (see sbfdem/core/config.hpp)"
 #endif
 
+#include "sbfdem/breakage/impl/grain_stress.ipp"
 #include "sbfdem/sbfem/impl/element.ipp"
+#include "sbfdem/sbfem/impl/quasi_static.ipp"
+#include "sbfdem/sbfem/impl/stress.ipp"

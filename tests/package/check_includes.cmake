@@ -3,7 +3,8 @@
 # - include/sbfdem/sbfdem.hpp includes every public header (all but sbfdem/testing/, any
 #   detail/ directory and sbfdem/src.hpp, the compiled part of SBFDEM_SEPARATE_COMPILATION), so a
 #   new header cannot be forgotten;
-# - no library header includes the umbrella, nlohmann/json (CLI only), or doctest (testing/ only).
+# - no library header includes the umbrella, nlohmann/json (CLI only), or doctest (testing/ only);
+# - every function a kernel file (impl/*.ipp) defines is SBFDEM_DECL, inline or a template.
 cmake_minimum_required(VERSION 3.25)
 file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.hpp)
 file(STRINGS ${INCLUDE_DIR}/sbfdem/sbfdem.hpp umbrella_lines REGEX "^#include ")
@@ -33,6 +34,22 @@ foreach(h IN LISTS headers)
      AND NOT h IN_LIST included)
     list(APPEND problems "sbfdem/sbfdem.hpp misses ${h}: add #include \"${h}\" (sorted)")
   endif()
+endforeach()
+
+# Every namespace-scope function defined in a kernel file (impl/*.ipp) is SBFDEM_DECL (inline in
+# the header-only mode, so two translation units may include it), inline or a template.
+file(GLOB_RECURSE kernels RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.ipp)
+foreach(k IN LISTS kernels)
+  file(STRINGS ${INCLUDE_DIR}/${k} lines)
+  set(previous "")
+  foreach(line IN LISTS lines)
+    if(line MATCHES "^[A-Za-z_][A-Za-z0-9_:<>,*& ]* [*&]?[A-Za-z_][A-Za-z0-9_:]*\\("
+       AND NOT line MATCHES "^(SBFDEM_DECL|inline|template|namespace|using|struct|class|enum|return|static_assert) "
+       AND NOT previous MATCHES "^template")
+      list(APPEND problems "${k}: a function defined without SBFDEM_DECL or inline: ${line}")
+    endif()
+    set(previous "${line}")
+  endforeach()
 endforeach()
 
 if(problems)

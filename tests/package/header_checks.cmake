@@ -4,7 +4,10 @@
 #   included twice (include guard). A build-only target, part of `all`.
 # - headers_link: two translation units that each include every header, linked into one program;
 #   a function or variable defined in a header without `inline` makes the link fail. Running it
-#   checks version.hpp against project(VERSION).
+#   checks version.hpp against project(VERSION). Both are compiled in the separate-compilation mode
+#   (the kernels in impl/*.ipp are left out: seconds instead of a minute each); that every kernel
+#   definition there is SBFDEM_DECL (inline when header-only) is checked by `headers_umbrella`, and
+#   the header-only mode as a whole by the package consumers, which include the umbrella.
 set(include_dir ${PROJECT_SOURCE_DIR}/include)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/header_checks)
 file(GLOB_RECURSE SBFDEM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${include_dir}
@@ -28,8 +31,7 @@ add_library(sbfdem_header_checks OBJECT ${alone_sources})
 target_link_libraries(sbfdem_header_checks PRIVATE sbfdem::sbfdem doctest::doctest)
 sbfdem_test_options(sbfdem_header_checks)
 # Compile-only checks: optimising would only cost CI time. The headers alone are checked in the
-# separate-compilation mode (declarations only: seconds per header instead of a minute); the link
-# test below includes everything in the default header-only mode, kernels included.
+# separate-compilation mode (declarations only: seconds per header instead of a minute).
 target_compile_options(sbfdem_header_checks PRIVATE -O0)
 target_compile_definitions(sbfdem_header_checks PRIVATE SBFDEM_SEPARATE_COMPILATION)
 
@@ -45,4 +47,5 @@ target_compile_definitions(sbfdem_headers_link PRIVATE
   SBFDEM_PROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH} SBFDEM_PROJECT_VERSION_STRING="${PROJECT_VERSION}")
 sbfdem_test_options(sbfdem_headers_link)
 target_compile_options(sbfdem_headers_link PRIVATE -O0)
+target_compile_definitions(sbfdem_headers_link PRIVATE SBFDEM_SEPARATE_COMPILATION)
 add_test(NAME headers_link COMMAND sbfdem_headers_link)

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/sbfem/coefficients.hpp"
@@ -35,94 +36,27 @@ struct quasi_static_result {
 // Adds the nodal loads of a point force F at a boundary point (global coordinates): N_i(eta) F,
 // i.e. (1 - s) F and s F for a 2-node element (method.md §1). Throws invalid_parameter when the
 // point is farther than tolerance * size from the boundary.
-inline void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
-                            double tolerance = 1e-6) {
-  if (f.size() != el.dof_count()) {
-    throw invalid_parameter("add_point_force: the load vector has " + std::to_string(f.size()) +
-                            " entries, the element " + std::to_string(el.dof_count()) + " DOFs");
-  }
-  const boundary_mesh& mesh = el.mesh();
-  const vec2 p = point - el.scaling_centre();
-  int best = -1;
-  double best_d = std::numeric_limits<double>::infinity(), best_t = 0.0;
-  for (int e = 0; e < mesh.element_count(); ++e) {
-    const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(e, 0))];
-    const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(e, mesh.shape.order()))];
-    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-    const double d = (a + t * (b - a) - p).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = e;
-      best_t = t;
-    }
-  }
-  if (!(best_d <= tolerance * el.size()) || !force.allFinite()) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "add_point_force: the point (" << point.x() << ", " << point.y() << ") is "
-      << (force.allFinite() ? "not on the element boundary (distance " + std::to_string(best_d) + ")"
-                            : "loaded by a non-finite force");
-    throw invalid_parameter(s.str());
-  }
-  const Eigen::VectorXd nv = mesh.shape.values(2.0 * best_t - 1.0);
-  for (Eigen::Index j = 0; j < nv.size(); ++j) {
-    f.segment<2>(2 * mesh.node(best, static_cast<int>(j))) += nv(j) * force;
-  }
-}
+SBFDEM_DECL void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
+                            double tolerance = 1e-6);
 
-inline Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
-                                         double tolerance = 1e-6) {
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(el.dof_count());
-  add_point_force(el, point, force, f, tolerance);
-  return f;
-}
+SBFDEM_DECL Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
+                                         double tolerance = 1e-6);
 
 // d'Alembert load -M a of the rigid acceleration a_i = a + alpha e_z x r_i - omega^2 r_i at node i.
-inline Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc) {
-  Eigen::VectorXd a(el.dof_count());
-  for (std::size_t i = 0; i < el.relative_nodes().size(); ++i) {
-    const vec2& r = el.relative_nodes()[i];
-    a.segment<2>(2 * static_cast<Eigen::Index>(i)) =
-        acc.linear + acc.angular * perp<double>(r) - acc.angular_velocity * acc.angular_velocity * r;
-  }
-  return -(el.mass() * a);
-}
+SBFDEM_DECL Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc);
 
 // Net force and moment (about the scaling centre) of nodal loads.
-inline Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f) {
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < el.relative_nodes().size(); ++i) {
-    const vec2 fi = f.segment<2>(2 * static_cast<Eigen::Index>(i));
-    s += Eigen::Vector3d(fi.x(), fi.y(), cross<double>(el.relative_nodes()[i], fi));
-  }
-  return s;
-}
+SBFDEM_DECL Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f);
 
 // Solves K u = f - M a with the rigid modes removed (u = K^+ (f - M a)). An unequilibrated load is
 // reported in the result; with strict = true a relative residual above `tolerance` throws
 // invalid_parameter instead.
-inline quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
+SBFDEM_DECL quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
                                               const rigid_acceleration& acc = {}, bool strict = false,
-                                              double tolerance = 1e-8) {
-  detail::check_displacements(el, forces, "quasi_static_solve: nodal forces");
-  const Eigen::VectorXd f = forces + inertia_load(el, acc);
-  quasi_static_result r;
-  r.residual = net_load(el, f);
-  double scale = 0.0;
-  for (Eigen::Index i = 0; i < f.size() / 2; ++i) scale += f.segment<2>(2 * i).norm();
-  const Eigen::Vector3d res(r.residual(0), r.residual(1), r.residual(2) / (0.5 * el.size()));
-  r.relative_residual = scale > 0.0 ? res.norm() / scale : 0.0;
-  if (strict && r.relative_residual > tolerance) {
-    std::ostringstream s;
-    s << "quasi_static_solve: the load is not self-equilibrated: net force (" << r.residual(0) << ", "
-      << r.residual(1) << "), net moment " << r.residual(2) << " (relative residual " << r.relative_residual
-      << " > " << tolerance << ")";
-    throw invalid_parameter(s.str());
-  }
-  r.displacements = el.flexibility() * f;
-  r.centre_stress = el.centre_stress_per_force() * f;
-  r.average_stress = average_stress(el, r.displacements);
-  return r;
-}
+                                              double tolerance = 1e-8);
 
 }  // namespace sbfdem::sbfem
+
+#if !defined(SBFDEM_SEPARATE_COMPILATION)
+#include "sbfdem/sbfem/impl/quasi_static.ipp"
+#endif

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/core/principal.hpp"
@@ -27,159 +28,43 @@ struct sector_point {
 namespace detail {
 
 // exp(a) by scaling and squaring of a Taylor series (norm scaled below 1/2; Moler & Van Loan 2003).
-inline Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
-  const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
-  const int s = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
-  const Eigen::MatrixXd b = a / std::ldexp(1.0, s);
-  Eigen::MatrixXd term = Eigen::MatrixXd::Identity(a.rows(), a.cols()), sum = term;
-  for (int k = 1; k <= 18; ++k) {
-    term = (term * b / k).eval();
-    sum += term;
-  }
-  for (int k = 0; k < s; ++k) sum = (sum * sum).eval();
-  return sum;
-}
+SBFDEM_DECL Eigen::MatrixXd expm(const Eigen::MatrixXd& a);
 
 // xi^(T - shift I) c for the block T of the higher modes: in closed form for decoupled blocks
 // (eigen strategy: xi^(a-s) [[cos, sin], [-sin, cos]](b ln xi)), else through expm.
-inline Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c) {
-  const Eigen::MatrixXd& t = el.higher_block();
-  const double l = std::log(xi);
-  if (el.strategy_used() == strategy::schur) {
-    return expm((t - shift * Eigen::MatrixXd::Identity(t.rows(), t.cols())) * l) * c;
-  }
-  Eigen::VectorXd out(c.size());
-  Eigen::Index o = 0;
-  for (const int size : el.higher_block_sizes()) {
-    const double g = std::exp((t(o, o) - shift) * l);
-    if (size == 1) {
-      out(o) = g * c(o);
-    } else {
-      const double cs = std::cos(t(o, o + 1) * l), sn = std::sin(t(o, o + 1) * l);
-      out(o) = g * (cs * c(o) + sn * c(o + 1));
-      out(o + 1) = g * (-sn * c(o) + cs * c(o + 1));
-    }
-    o += size;
-  }
-  return out;
-}
+SBFDEM_DECL Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c);
 
-inline Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v) {
-  const int k = el.mesh().shape.order() + 1;
-  Eigen::VectorXd out(2 * k);
-  for (int j = 0; j < k; ++j) out.segment<2>(2 * j) = v.segment<2>(2 * el.mesh().node(e, j));
-  return out;
-}
+SBFDEM_DECL Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v);
 
-inline Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m) {
-  const int k = el.mesh().shape.order() + 1;
-  Eigen::MatrixXd out(2 * k, m.cols());
-  for (int j = 0; j < k; ++j) out.middleRows<2>(2 * j) = m.middleRows<2>(2 * el.mesh().node(e, j));
-  return out;
-}
+SBFDEM_DECL Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m);
 
-inline void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what) {
-  if (u.size() != el.dof_count()) {
-    throw invalid_parameter(std::string(what) + ": expected " + std::to_string(el.dof_count()) +
-                            " values (one pair per boundary node), got " + std::to_string(u.size()));
-  }
-  if (!u.allFinite()) throw invalid_parameter(std::string(what) + ": a value is not finite");
-}
+SBFDEM_DECL void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what);
 
 }  // namespace detail
 
 // The sector of a point given in global coordinates, with xi = (p x (x2 - x1)) / (x1 x2)
 // (method.md §1). Throws invalid_parameter for a point outside the element.
-inline sector_point locate(const s_element& el, const vec2& point) {
-  const vec2 p = point - el.scaling_centre();
-  const double pn = p.norm();
-  if (!std::isfinite(pn)) throw invalid_parameter("S-element: the point is not finite");
-  if (pn <= 1e-14 * el.size()) return {};
-  const boundary_mesh& mesh = el.mesh();
-  const int order = mesh.shape.order();
-  int best = 0;
-  double best_score = -2.0;
-  for (int e = 0; e < mesh.element_count(); ++e) {
-    const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(e, 0))];
-    const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(e, order))];
-    const double score = std::min(cross<double>(a, p) / a.norm(), cross<double>(p, b) / b.norm()) / pn;
-    if (score > best_score) {
-      best_score = score;
-      best = e;
-    }
-  }
-  const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(best, 0))];
-  const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(best, order))];
-  const double xi = cross<double>(p, b - a) / cross<double>(a, b);
-  if (!(xi <= 1.0 + 1e-9)) {
-    std::ostringstream s;
-    s.precision(17);
-    s << "S-element: the point (" << point.x() << ", " << point.y() << ") lies outside the element (xi = " << xi
-      << " in the sector of boundary element " << best << ")";
-    throw invalid_parameter(s.str());
-  }
-  const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
-  return {best, std::min(xi, 1.0), std::clamp(2.0 * t - 1.0, -1.0, 1.0)};
-}
+SBFDEM_DECL sector_point locate(const s_element& el, const vec2& point);
 
 // Strain at a located point: the exact constant strain of the lambda = 1 modes plus
 // sum_i c_i xi^(lambda_i - 1) psi_i(eta), psi = B1 phi lambda + B2 phi (method.md §1), written with
 // the block T of the higher modes as (B1 Phi T + B2 Phi) xi^(T - I) c.
-inline voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp) {
-  detail::check_displacements(el, u, "S-element displacements");
-  voigt3<double> eps = el.centre_strain_map() * u;
-  const Eigen::Index r = el.higher_block().rows();
-  if (r == 0 || sp.xi <= 0.0) return eps;
-  const Eigen::VectorXd f = detail::higher_power(el, sp.xi, 1.0, el.higher_coefficients() * u);
-  const element_b b = b_matrices(el.mesh().shape, element_coordinates(el.mesh(), sp.element), sp.eta);
-  const Eigen::MatrixXd phi = detail::element_rows(el, sp.element, el.higher_modes());
-  eps += (b.b1 * phi * el.higher_block() + b.b2 * phi) * f;
-  return eps;
-}
+SBFDEM_DECL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp);
 
 // Stress (sxx, syy, sxy) at a point in global coordinates, from boundary displacements u.
-inline voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
-  return el.elasticity() * strain_at(el, u, locate(el, point));
-}
+SBFDEM_DECL voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
 // Stress at the scaling centre: only the lambda = 1 modes survive (method.md §1).
-inline voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u) {
-  detail::check_displacements(el, u, "S-element displacements");
-  return el.elasticity() * (el.centre_strain_map() * u);
-}
+SBFDEM_DECL voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u);
 
 // Displacement at a point: u(xi, eta) = N(eta) [E xi^D c_E + Phi xi^T c] (Song 2018, ch. 2).
-inline vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
-  detail::check_displacements(el, u, "S-element displacements");
-  const sector_point sp = locate(el, point);
-  const Eigen::Matrix<double, 6, 1> c = el.exact_coefficients() * u;
-  const vec2 x = point - el.scaling_centre();
-  vec2 out(c(0) + c(2) * x.x() + c(4) * 0.5 * x.y() - c(5) * x.y(),
-           c(1) + c(3) * x.y() + c(4) * 0.5 * x.x() + c(5) * x.x());
-  const Eigen::Index r = el.higher_block().rows();
-  if (r == 0 || sp.xi <= 0.0) return out;
-  const Eigen::VectorXd ub = el.higher_modes() * detail::higher_power(el, sp.xi, 0.0, el.higher_coefficients() * u);
-  const element_b b = b_matrices(el.mesh().shape, element_coordinates(el.mesh(), sp.element), sp.eta);
-  out += b.n * detail::element_dofs(el, sp.element, ub);
-  return out;
-}
+SBFDEM_DECL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
 // Volume-average stress = Love formula of the nodal forces f = K u: (1/A) sum_a sym(x_a (x) f_a)
 // (method.md §1).
-inline voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f) {
-  voigt3<double> s = voigt3<double>::Zero();
-  for (std::size_t a = 0; a < el.relative_nodes().size(); ++a) {
-    const vec2& x = el.relative_nodes()[a];
-    const vec2 fa = f.segment<2>(2 * static_cast<Eigen::Index>(a));
-    s += voigt3<double>(x.x() * fa.x(), x.y() * fa.y(), 0.5 * (x.x() * fa.y() + x.y() * fa.x()));
-  }
-  return s / el.area();
-}
+SBFDEM_DECL voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f);
 
-inline voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u) {
-  detail::check_displacements(el, u, "S-element displacements");
-  return love_stress(el, el.stiffness() * u);
-}
+SBFDEM_DECL voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u);
 
 struct stress_sample {
   vec2 point = vec2::Zero();
@@ -188,22 +73,11 @@ struct stress_sample {
 
 // The stress at the centre and, for every boundary element, on its sector's mid-line (eta = 0)
 // at each xi level in (0, 1].
-inline std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
-                                                   const std::vector<double>& xi_levels = {0.5, 1.0}) {
-  std::vector<stress_sample> out{{el.scaling_centre(), stress_at_centre(el, u)}};
-  for (const double xi : xi_levels) {
-    if (!(xi > 0.0 && xi <= 1.0)) {
-      throw invalid_parameter("sampled_stresses: xi level " + std::to_string(xi) + " is outside (0, 1]");
-    }
-  }
-  for (int e = 0; e < el.mesh().element_count(); ++e) {
-    const Eigen::Matrix2Xd x = element_coordinates(el.mesh(), e);
-    const vec2 mid = x * el.mesh().shape.values(0.0);
-    for (const double xi : xi_levels) {
-      out.push_back({el.scaling_centre() + xi * mid, el.elasticity() * strain_at(el, u, {e, xi, 0.0})});
-    }
-  }
-  return out;
-}
+SBFDEM_DECL std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
+                                                   const std::vector<double>& xi_levels = {0.5, 1.0});
 
 }  // namespace sbfdem::sbfem
+
+#if !defined(SBFDEM_SEPARATE_COMPILATION)
+#include "sbfdem/sbfem/impl/stress.ipp"
+#endif

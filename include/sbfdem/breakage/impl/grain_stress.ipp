@@ -1,0 +1,74 @@
+#pragma once
+// Grain stress kernels (grain_stress.hpp). Included by grain_stress.hpp (header-only) or compiled
+// once by <sbfdem/src.hpp> (SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+#include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/core/config.hpp"
+#include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
+#include "sbfdem/sbfem/stress.hpp"
+
+namespace sbfdem::breakage {
+
+SBFDEM_DECL stress_element make_stress_element(sbfem::s_element element) {
+  const Eigen::Index n = element.dof_count();
+  Eigen::Matrix<double, Eigen::Dynamic, 4> fields(n, 4);
+  for (Eigen::Index i = 0; i < n / 2; ++i) {
+    const vec2& x = element.relative_nodes()[static_cast<std::size_t>(i)];
+    fields.row(2 * i) << 1, 0, -x.y(), x.x();
+    fields.row(2 * i + 1) << 0, 1, x.x(), x.y();
+  }
+  stress_element s{std::move(element), {}, 0, 0};
+  s.inertia_loads = s.element.mass() * fields;
+  s.mass = fields.col(0).dot(s.inertia_loads.col(0));
+  s.inertia = fields.col(2).dot(s.inertia_loads.col(2));
+  return s;
+}
+
+SBFDEM_DECL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
+                           Eigen::VectorXd& loads, std::size_t grain) {
+  const int order = mesh.shape.order();
+  for (int e = 0; e < mesh.element_count(); ++e) {
+    const int ia = mesh.node(e, 0), ib = mesh.node(e, order);
+    const vec2& a = mesh.nodes[static_cast<std::size_t>(ia)];
+    const vec2& b = mesh.nodes[static_cast<std::size_t>(ib)];
+    if (cross<double>(a, p) < 0 || cross<double>(p, b) < 0) continue;
+    const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // method.md §1
+    if (!(xi > 0) || !std::isfinite(xi)) break;
+    const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
+    if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
+      loads.segment<2>(2 * ia) += (1 - t) * f;
+      loads.segment<2>(2 * ib) += t * f;
+      return;
+    }
+    const Eigen::VectorXd n = mesh.shape.values(2 * t - 1);
+    for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n(j) * f;
+    return;
+  }
+  throw numerical_error("grain " + std::to_string(grain) +
+                        ": a contact point lies at the scaling centre or outside every sector; "
+                        "it cannot be placed on the S-element boundary");
+}
+
+SBFDEM_DECL void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {
+  vec2 force = vec2::Zero();
+  double torque = 0;
+  for (Eigen::Index i = 0; i < loads.size() / 2; ++i) {
+    const vec2 fi = loads.segment<2>(2 * i);
+    force += fi;
+    torque += cross<double>(s.element.relative_nodes()[static_cast<std::size_t>(i)], fi);
+  }
+  const Eigen::Vector4d acc(force.x() / s.mass, force.y() / s.mass, torque / s.inertia,
+                            -angular_velocity * angular_velocity);
+  loads.noalias() -= s.inertia_loads * acc;
+}
+
+SBFDEM_DECL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads) {
+  return {s.element.centre_stress_per_force() * loads, sbfem::love_stress(s.element, loads)};
+}
+
+}  // namespace sbfdem::breakage
