@@ -2,7 +2,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The command-line program `sbfdem`: one tool, one --help, a subcommand per capability.
 add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
-                          sbfdem/cmd_biaxial.cpp sbfdem/cmd_crush.cpp)
+                          sbfdem/cmd_experiments.cpp)
 set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
 target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)

@@ -1,6 +1,7 @@
 #pragma once
-// Entry points of the sbfdem subcommands. Each is defined in its own translation unit
-// (cmd_<name>.cpp, wrapping cmd_<name>.hpp), so the program's heavy parts compile in parallel.
+// Entry points of the sbfdem subcommands, defined in translation units of their own (cmd_run.cpp,
+// cmd_element.cpp; cmd_experiments.cpp for biaxial and crush, which share their simulation types),
+// so the program's heavy parts compile in parallel without compiling anything twice.
 // argv[0] is the subcommand's name.
 
 namespace sbfdem_cli {
