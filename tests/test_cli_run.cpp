@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -54,20 +55,30 @@ fs::path out_dir(const std::string& name) {
   return d;
 }
 
-// The rows of the last output time of states.csv, as {id -> columns}.
-std::vector<std::vector<double>> last_states(const fs::path& csv) {
+// The rows of a CSV file after its header, as numbers.
+std::vector<std::vector<double>> csv_rows(const fs::path& csv, std::string& header) {
   std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  CHECK(line == "step,time,id,x,y,angle,vx,vy,omega,fx,fy,torque,material");
+  std::getline(in, header);
   std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
+  for (std::string line; std::getline(in, line);) {
     std::vector<double> r;
     std::stringstream s(line);
     for (std::string cell; std::getline(s, cell, ',');) r.push_back(std::stod(cell));
-    if (!rows.empty() && r[0] != rows.back()[0]) rows.clear();
     rows.push_back(r);
   }
+  return rows;
+}
+
+
+// The rows of the last output time of states.csv, as {id -> columns}.
+std::vector<std::vector<double>> last_states(const fs::path& csv) {
+  std::string header;
+  std::vector<std::vector<double>> rows = csv_rows(csv, header);
+  CHECK(header == "step,time,id,x,y,angle,vx,vy,omega,fx,fy,torque,material");
+  REQUIRE(!rows.empty());
+  const double last = rows.back()[0];
+  rows.erase(std::remove_if(rows.begin(), rows.end(), [last](const std::vector<double>& r) { return r[0] != last; }),
+             rows.end());
   return rows;
 }
 
@@ -170,23 +181,6 @@ TEST_CASE(
         1e-3 * shortening);  // 0.02995984
 }
 
-namespace {
-
-// The rows of a CSV file after its header, as numbers.
-std::vector<std::vector<double>> csv_rows(const fs::path& csv, std::string& header) {
-  std::ifstream in(csv);
-  std::getline(in, header);
-  std::vector<std::vector<double>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<double> r;
-    std::stringstream s(line);
-    for (std::string cell; std::getline(s, cell, ',');) r.push_back(std::stod(cell));
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST_CASE(
     "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
