@@ -10,6 +10,7 @@
 // origin, which keeps convex neighbours disjoint: each pair moves apart along the normal of a
 // line separating them) over a box grown to the porosity asked for, and each is turned by a random
 // angle (halved while it would overlap): consolidation then makes a disordered packing.
+#include <Eigen/Geometry>
 #include <boost/polygon/voronoi.hpp>
 
 #include <algorithm>
@@ -254,14 +255,14 @@ inline geometry::polygon turned(const geometry::polygon& p, double angle) {
   return geometry::polygon::from_valid_ccw(std::move(v));
 }
 
-// Whether grain i of `grains` (boxes in `lo`, `hi`) overlaps another or leaves [0, w] x [0, h].
-inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std::vector<vec2>& lo,
-                         const std::vector<vec2>& hi, std::size_t i, double w, double h) {
-  if (lo[i].x() < 0 || lo[i].y() < 0 || hi[i].x() > w || hi[i].y() > h) return true;
+using box2 = Eigen::AlignedBox<double, 2>;
+
+// Whether grain i of `grains` (bounding boxes in `boxes`) overlaps another or leaves `cell`.
+inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std::vector<box2>& boxes,
+                         std::size_t i, const box2& cell) {
+  if (!cell.contains(boxes[i])) return true;
   for (std::size_t j = 0; j < grains.size(); ++j) {
-    if (j == i || lo[j].x() > hi[i].x() || hi[j].x() < lo[i].x() || lo[j].y() > hi[i].y() ||
-        hi[j].y() < lo[i].y())
-      continue;
+    if (j == i || !boxes[j].intersects(boxes[i])) continue;
     if (geometry::overlap(grains[i], grains[j]).area > 0) return true;
   }
   return false;
@@ -269,20 +270,16 @@ inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std
 
 // Spreads the grains over a box grown by 1/s (s^2 = (1 - target) / (1 - porosity now)) and turns
 // each by a random angle, halved while it would overlap (after 6 tries it stays unturned).
-inline void loosen(const specimen_params& sp, std::mt19937_64& rng, specimen& out) {
-  double grain_area = 0;
-  for (const geometry::polygon& g : out.grains) grain_area += geometry::area(g);
+inline void loosen(const specimen_params& sp, double grain_area, std::mt19937_64& rng, specimen& out) {
   const double porosity = 1 - grain_area / out.box_area;
   if (!(sp.initial_porosity > porosity)) return;  // the gap alone already leaves that much void
   const double grow = std::sqrt((1 - porosity) / (1 - sp.initial_porosity));
   out.width *= grow;
   out.height *= grow;
   out.box_area = out.width * out.height;
-  std::vector<vec2> lo(out.grains.size()), hi(out.grains.size());
-  const auto bound = [&](std::size_t i) {
-    lo[i] = hi[i] = out.grains[i][0];
-    for (const vec2& x : out.grains[i]) lo[i] = lo[i].cwiseMin(x), hi[i] = hi[i].cwiseMax(x);
-  };
+  const box2 cell(vec2::Zero(), vec2(out.width, out.height));
+  std::vector<box2> boxes(out.grains.size());
+  const auto bound = [&](std::size_t i) { boxes[i] = geometry::bounding_box(out.grains[i]); };
   for (std::size_t i = 0; i < out.grains.size(); ++i) {
     const vec2 shift = (grow - 1) * geometry::centroid(out.grains[i]);
     std::vector<vec2> v(out.grains[i].begin(), out.grains[i].end());
@@ -297,7 +294,7 @@ inline void loosen(const specimen_params& sp, std::mt19937_64& rng, specimen& ou
     for (int tries = 0; tries < 6 && angle != 0; ++tries, angle /= 2) {
       out.grains[i] = turned(straight, angle);
       bound(i);
-      if (!overlaps_any(out.grains, lo, hi, i, out.width, out.height)) break;
+      if (!overlaps_any(out.grains, boxes, i, cell)) break;
       out.grains[i] = straight;
       bound(i);
     }
@@ -352,9 +349,9 @@ inline specimen generate_voronoi_specimen(const specimen_params& sp) {
     geometry::polygon g = offset_inward(c, 0.5 * sp.gap);
     if (!g.empty()) out.grains.push_back(std::move(g));
   }
-  if (sp.initial_porosity > 0) detail::loosen(sp, rng, out);
   double grain_area = 0;
   for (const geometry::polygon& g : out.grains) grain_area += geometry::area(g);
+  if (sp.initial_porosity > 0) detail::loosen(sp, grain_area, rng, out);
   out.porosity = 1 - grain_area / out.box_area;
   out.cell_grading = psd_by_area(size_samples(out.cells), log_sieves(d_min, d_max, 9));
   for (std::size_t i = 0; i < out.cell_grading.sizes.size(); ++i) {

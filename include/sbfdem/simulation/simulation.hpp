@@ -114,22 +114,13 @@ class basic_simulation {
       throw invalid_polygon("add_grain (grain " + std::to_string(id) + "): fewer than 3 vertices");
     if (!velocity.allFinite() || !std::isfinite(angular_velocity))
       throw invalid_parameter("add_grain (grain " + std::to_string(id) + "): velocity not finite");
-    grain_type g;
+    grain_type g = body_of(world_shape, density);
     g.id = id;
-    g.position = geometry::centroid(world_shape);
-    std::vector<vector_type> body;
-    body.reserve(world_shape.size());
-    for (const vector_type& v : world_shape) body.push_back(v - g.position);
-    g.body_shape = polygon_type::from_valid_ccw(std::move(body));
     g.velocity = velocity;
     g.angular_velocity = angular_velocity;
-    g.density = density;
     g.material_id = material_id;
-    g.mass = geometry::mass(g.body_shape, density);
-    g.inertia = geometry::rotational_inertia(g.body_shape, density);
     if (!(g.mass > 0))
       throw invalid_polygon("add_grain (grain " + std::to_string(id) + "): zero or negative area");
-    set_radii(g);
     if (index_of_.size() <= id) index_of_.resize(id + 1, npos);
     index_of_[id] = static_cast<std::uint32_t>(grains_.size());
     grains_.push_back(std::move(g));
@@ -322,16 +313,7 @@ class basic_simulation {
   // The critical step the grain `world_shape` of `density` would have if it were added (the same
   // formula), so that a caller can check a grain before adding it (breakage checks fragments).
   S critical_time_step(const polygon_type& world_shape, S density) const {
-    grain_type g;
-    const vector_type c = geometry::centroid(world_shape);
-    std::vector<vector_type> body;
-    body.reserve(world_shape.size());
-    for (const vector_type& v : world_shape) body.push_back(v - c);
-    g.body_shape = polygon_type::from_valid_ccw(std::move(body));
-    g.mass = geometry::mass(g.body_shape, density);
-    g.inertia = geometry::rotational_inertia(g.body_shape, density);
-    set_radii(g);
-    return grain_critical_step(g);
+    return grain_critical_step(body_of(world_shape, density));
   }
   // Throws numerical_error naming the limiting grain when Δt exceeds time_step_safety x the
   // critical step, unless auto_time_step is set (then Δt is lowered). Breakage calls it after
@@ -445,6 +427,21 @@ class basic_simulation {
     if (id >= walls_.size())
       throw invalid_parameter("wall " + std::to_string(id) + " does not exist");
     return id;
+  }
+
+  // A grain at rest of `world_shape`: stored about its centroid, with its mass, inertia and radii.
+  static grain_type body_of(const polygon_type& world_shape, S density) {
+    grain_type g;
+    g.position = geometry::centroid(world_shape);
+    std::vector<vector_type> body;
+    body.reserve(world_shape.size());
+    for (const vector_type& v : world_shape) body.push_back(v - g.position);
+    g.body_shape = polygon_type::from_valid_ccw(std::move(body));
+    g.density = density;
+    g.mass = geometry::mass(g.body_shape, density);
+    g.inertia = geometry::rotational_inertia(g.body_shape, density);
+    set_radii(g);
+    return g;
   }
 
   static void set_radii(grain_type& g) {
