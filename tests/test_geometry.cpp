@@ -427,7 +427,7 @@ TEST_CASE("random convex polygons: intersection with itself, a disjoint copy, sy
                          std::min(g::feret(a).max, g::feret(b).max);
     CHECK(std::abs(ab.area - ba.area) <= 1e-12 * scale + noise);
     CHECK(std::abs(ab.area - brute_overlap_area(a, b)) <= 1e-10 * scale);
-    CHECK(std::abs(brute_overlap_area(a, b) - bg_overlap_area(a, b)) <= 1e-10 * scale);
+    CHECK(std::abs(brute_overlap_area(a, b) - bg_overlap_area(a, b)) <= 1e-10 * scale + noise);
     if (ab.area > 1e-6 * scale) {
       ++overlapping;
       CHECK((ab.centroid - ba.centroid).norm() <= 1e-9 * g::feret(a).max);

@@ -31,8 +31,6 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 doctest::Approx rel(double expected, double tol) {
   return doctest::Approx(expected).epsilon(tol).scale(0);
 }
