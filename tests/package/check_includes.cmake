@@ -4,7 +4,8 @@
 #   detail/ directory and sbfdem/src.hpp, the compiled part of SBFDEM_SEPARATE_COMPILATION), so a
 #   new header cannot be forgotten;
 # - no library header includes the umbrella, nlohmann/json (CLI only), or doctest (testing/ only);
-# - every function a kernel file (impl/*.ipp) defines is SBFDEM_DECL, inline or a template.
+# - every function a kernel file (impl/*.ipp) defines is a kernel (SBFDEM_KERNEL, SBFDEM_KERNEL_DEF)
+#   or a template: an inline function there would be compiled by every header-only user.
 cmake_minimum_required(VERSION 3.25)
 file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.hpp)
 file(STRINGS ${INCLUDE_DIR}/sbfdem/sbfdem.hpp umbrella_lines REGEX "^#include ")
@@ -36,17 +37,18 @@ foreach(h IN LISTS headers)
   endif()
 endforeach()
 
-# Every namespace-scope function defined in a kernel file (impl/*.ipp) is SBFDEM_DECL (inline in
-# the header-only mode, so two translation units may include it), inline or a template.
+# Every namespace-scope function defined in a kernel file (impl/*.ipp) is a kernel (a template
+# when header-only, so a translation unit compiles only the kernels it calls; core/config.hpp) or
+# a template; `inline` is refused there because it would be compiled wherever the header is included.
 file(GLOB_RECURSE kernels RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/sbfdem/*.ipp)
 foreach(k IN LISTS kernels)
   file(STRINGS ${INCLUDE_DIR}/${k} lines)
   set(previous "")
   foreach(line IN LISTS lines)
     if(line MATCHES "^[A-Za-z_][A-Za-z0-9_:<>,*& ]* [*&]?[A-Za-z_][A-Za-z0-9_:]*\\("
-       AND NOT line MATCHES "^(SBFDEM_DECL|inline|template|namespace|using|struct|class|enum|return|static_assert) "
+       AND NOT line MATCHES "^(SBFDEM_KERNEL|SBFDEM_KERNEL_DEF|template|namespace|using|struct|class|enum|return|static_assert) "
        AND NOT previous MATCHES "^template")
-      list(APPEND problems "${k}: a function defined without SBFDEM_DECL or inline: ${line}")
+      list(APPEND problems "${k}: a function defined without SBFDEM_KERNEL or SBFDEM_KERNEL_DEF: ${line}")
     endif()
     set(previous "${line}")
   endforeach()

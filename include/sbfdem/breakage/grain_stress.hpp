@@ -28,21 +28,21 @@ struct stress_element {
   double inertia = 0;  // r⊥' M r⊥ = rho J [kg m^2/m]
 };
 
-SBFDEM_DECL stress_element make_stress_element(sbfem::s_element element);
+SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);
 
 // Adds the consistent nodal forces of a point force `f` acting at `p` (body frame, relative to the
 // scaling centre) to `loads`. Unlike sbfem::add_point_force (a point on the boundary), `p` may lie
 // inside the grain (a DEM contact point): it is moved along the ray from the centre onto the boundary
 // (the scaled boundary coordinate xi = 1) and the force is shared by the shape functions there
 // (method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
-SBFDEM_DECL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
+SBFDEM_KERNEL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                            Eigen::VectorXd& loads, std::size_t grain);
 
 // Adds the d'Alembert load -M a_rigid (method.md §1) of the rigid acceleration that the loads cause
 // (a = F/m, angular acceleration T/I about the centre) and of the centripetal field -omega^2 r, so
 // the total is self-equilibrated. Same load as sbfem::inertia_load, in O(n) from the precomputed
 // inertia_loads instead of a 2n x 2n product per call.
-SBFDEM_DECL void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads);
+SBFDEM_KERNEL void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads);
 
 // Centre and volume-average stress of the grain for self-equilibrated nodal loads (body frame).
 struct stress_pair {
@@ -53,7 +53,7 @@ struct stress_pair {
 // Centre: the precomputed 3 x 2n map; average: the Love formula of the nodal forces
 // (sbfem::love_stress, method.md §1). Equal to sbfem::quasi_static_solve for self-equilibrated
 // loads, without its displacement solve.
-SBFDEM_DECL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads);
+SBFDEM_KERNEL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads);
 
 // A Voigt stress given in a frame rotated by the rotation matrix `r`, expressed in the fixed
 // frame: R sigma R'.

@@ -46,7 +46,7 @@ class s_element;
 
 namespace detail {
 // The body of make_element (impl/element.ipp), for a validated discretisation.
-SBFDEM_DECL s_element build_element(const geometry::polygon& poly, const material& mat, int order,
+SBFDEM_KERNEL s_element build_element(const geometry::polygon& poly, const material& mat, int order,
                                     int elements_per_edge, requested_strategy requested,
                                     double max_condition, const std::optional<vec2>& centre,
                                     const element_options& opt);
@@ -120,27 +120,27 @@ class s_element {
 
   // Critical time step 2/omega_max with omega_max^2 the largest eigenvalue of (K, M); infinite
   // for a massless element.
-  double critical_time_step() const;
+  SBFDEM_KERNEL double critical_time_step() const;
 
   // Self-weight nodal loads M * (g at every node) for a body acceleration g [m/s^2].
-  Eigen::VectorXd body_load(const vec2& g) const;
+  SBFDEM_KERNEL Eigen::VectorXd body_load(const vec2& g) const;
 
  private:
-  friend s_element detail::build_element(const geometry::polygon&, const material&, int, int,
+  SBFDEM_KERNEL_FRIEND s_element detail::build_element(const geometry::polygon&, const material&, int, int,
                                          detail::requested_strategy, double,
                                          const std::optional<vec2>&, const element_options&);
 
   // K, M and the stress-recovery data from the modal basis Z W = W T (method.md §1, steps 5-6).
-  void assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
+  SBFDEM_KERNEL void assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
                 const element_options& opt);
 
   // Spectral separation D Y - Y T22 = -T12 so that [E, R + E Y] block-diagonalises T; the
   // coefficients of the exact modes then give the centre strain (method.md §1, stress recovery).
-  void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
+  SBFDEM_KERNEL void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
                       const Eigen::VectorXd& p);
 
   // K^+ = (K + a R R')^-1 - R R'/a for the orthonormal rigid modes R, and the centre-stress map.
-  void make_flexibility();
+  SBFDEM_KERNEL void make_flexibility();
 
   vec2 centre_ = vec2::Zero();
   boundary_mesh mesh_;

@@ -36,22 +36,22 @@ struct quasi_static_result {
 // Adds the nodal loads of a point force F at a boundary point (global coordinates): N_i(eta) F,
 // i.e. (1 - s) F and s F for a 2-node element (method.md §1). Throws invalid_parameter when the
 // point is farther than tolerance * size from the boundary.
-SBFDEM_DECL void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
+SBFDEM_KERNEL void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
                             double tolerance = 1e-6);
 
-SBFDEM_DECL Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
+SBFDEM_KERNEL Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
                                          double tolerance = 1e-6);
 
 // d'Alembert load -M a of the rigid acceleration a_i = a + alpha e_z x r_i - omega^2 r_i at node i.
-SBFDEM_DECL Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc);
+SBFDEM_KERNEL Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc);
 
 // Net force and moment (about the scaling centre) of nodal loads.
-SBFDEM_DECL Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f);
+SBFDEM_KERNEL Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f);
 
 // Solves K u = f - M a with the rigid modes removed (u = K^+ (f - M a)). An unequilibrated load is
 // reported in the result; with strict = true a relative residual above `tolerance` throws
 // invalid_parameter instead.
-SBFDEM_DECL quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
+SBFDEM_KERNEL quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
                                               const rigid_acceleration& acc = {}, bool strict = false,
                                               double tolerance = 1e-8);
 

@@ -28,43 +28,43 @@ struct sector_point {
 namespace detail {
 
 // exp(a) by scaling and squaring of a Taylor series (norm scaled below 1/2; Moler & Van Loan 2003).
-SBFDEM_DECL Eigen::MatrixXd expm(const Eigen::MatrixXd& a);
+SBFDEM_KERNEL Eigen::MatrixXd expm(const Eigen::MatrixXd& a);
 
 // xi^(T - shift I) c for the block T of the higher modes: in closed form for decoupled blocks
 // (eigen strategy: xi^(a-s) [[cos, sin], [-sin, cos]](b ln xi)), else through expm.
-SBFDEM_DECL Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c);
+SBFDEM_KERNEL Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c);
 
-SBFDEM_DECL Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v);
+SBFDEM_KERNEL Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v);
 
-SBFDEM_DECL Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m);
+SBFDEM_KERNEL Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m);
 
-SBFDEM_DECL void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what);
+SBFDEM_KERNEL void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what);
 
 }  // namespace detail
 
 // The sector of a point given in global coordinates, with xi = (p x (x2 - x1)) / (x1 x2)
 // (method.md §1). Throws invalid_parameter for a point outside the element.
-SBFDEM_DECL sector_point locate(const s_element& el, const vec2& point);
+SBFDEM_KERNEL sector_point locate(const s_element& el, const vec2& point);
 
 // Strain at a located point: the exact constant strain of the lambda = 1 modes plus
 // sum_i c_i xi^(lambda_i - 1) psi_i(eta), psi = B1 phi lambda + B2 phi (method.md §1), written with
 // the block T of the higher modes as (B1 Phi T + B2 Phi) xi^(T - I) c.
-SBFDEM_DECL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp);
+SBFDEM_KERNEL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp);
 
 // Stress (sxx, syy, sxy) at a point in global coordinates, from boundary displacements u.
-SBFDEM_DECL voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
+SBFDEM_KERNEL voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
 // Stress at the scaling centre: only the lambda = 1 modes survive (method.md §1).
-SBFDEM_DECL voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u);
+SBFDEM_KERNEL voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u);
 
 // Displacement at a point: u(xi, eta) = N(eta) [E xi^D c_E + Phi xi^T c] (Song 2018, ch. 2).
-SBFDEM_DECL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
+SBFDEM_KERNEL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
 // Volume-average stress = Love formula of the nodal forces f = K u: (1/A) sum_a sym(x_a (x) f_a)
 // (method.md §1).
-SBFDEM_DECL voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f);
+SBFDEM_KERNEL voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f);
 
-SBFDEM_DECL voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u);
+SBFDEM_KERNEL voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u);
 
 struct stress_sample {
   vec2 point = vec2::Zero();
@@ -73,7 +73,7 @@ struct stress_sample {
 
 // The stress at the centre and, for every boundary element, on its sector's mid-line (eta = 0)
 // at each xi level in (0, 1].
-SBFDEM_DECL std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
+SBFDEM_KERNEL std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
                                                    const std::vector<double>& xi_levels = {0.5, 1.0});
 
 }  // namespace sbfdem::sbfem

@@ -14,7 +14,7 @@
 
 namespace sbfdem::breakage {
 
-SBFDEM_DECL stress_element make_stress_element(sbfem::s_element element) {
+SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
   const Eigen::Index n = element.dof_count();
   Eigen::Matrix<double, Eigen::Dynamic, 4> fields(n, 4);
   for (Eigen::Index i = 0; i < n / 2; ++i) {
@@ -29,7 +29,7 @@ SBFDEM_DECL stress_element make_stress_element(sbfem::s_element element) {
   return s;
 }
 
-SBFDEM_DECL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
+SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                            Eigen::VectorXd& loads, std::size_t grain) {
   const int order = mesh.shape.order();
   for (int e = 0; e < mesh.element_count(); ++e) {
@@ -54,7 +54,7 @@ SBFDEM_DECL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p,
                         "it cannot be placed on the S-element boundary");
 }
 
-SBFDEM_DECL void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {
+SBFDEM_KERNEL_DEF void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {
   vec2 force = vec2::Zero();
   double torque = 0;
   for (Eigen::Index i = 0; i < loads.size() / 2; ++i) {
@@ -67,7 +67,7 @@ SBFDEM_DECL void add_dalembert_load(const stress_element& s, double angular_velo
   loads.noalias() -= s.inertia_loads * acc;
 }
 
-SBFDEM_DECL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads) {
+SBFDEM_KERNEL_DEF stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads) {
   return {s.element.centre_stress_per_force() * loads, sbfem::love_stress(s.element, loads)};
 }
 

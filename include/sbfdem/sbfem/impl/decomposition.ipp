@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/sbfem/decomposition.hpp"
 
@@ -31,7 +32,7 @@ struct invariant_subspace {
   std::vector<int> blocks;
 };
 
-inline void check_wanted_count(int found, int expected, const char* route) {
+SBFDEM_KERNEL void check_wanted_count(int found, int expected, const char* route) {
   if (found != expected) {
     throw numerical_error(std::string("S-element (") + route + " route): found " +
                           std::to_string(found) + " eigenvalues with Re > 1/2, expected " +
@@ -41,7 +42,7 @@ inline void check_wanted_count(int found, int expected, const char* route) {
 
 // Eigenvectors of the wanted eigenvalues as a real basis: [Re v, Im v] for a complex pair, with
 // the block [[a, b], [-b, a]] for lambda = a + ib.
-inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eigen_decomposition) {
+SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eigen_decomposition) {
   const Eigen::EigenSolver<Eigen::MatrixXd> es(a, true);
   if (es.info() != Eigen::Success) throw numerical_error("S-element: EigenSolver did not converge");
   const Eigen::VectorXcd& lam = es.eigenvalues();
@@ -95,7 +96,7 @@ small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
 // updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
 // The s x s rotation (s <= 4) is applied a column (row) at a time through fixed-capacity vectors:
 // no heap allocation and no dense-product dispatch per swap, which dominate at this size.
-inline void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
+SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
   using block4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
   using column4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
   using row4 = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 4>;
@@ -122,13 +123,13 @@ inline void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off
   t.block(off + q, off, p, q).setZero();
 }
 
-inline double block_real_part(const Eigen::MatrixXd& t, Eigen::Index off, int size) {
+SBFDEM_KERNEL double block_real_part(const Eigen::MatrixXd& t, Eigen::Index off, int size) {
   return size == 1 ? t(off, off) : 0.5 * (t(off, off) + t(off + 1, off + 1));
 }
 
 // Real Schur form a = u t u', reordered so the wanted eigenvalues lead; the basis is the leading
 // r Schur vectors (Song CMAME 2004; the ordering as LAPACK dtrsen).
-inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition) {
+SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition) {
   const Eigen::RealSchur<Eigen::MatrixXd> rs(a, true);
   if (rs.info() != Eigen::Success) throw numerical_error("S-element: RealSchur did not converge");
   Eigen::MatrixXd t = rs.matrixT(), u = rs.matrixU();
@@ -169,7 +170,7 @@ inline invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, sch
 
 // Solves a' x + x a = b for quasi-upper-triangular a with the given diagonal blocks
 // (Bartels-Stewart; the mass equation of Song 2018, ch. 3, in a non-modal basis).
-inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vector<int>& blocks,
+SBFDEM_KERNEL Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vector<int>& blocks,
                                       const Eigen::MatrixXd& b) {
   const Eigen::Index n = a.rows();
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, n);

@@ -33,7 +33,7 @@ struct z_matrix {
   Eigen::VectorXd p;
 };
 
-inline z_matrix build_z(const coefficient_matrices& c) {
+SBFDEM_KERNEL z_matrix build_z(const coefficient_matrices& c) {
   const Eigen::Index n = c.e0.rows();
   z_matrix r{Eigen::MatrixXd(2 * n, 2 * n), {}, {}, c.e0.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse()};
   const auto p = r.p.asDiagonal();
@@ -54,7 +54,7 @@ inline z_matrix build_z(const coefficient_matrices& c) {
 // The six exact modes [u; q] in scaled variables: translations (lambda = 0, q = 0), and the
 // linear fields with unit eps_x, eps_y, gamma_xy and the unit rotation (lambda = 1,
 // q = (E0 + E1') phi, Song 2018, ch. 2).
-inline Eigen::Matrix<double, Eigen::Dynamic, 6> known_modes(const boundary_mesh& mesh, const z_matrix& zm) {
+SBFDEM_KERNEL Eigen::Matrix<double, Eigen::Dynamic, 6> known_modes(const boundary_mesh& mesh, const z_matrix& zm) {
   const Eigen::Index n = mesh.dof_count();
   Eigen::Matrix<double, Eigen::Dynamic, 6> phi = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6);
   for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
@@ -105,7 +105,7 @@ modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dyn
 }
 
 // Sorted eigenvalues: 0 (x2), 1 (x4) and those of the quasi-triangular block.
-inline Eigen::VectorXcd collect_eigenvalues(const modal_basis& b) {
+SBFDEM_KERNEL Eigen::VectorXcd collect_eigenvalues(const modal_basis& b) {
   std::vector<std::complex<double>> lam(2, 0.0);
   lam.insert(lam.end(), 4, 1.0);
   Eigen::Index o = 0;
@@ -127,7 +127,7 @@ inline Eigen::VectorXcd collect_eigenvalues(const modal_basis& b) {
 }
 
 // 1-norm condition number of wu with unit columns, from its inverse.
-inline double basis_condition(const Eigen::MatrixXd& wu, const Eigen::MatrixXd& wu_inv) {
+SBFDEM_KERNEL double basis_condition(const Eigen::MatrixXd& wu, const Eigen::MatrixXd& wu_inv) {
   const Eigen::VectorXd norms = wu.colwise().norm().transpose();
   const double a = (wu * norms.cwiseInverse().asDiagonal()).cwiseAbs().colwise().sum().maxCoeff();
   const double b = (norms.asDiagonal() * wu_inv).cwiseAbs().colwise().sum().maxCoeff();
@@ -135,7 +135,7 @@ inline double basis_condition(const Eigen::MatrixXd& wu, const Eigen::MatrixXd& 
 }
 
 
-SBFDEM_DECL s_element build_element(const geometry::polygon& poly, const material& mat, int order,
+SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const material& mat, int order,
                                     int elements_per_edge, requested_strategy requested,
                                     double max_condition, const std::optional<vec2>& centre,
                                     const element_options& opt) {
@@ -175,7 +175,7 @@ SBFDEM_DECL s_element build_element(const geometry::polygon& poly, const materia
 
 }  // namespace detail
 
-SBFDEM_DECL double s_element::critical_time_step() const {
+SBFDEM_KERNEL_DEF double s_element::critical_time_step() const {
   if (material_.density == 0.0) return std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd ks = 0.5 * (k_ + k_.transpose()), ms = 0.5 * (m_ + m_.transpose());
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(ks, ms, Eigen::EigenvaluesOnly);
@@ -185,13 +185,13 @@ SBFDEM_DECL double s_element::critical_time_step() const {
   return 2.0 / std::sqrt(ges.eigenvalues().maxCoeff());  // Song 2018, ch. 3; method.md §1
 }
 
-SBFDEM_DECL Eigen::VectorXd s_element::body_load(const vec2& g) const {
+SBFDEM_KERNEL_DEF Eigen::VectorXd s_element::body_load(const vec2& g) const {
   Eigen::VectorXd a(dof_count());
   for (Eigen::Index i = 0; i < a.size() / 2; ++i) a.segment<2>(2 * i) = g;
   return m_ * a;  // method.md §1: body loads as M times the translation mode
 }
 
-SBFDEM_DECL void s_element::assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
+SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
               const element_options& opt) {
   const Eigen::Index n = dof_count(), r = n - 6;
   const Eigen::MatrixXd wu = b.w.topRows(n);
@@ -219,7 +219,7 @@ SBFDEM_DECL void s_element::assemble(const detail::modal_basis& b, const detail:
   make_flexibility();
 }
 
-SBFDEM_DECL void s_element::separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
+SBFDEM_KERNEL_DEF void s_element::separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
                     const Eigen::VectorXd& p) {
   const Eigen::Index n = dof_count(), r = n - 6;
   Eigen::MatrixXd y(6, r);
@@ -240,7 +240,7 @@ SBFDEM_DECL void s_element::separate_modes(const detail::modal_basis& b, const E
   phi_r_ = p.asDiagonal() * (wu.rightCols(r) + wu.leftCols<6>() * y);
 }
 
-SBFDEM_DECL void s_element::make_flexibility() {
+SBFDEM_KERNEL_DEF void s_element::make_flexibility() {
   const Eigen::Index n = dof_count();
   Eigen::Matrix<double, Eigen::Dynamic, 3> rigid(n, 3);
   for (Eigen::Index i = 0; i < n / 2; ++i) {

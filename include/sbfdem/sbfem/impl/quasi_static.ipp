@@ -15,7 +15,7 @@
 
 namespace sbfdem::sbfem {
 
-SBFDEM_DECL void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
+SBFDEM_KERNEL_DEF void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
                             double tolerance) {
   if (f.size() != el.dof_count()) {
     throw invalid_parameter("add_point_force: the load vector has " + std::to_string(f.size()) +
@@ -50,14 +50,14 @@ SBFDEM_DECL void add_point_force(const s_element& el, const vec2& point, const v
   }
 }
 
-SBFDEM_DECL Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
+SBFDEM_KERNEL_DEF Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
                                          double tolerance) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(el.dof_count());
   add_point_force(el, point, force, f, tolerance);
   return f;
 }
 
-SBFDEM_DECL Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc) {
+SBFDEM_KERNEL_DEF Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc) {
   Eigen::VectorXd a(el.dof_count());
   for (std::size_t i = 0; i < el.relative_nodes().size(); ++i) {
     const vec2& r = el.relative_nodes()[i];
@@ -67,7 +67,7 @@ SBFDEM_DECL Eigen::VectorXd inertia_load(const s_element& el, const rigid_accele
   return -(el.mass() * a);
 }
 
-SBFDEM_DECL Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f) {
+SBFDEM_KERNEL_DEF Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd& f) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < el.relative_nodes().size(); ++i) {
     const vec2 fi = f.segment<2>(2 * static_cast<Eigen::Index>(i));
@@ -76,7 +76,7 @@ SBFDEM_DECL Eigen::Vector3d net_load(const s_element& el, const Eigen::VectorXd&
   return s;
 }
 
-SBFDEM_DECL quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
+SBFDEM_KERNEL_DEF quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
                                               const rigid_acceleration& acc, bool strict,
                                               double tolerance) {
   detail::check_displacements(el, forces, "quasi_static_solve: nodal forces");

@@ -18,7 +18,7 @@ namespace sbfdem::sbfem {
 
 namespace detail {
 
-SBFDEM_DECL Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
+SBFDEM_KERNEL_DEF Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
   const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
   const int s = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
   const Eigen::MatrixXd b = a / std::ldexp(1.0, s);
@@ -31,7 +31,7 @@ SBFDEM_DECL Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
   return sum;
 }
 
-SBFDEM_DECL Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c) {
+SBFDEM_KERNEL_DEF Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c) {
   const Eigen::MatrixXd& t = el.higher_block();
   const double l = std::log(xi);
   if (el.strategy_used() == strategy::schur) {
@@ -53,21 +53,21 @@ SBFDEM_DECL Eigen::VectorXd higher_power(const s_element& el, double xi, double 
   return out;
 }
 
-SBFDEM_DECL Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v) {
+SBFDEM_KERNEL_DEF Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v) {
   const int k = el.mesh().shape.order() + 1;
   Eigen::VectorXd out(2 * k);
   for (int j = 0; j < k; ++j) out.segment<2>(2 * j) = v.segment<2>(2 * el.mesh().node(e, j));
   return out;
 }
 
-SBFDEM_DECL Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m) {
+SBFDEM_KERNEL_DEF Eigen::MatrixXd element_rows(const s_element& el, int e, const Eigen::MatrixXd& m) {
   const int k = el.mesh().shape.order() + 1;
   Eigen::MatrixXd out(2 * k, m.cols());
   for (int j = 0; j < k; ++j) out.middleRows<2>(2 * j) = m.middleRows<2>(2 * el.mesh().node(e, j));
   return out;
 }
 
-SBFDEM_DECL void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what) {
+SBFDEM_KERNEL_DEF void check_displacements(const s_element& el, const Eigen::VectorXd& u, const char* what) {
   if (u.size() != el.dof_count()) {
     throw invalid_parameter(std::string(what) + ": expected " + std::to_string(el.dof_count()) +
                             " values (one pair per boundary node), got " + std::to_string(u.size()));
@@ -77,7 +77,7 @@ SBFDEM_DECL void check_displacements(const s_element& el, const Eigen::VectorXd&
 
 }  // namespace detail
 
-SBFDEM_DECL sector_point locate(const s_element& el, const vec2& point) {
+SBFDEM_KERNEL_DEF sector_point locate(const s_element& el, const vec2& point) {
   const vec2 p = point - el.scaling_centre();
   const double pn = p.norm();
   if (!std::isfinite(pn)) throw invalid_parameter("S-element: the point is not finite");
@@ -109,7 +109,7 @@ SBFDEM_DECL sector_point locate(const s_element& el, const vec2& point) {
   return {best, std::min(xi, 1.0), std::clamp(2.0 * t - 1.0, -1.0, 1.0)};
 }
 
-SBFDEM_DECL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp) {
+SBFDEM_KERNEL_DEF voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp) {
   detail::check_displacements(el, u, "S-element displacements");
   voigt3<double> eps = el.centre_strain_map() * u;
   const Eigen::Index r = el.higher_block().rows();
@@ -121,16 +121,16 @@ SBFDEM_DECL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd&
   return eps;
 }
 
-SBFDEM_DECL voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
+SBFDEM_KERNEL_DEF voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
   return el.elasticity() * strain_at(el, u, locate(el, point));
 }
 
-SBFDEM_DECL voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u) {
+SBFDEM_KERNEL_DEF voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u) {
   detail::check_displacements(el, u, "S-element displacements");
   return el.elasticity() * (el.centre_strain_map() * u);
 }
 
-SBFDEM_DECL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
+SBFDEM_KERNEL_DEF vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point) {
   detail::check_displacements(el, u, "S-element displacements");
   const sector_point sp = locate(el, point);
   const Eigen::Matrix<double, 6, 1> c = el.exact_coefficients() * u;
@@ -145,7 +145,7 @@ SBFDEM_DECL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, 
   return out;
 }
 
-SBFDEM_DECL voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f) {
+SBFDEM_KERNEL_DEF voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f) {
   voigt3<double> s = voigt3<double>::Zero();
   for (std::size_t a = 0; a < el.relative_nodes().size(); ++a) {
     const vec2& x = el.relative_nodes()[a];
@@ -155,12 +155,12 @@ SBFDEM_DECL voigt3<double> love_stress(const s_element& el, const Eigen::VectorX
   return s / el.area();
 }
 
-SBFDEM_DECL voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u) {
+SBFDEM_KERNEL_DEF voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u) {
   detail::check_displacements(el, u, "S-element displacements");
   return love_stress(el, el.stiffness() * u);
 }
 
-SBFDEM_DECL std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
+SBFDEM_KERNEL_DEF std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
                                                    const std::vector<double>& xi_levels) {
   std::vector<stress_sample> out{{el.scaling_centre(), stress_at_centre(el, u)}};
   for (const double xi : xi_levels) {
