@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -94,12 +95,12 @@ small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
 
 // Swaps the adjacent diagonal blocks of sizes p, q at offset `off` of the quasi-triangular t,
 // updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
-// The s x s rotation (s <= 4) is applied a column (row) at a time through fixed-capacity vectors:
-// no heap allocation and no dense-product dispatch per swap, which dominate at this size.
-SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q) {
+// The s x s rotation (s <= 4) is applied to rows through fixed-capacity columns, and to columns
+// as s contiguous axpy sweeps into `work` (at least m x 4, allocated once by the caller): no heap
+// allocation and no strided row access per swap, which dominate at this size.
+SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q,
+                               Eigen::MatrixXd& work) {
   using block4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-  using column4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-  using row4 = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 4>;
   const Eigen::Index m = t.rows(), s = p + q;
   const small_block x =
       small_sylvester(t.block(off, off, p, p), t.block(off + p, off + p, q, q), t.block(off, off + p, p, q));
@@ -109,17 +110,23 @@ SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::In
   const block4 qs = Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2>>(g)
                         .householderQ();
   for (Eigen::Index j = off; j < m; ++j) {
-    const column4 c = qs.transpose() * t.col(j).segment(off, s);
-    t.col(j).segment(off, s) = c;
-  }
-  const auto rotate_rows = [&](Eigen::MatrixXd& a, Eigen::Index rows) {
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      const row4 r = a.row(i).segment(off, s) * qs;
-      a.row(i).segment(off, s) = r;
+    double* col = &t(off, j);  // rows off .. off + s - 1 of column j are contiguous
+    double c[4];
+    for (Eigen::Index k = 0; k < s; ++k) {
+      c[k] = 0.0;
+      for (Eigen::Index i = 0; i < s; ++i) c[k] += qs(i, k) * col[i];
     }
+    std::copy(c, c + s, col);
+  }
+  const auto rotate_columns = [&](Eigen::MatrixXd& a, Eigen::Index rows) {
+    for (Eigen::Index k = 0; k < s; ++k) {
+      work.col(k).head(rows) = qs(0, k) * a.col(off).head(rows);
+      for (Eigen::Index i = 1; i < s; ++i) work.col(k).head(rows) += qs(i, k) * a.col(off + i).head(rows);
+    }
+    a.block(0, off, rows, s) = work.topLeftCorner(rows, s);
   };
-  rotate_rows(t, off + s);
-  rotate_rows(u, u.rows());
+  rotate_columns(t, off + s);
+  rotate_columns(u, u.rows());
   t.block(off + q, off, p, q).setZero();
 }
 
@@ -149,13 +156,14 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int
   }
   std::size_t lead = 0;
   Eigen::Index lead_off = 0;
+  Eigen::MatrixXd work(m, 4);
   for (std::size_t b = 0; b < sizes.size(); ++b) {
     if (!wanted[b]) continue;
     Eigen::Index pos = lead_off;
     for (std::size_t k = lead; k < b; ++k) pos += sizes[k];
     for (std::size_t k = b; k > lead; --k) {
       pos -= sizes[k - 1];
-      swap_blocks(t, u, pos, sizes[k - 1], sizes[k]);
+      swap_blocks(t, u, pos, sizes[k - 1], sizes[k], work);
       std::swap(sizes[k - 1], sizes[k]);
       std::swap(wanted[k - 1], wanted[k]);
     }
