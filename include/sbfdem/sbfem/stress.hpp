@@ -27,11 +27,9 @@ struct sector_point {
 
 namespace detail {
 
-// exp(a) by scaling and squaring of a Taylor series (norm scaled below 1/2; Moler & Van Loan 2003).
-SBFDEM_KERNEL Eigen::MatrixXd expm(const Eigen::MatrixXd& a);
-
 // xi^(T - shift I) c for the block T of the higher modes: in closed form for decoupled blocks
-// (eigen strategy: xi^(a-s) [[cos, sin], [-sin, cos]](b ln xi)), else through expm.
+// (eigen strategy: xi^(a-s) [[cos, sin], [-sin, cos]](b ln xi)), else as the matrix exponential
+// exp((T - shift I) ln xi) (Schur strategy; Eigen's Pade scaling and squaring, Higham 2005).
 SBFDEM_KERNEL Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c);
 
 SBFDEM_KERNEL Eigen::VectorXd element_dofs(const s_element& el, int e, const Eigen::VectorXd& v);

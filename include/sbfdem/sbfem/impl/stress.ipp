@@ -2,6 +2,7 @@
 // Stress recovery kernels (stress.hpp). Included by stress.hpp (header-only) or compiled once by
 // <sbfdem/src.hpp> (SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
 #include <Eigen/Core>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -18,24 +19,12 @@ namespace sbfdem::sbfem {
 
 namespace detail {
 
-SBFDEM_KERNEL_DEF Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
-  const double norm = a.cwiseAbs().colwise().sum().maxCoeff();
-  const int s = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
-  const Eigen::MatrixXd b = a / std::ldexp(1.0, s);
-  Eigen::MatrixXd term = Eigen::MatrixXd::Identity(a.rows(), a.cols()), sum = term;
-  for (int k = 1; k <= 18; ++k) {
-    term = (term * b / k).eval();
-    sum += term;
-  }
-  for (int k = 0; k < s; ++k) sum = (sum * sum).eval();
-  return sum;
-}
-
 SBFDEM_KERNEL_DEF Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c) {
   const Eigen::MatrixXd& t = el.higher_block();
   const double l = std::log(xi);
   if (el.strategy_used() == strategy::schur) {
-    return expm((t - shift * Eigen::MatrixXd::Identity(t.rows(), t.cols())) * l) * c;
+    const Eigen::MatrixXd a = (t - shift * Eigen::MatrixXd::Identity(t.rows(), t.cols())) * l;
+    return a.exp() * c;
   }
   Eigen::VectorXd out(c.size());
   Eigen::Index o = 0;
