@@ -290,3 +290,36 @@ TEST_CASE("a criterion that asks for samples gets the centre and the sector mid-
   CHECK(lg.centre_stress[1] < 0);  // loaded across the vertical diameter
   for (const auto& s : lg.samples) CHECK((s.point - vec2(0.3, 0.2)).norm() <= r * (1 + 1e-9));
 }
+
+TEST_CASE("load() sees the host's contacts of the last step, also between checks (gathered once per step)") {
+  using traits = breakage_traits<b::tensile_at_centre<double>>;
+  auto p = sbfdem::default_simulation_params();
+  p.time_step = 1e-6;
+  b::model_params mp = b::default_model_params();
+  mp.check_interval = 10;  // steps 1..9 gather nothing: load() must gather for itself
+  sbfdem::basic_simulation<traits> sim(p, traits::breakage_model({1e12}, {}, mp));
+  const auto id = sim.add_grain(sbfdem::testing::regular_polygon<double>(6, 0.01, pi / 2), 2650.0);
+  sim.add_half_plane(vec2(-1, -0.01), vec2(1, -0.01));
+  sim.add_half_plane(vec2(1, 0.0099), vec2(-1, 0.0099));
+  const auto host_force = [&] {  // net contact force on the grain, from the host's contact list
+    vec2 f = vec2::Zero();
+    for (const auto& c : sim.contacts()) {
+      if (c.first.kind == sbfdem::dem::body_kind::grain && c.first.id == id) f += c.force();
+      if (c.second.kind == sbfdem::dem::body_kind::grain && c.second.id == id) f -= c.force();
+    }
+    return f;
+  };
+  std::vector<vec2> seen;
+  for (int step = 0; step < 12; ++step) {
+    sim.run(1);
+    const b::loaded_grain<double> lg = sim.breakage().load(sim, id);
+    vec2 f = vec2::Zero();
+    for (const b::contact_load<double>& c : lg.contacts) f += c.force;
+    CAPTURE(step);
+    CHECK((f - host_force()).norm() <= 1e-12 * host_force().norm());
+    CHECK(sim.breakage().load(sim, id).centre_stress == lg.centre_stress);  // a second call: the same loads
+    seen.push_back(f);
+  }
+  CHECK(host_force().norm() > 0);
+  CHECK((seen.front() - seen.back()).norm() > 1e-6 * seen.back().norm());  // the loads did change
+}

@@ -1,29 +1,15 @@
 #include <doctest/doctest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
+
+#include "cli_runner.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-struct outcome {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
-
-outcome sbfdem(const std::string& args) {
-  outcome o;
-  FILE* f = popen((std::string(SBFDEM_CLI_PATH) + " " + args + " 2>&1").c_str(), "r");
-  REQUIRE(f);
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, f)) o.out += buf;
-  const int st = pclose(f);
-  o.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sbfdem_test_cli_biaxial_" + name);
@@ -46,23 +32,23 @@ TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
                 "output": {"vtk_frames": 2, "plots": false, "psd_strains": [0.0, 0.02]}},
     "breakage": {"check_interval": 50}
   })");
-  const outcome o = sbfdem("biaxial " + cfg + " --out " + (d / "out").string());
-  INFO(o.out);
-  REQUIRE(o.code == 0);
-  CHECK(o.out.find("peak q = ") != std::string::npos);
-  CHECK(o.out.find("breakage events = ") != std::string::npos);
-  CHECK(o.out.find("wrote:") != std::string::npos);
+  const cli_result o = sbfdem("biaxial " + cfg + " --out " + (d / "out").string());
+  INFO(o.output);
+  REQUIRE(o.status == 0);
+  CHECK(o.output.find("peak q = ") != std::string::npos);
+  CHECK(o.output.find("breakage events = ") != std::string::npos);
+  CHECK(o.output.find("wrote:") != std::string::npos);
   for (const char* f : {"series.csv", "psd.csv", "biaxial.pvd", "frames/frame_0000.vtp", "config.json", "summary.json"}) {
     CHECK_MESSAGE(fs::exists(d / "out" / f), f);
   }
 }
 
 TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") {
-  const outcome o = sbfdem("biaxial --print-default-config");
-  CHECK(o.code == 0);
-  CHECK(o.out.rfind("{", 0) == 0);
+  const cli_result o = sbfdem("biaxial --print-default-config");
+  CHECK(o.status == 0);
+  CHECK(o.output.rfind("{", 0) == 0);
   for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0"}) {
-    CHECK_MESSAGE(o.out.find(k) != std::string::npos, k);
+    CHECK_MESSAGE(o.output.find(k) != std::string::npos, k);
   }
 }
 
@@ -84,13 +70,13 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
   int k = 0;
   for (const auto& c : cases) {
     const std::string cfg = write(d / ("bad" + std::to_string(k++) + ".json"), c.json);
-    const outcome o = sbfdem("biaxial " + cfg + " --out " + (d / "never").string());
-    INFO(c.json, " -> ", o.out);
-    CHECK(o.code == 1);
-    CHECK(o.out.find(c.message) != std::string::npos);
+    const cli_result o = sbfdem("biaxial " + cfg + " --out " + (d / "never").string());
+    INFO(c.json, " -> ", o.output);
+    CHECK(o.status == 1);
+    CHECK(o.output.find(c.message) != std::string::npos);
   }
-  CHECK(sbfdem("biaxial " + (d / "missing.json").string()).out.find("cannot read the configuration file") !=
+  CHECK(sbfdem("biaxial " + (d / "missing.json").string()).output.find("cannot read the configuration file") !=
         std::string::npos);
-  CHECK(sbfdem("biaxial --bogus").code == 1);
+  CHECK(sbfdem("biaxial --bogus").status == 1);
   CHECK_FALSE(fs::exists(d / "never"));  // nothing is written for a refused configuration
 }

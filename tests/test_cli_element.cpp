@@ -2,7 +2,6 @@
 // stresses come back for displacements and for forces, and each class of bad input gives a
 // non-zero exit with a one-line message naming the problem and no output.
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -13,6 +12,8 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -30,15 +31,8 @@ result element(const std::string& input) {
   fs::create_directories(dir);
   const fs::path in = dir / "in.json", err = dir / "err.txt";
   std::ofstream(in) << input;
-  const std::string cmd = std::string("\"") + SBFDEM_CLI_PATH + "\" element < \"" + in.string() + "\" 2> \"" +
-                          err.string() + "\"";
-  result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  const cli_result run = run_sbfdem("element < \"" + in.string() + "\" 2> \"" + err.string() + "\"");
+  result r{run.status, run.output, {}};
   std::ifstream e(err);
   r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
   return r;

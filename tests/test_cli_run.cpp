@@ -2,7 +2,6 @@
 // the analytical results: restitution of a head-on impact, the floor carrying the weight of a
 // settled pile), and each class of bad scene is refused, before it starts, with its message.
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
@@ -16,29 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
 
-struct result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
 // Runs `sbfdem <args>` with stderr merged into stdout.
-result sbfdem(const std::string& args) {
-  result r;
-  const std::string cmd = std::string("\"") + SBFDEM_CLI_PATH + "\" " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;)
-    r.output.append(buf.data(), n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
+cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
 
 fs::path scenes() { return fs::path(__FILE__).parent_path().parent_path() / "examples" / "scenes"; }
 
@@ -112,7 +97,7 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
 
 TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
   const fs::path out = out_dir("two_squares");
-  const result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
+  const cli_result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json summary = read_json(out / "summary.json");
@@ -147,7 +132,7 @@ TEST_CASE(
   for (const json& g : scene["grains"])
     weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
   const fs::path out = out_dir("settling_box");
-  const result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
+  const cli_result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -164,7 +149,7 @@ TEST_CASE(
     "servo_column.json: the servo lid holds its stress; the column compresses as four linear "
     "springs") {
   const fs::path out = out_dir("servo_column");
-  const result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
+  const cli_result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -186,7 +171,7 @@ TEST_CASE(
     "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
     "logged in breakage.csv") {
   const fs::path out = out_dir("brazilian_disc");
-  const result r = sbfdem("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
+  const cli_result r = sbfdem("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -218,19 +203,19 @@ namespace {
 // Writes a variant of two_squares.json changed by `edit`, runs it, and returns the result; the
 // run must not have started (no summary).
 template <class Edit>
-result refused(const std::string& name, Edit edit) {
+cli_result refused(const std::string& name, Edit edit) {
   json scene = read_json(scenes() / "two_squares.json");
   edit(scene);
   const fs::path dir = out_dir("bad_" + name);
   fs::create_directories(dir);
   const fs::path file = dir / "scene.json";
   std::ofstream(file) << scene.dump(1);
-  const result r = sbfdem("run \"" + file.string() + "\" --out \"" + (dir / "out").string() + "\"");
+  const cli_result r = sbfdem("run \"" + file.string() + "\" --out \"" + (dir / "out").string() + "\"");
   CHECK(!fs::exists(dir / "out" / "summary.json"));
   return r;
 }
 
-void check_refused(const result& r, const std::string& message) {
+void check_refused(const cli_result& r, const std::string& message) {
   CHECK(r.status == 1);
   INFO("output: " << r.output);
   CHECK(r.output.find("sbfdem run: " + message) != std::string::npos);
@@ -333,11 +318,11 @@ TEST_CASE("malformed breakage blocks are refused with a message naming the field
 
 TEST_CASE("invalid polygons are refused naming the grain") {
   // A bow tie (self-intersecting) as grain 1, and a non-convex (reflex) quadrilateral as grain 0.
-  const result bow = refused("bow_tie", [](json& s) {
+  const cli_result bow = refused("bow_tie", [](json& s) {
     s["grains"][1]["vertices"] = {{0.001, -0.5}, {1.001, 0.5}, {1.001, -0.5}, {0.001, 0.5}};
   });
   check_refused(bow, "grains[1]");
-  const result dart = refused("dart", [](json& s) {
+  const cli_result dart = refused("dart", [](json& s) {
     s["grains"][0]["vertices"] = {{-1.0, -0.5}, {-0.5, 0.0}, {-1.0, 0.5}, {-0.1, 0.0}};
   });
   check_refused(dart, "grains[0]");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sbfdem/simulation/simulation.hpp"
+#include "sbfdem/testing/grain_stub.hpp"
 
 using sbfdem::vec2;
 namespace dem = sbfdem::dem;
@@ -21,13 +22,7 @@ doctest::Approx rel(double expected, double tol) {
   return doctest::Approx(expected).epsilon(tol).scale(0);
 }
 
-// Axis-aligned rectangle of half-sizes (hx, hy) centred at c, rotated by angle.
-geo::polygon box(vec2 c, double hx, double hy, double angle = 0) {
-  const sbfdem::mat2 r = sbfdem::rotation(angle);
-  std::vector<vec2> v = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
-  for (vec2& p : v) p = vec2(c + r * p);
-  return geo::polygon(v);
-}
+using sbfdem::testing::rectangle;
 
 struct frictionless_traits : sbfdem::default_traits<> {
   using friction = dem::frictionless;
@@ -55,8 +50,8 @@ struct head_on {
     const double t_contact = pi * std::sqrt(m / 2 / k);
     p.time_step = t_contact / 2000;
     Sim sim(p);
-    const auto a = sim.add_grain(box({-0.5 - 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(v, 0));
-    const auto b = sim.add_grain(box({0.5 + 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(-v, 0));
+    const auto a = sim.add_grain(rectangle({-0.5 - 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(v, 0));
+    const auto b = sim.add_grain(rectangle({0.5 + 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(-v, 0));
     int in_contact = 0;
     for (int i = 0; i < 20000; ++i) {
       sim.step();
@@ -104,7 +99,7 @@ TEST_CASE("oblique impact of a square vertex on a wall, gross sliding: impulse t
   p.time_step = 2e-7;
   sbfdem::simulation sim(p);
   const double h = std::sqrt(0.5), vx = 5, vy = 1, mu = 0.3, m = 1000, inertia = m / 6;
-  const auto id = sim.add_grain(box({0, h + 1e-4}, 0.5, 0.5, pi / 4), 1000.0, 0, vec2(vx, -vy));
+  const auto id = sim.add_grain(rectangle({0, h + 1e-4}, 0.5, 0.5, pi / 4), 1000.0, 0, vec2(vx, -vy));
   sim.add_half_plane({0, 0}, {1, 0});
   bool touched = false;
   for (int i = 0; i < 200000; ++i) {
@@ -139,7 +134,7 @@ std::pair<double, double> block_on_incline(double theta, double mu, double t1, d
   const vec2 d(std::cos(theta), std::sin(theta)), n(-d.y(), d.x());
   sim.add_half_plane(vec2(0, 0), d);
   const vec2 c = 1.5 * d + 0.5 * n;
-  const auto id = sim.add_grain(box(c, 0.5, 0.5, theta), 1000.0);
+  const auto id = sim.add_grain(rectangle(c, 0.5, 0.5, theta), 1000.0);
   std::pair<double, double> s;
   const auto steps = [&](double t) {
     return static_cast<std::size_t>(std::lround(t / p.time_step));
@@ -185,7 +180,7 @@ TEST_CASE("column of ten blocks at rest: overlaps carry the weight above, no dri
   sbfdem::basic_simulation<local_traits> sim(p);
   const auto floor = sim.add_half_plane({-5, 0}, {5, 0});
   std::vector<sbfdem::dem::grain_id> ids;
-  for (int i = 0; i < 10; ++i) ids.push_back(sim.add_grain(box({0, 0.5 + i}, 0.5, 0.5), 1000.0));
+  for (int i = 0; i < 10; ++i) ids.push_back(sim.add_grain(rectangle({0, 0.5 + i}, 0.5, 0.5), 1000.0));
   sim.run(10000);
   // A flat contact of length L = 1 carries F = k A L, so the overlap below block i is (10 - i) m g
   // / k.
@@ -348,8 +343,8 @@ TEST_CASE("Munjiza potential, head-on squares: e = 1 and the duration of the spr
   const double t_contact = pi * std::sqrt(m / 2 / (4 * pen));
   p.time_step = t_contact / 2000;
   sbfdem::basic_simulation<munjiza_traits> sim(p);
-  const auto a = sim.add_grain(box({-0.5 - 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(v, 0));
-  const auto b = sim.add_grain(box({0.5 + 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(-v, 0));
+  const auto a = sim.add_grain(rectangle({-0.5 - 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(v, 0));
+  const auto b = sim.add_grain(rectangle({0.5 + 1e-3, 0}, 0.5, 0.5), 1000.0, 0, vec2(-v, 0));
   int in_contact = 0;
   for (int i = 0; i < 20000; ++i) {
     sim.step();
@@ -371,7 +366,7 @@ TEST_CASE("Cundall local damping: a grain falling freely accelerates at (1 âˆ’ Î
   p.contact.tangential_stiffness = 1e8;
   p.time_step = 1e-4;
   sbfdem::basic_simulation<local_traits> sim(p);
-  const auto id = sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0, 0, vec2(0, -1e-3));
+  const auto id = sim.add_grain(rectangle({0, 0}, 0.5, 0.5), 1000.0, 0, vec2(0, -1e-3));
   sim.run(10000);
   CHECK(sim.grain(id).velocity.y() == rel(-1e-3 - 0.7 * 9.81 * 1.0, 1e-9));
   CHECK(sim.energy().dissipated_damping == rel(0.3 / 0.7 * sim.energy().kinetic(), 1e-3));

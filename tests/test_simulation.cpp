@@ -12,6 +12,7 @@
 
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "sbfdem/testing/grain_stub.hpp"
 
 using sbfdem::vec2;
 namespace dem = sbfdem::dem;
@@ -35,12 +36,7 @@ doctest::Approx rel(double expected, double tol) {
   return doctest::Approx(expected).epsilon(tol).scale(0);
 }
 
-geo::polygon box(vec2 c, double hx, double hy, double angle = 0) {
-  const sbfdem::mat2 r = sbfdem::rotation(angle);
-  std::vector<vec2> v = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
-  for (vec2& p : v) p = vec2(c + r * p);
-  return geo::polygon(v);
-}
+using sbfdem::testing::rectangle;
 
 sbfdem::simulation_params<> soft_params() {
   sbfdem::simulation_params<> p;
@@ -77,18 +73,18 @@ TEST_CASE("a grain is stored in its body frame and reported back in the world fr
 
 TEST_CASE("ids are stable and never reused; unknown ids and bad input are refused") {
   sbfdem::simulation sim(soft_params());
-  const auto a = sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0);
-  const auto b = sim.add_grain(box({3, 0}, 0.5, 0.5), 1000.0);
-  const auto c = sim.add_grain(box({6, 0}, 0.5, 0.5), 1000.0);
+  const auto a = sim.add_grain(rectangle({0, 0}, 0.5, 0.5), 1000.0);
+  const auto b = sim.add_grain(rectangle({3, 0}, 0.5, 0.5), 1000.0);
+  const auto c = sim.add_grain(rectangle({6, 0}, 0.5, 0.5), 1000.0);
   sim.remove_grain(a);
   CHECK_FALSE(sim.contains(a));
   CHECK(sim.grain(c).position.x() == rel(6.0, 1e-15));
   CHECK(sim.grain(b).position.x() == rel(3.0, 1e-15));
-  const auto d = sim.add_grain(box({9, 0}, 0.5, 0.5), 1000.0);
+  const auto d = sim.add_grain(rectangle({9, 0}, 0.5, 0.5), 1000.0);
   CHECK(d == 3);
   CHECK_THROWS_WITH_AS(sim.grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
   CHECK_THROWS_WITH_AS(sim.remove_grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
-  CHECK_THROWS_WITH_AS(sim.add_grain(box({0, 5}, 0.5, 0.5), -1.0),
+  CHECK_THROWS_WITH_AS(sim.add_grain(rectangle({0, 5}, 0.5, 0.5), -1.0),
                        doctest::Contains("grain 4): density must be positive"),
                        sbfdem::invalid_parameter);
   CHECK_THROWS_AS(sim.add_segment({0, 0}, {0, 0}), sbfdem::invalid_parameter);
@@ -109,8 +105,8 @@ TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fire
   sim.observers().grain_added.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++added; });
   sim.observers().grain_removed.push_back(
       [&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
-  const auto other = sim.add_grain(box({5, 5}, 0.3, 0.2), 1500.0, 0, vec2(-0.1, 0.2), 0.3);
-  const auto id = sim.add_grain(box({0.2, -0.1}, 0.6, 0.4, 0.3), 2650.0, 2, vec2(0.7, -0.4), 3.0);
+  const auto other = sim.add_grain(rectangle({5, 5}, 0.3, 0.2), 1500.0, 0, vec2(-0.1, 0.2), 0.3);
+  const auto id = sim.add_grain(rectangle({0.2, -0.1}, 0.6, 0.4, 0.3), 2650.0, 2, vec2(0.7, -0.4), 3.0);
   sim.step();
   const vec2 p0 = sim.linear_momentum();
   const double l0 = sim.angular_momentum();
@@ -136,8 +132,8 @@ TEST_CASE("replace_grain hands a contact's friction history to the child that ho
   sbfdem::simulation_params<> p = soft_params();
   p.contact.friction_coefficient = 1.0;
   sbfdem::simulation sim(p);
-  const auto a = sim.add_grain(box({0, 0}, 1.0, 0.5), 1000.0);
-  const auto b = sim.add_grain(box({0.6, 1.0 - 1e-4}, 0.3, 0.5), 1000.0);
+  const auto a = sim.add_grain(rectangle({0, 0}, 1.0, 0.5), 1000.0);
+  const auto b = sim.add_grain(rectangle({0.6, 1.0 - 1e-4}, 0.3, 0.5), 1000.0);
   sim.set_velocity(a, vec2(0, 0), 0);
   sim.set_velocity(b, vec2(1e-3, 0), 0);
   sim.step();
@@ -169,17 +165,17 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   p.time_step = 1e-2;
   p.contact.tangential_stiffness = 1e4;
   sbfdem::simulation sim(p);
-  sim.add_grain(box({0, 0}, 0.5, 0.5), 1000.0);
-  const auto small = sim.add_grain(box({3, 0}, 0.25, 0.01), 1000.0);
+  sim.add_grain(rectangle({0, 0}, 0.5, 0.5), 1000.0);
+  const auto small = sim.add_grain(rectangle({3, 0}, 0.25, 0.01), 1000.0);
   // The sliver: m = 10, I = m (0.5^2 + 0.02^2) / 12, r^2 = 0.0626, m_eff = I / r^2 < m,
   // k = area_stiffness (2 r)^2 > k_t; the unit square gives 1.29e-3, the sliver less.
   const double r2 = 0.0625 + 0.0001, crit = 2 * std::sqrt((10 * 4 * r2 / 12 / r2) / (1e8 * 4 * r2));
   CHECK(sim.critical_time_step() == rel(crit, 1e-12));
   // The same limit predicted for a shape not (yet) added, anywhere and at any angle: the formula
   // in the body frame about the centroid.
-  const geo::polygon sliver_elsewhere = box({-7, 2}, 0.25, 0.01, 0.3);
+  const geo::polygon sliver_elsewhere = rectangle({-7, 2}, 0.25, 0.01, 0.3);
   CHECK(sim.critical_time_step(sliver_elsewhere, 1000.0) == rel(crit, 1e-12));
-  CHECK(sim.critical_time_step(box({0, 0}, 0.5, 0.5), 1000.0) > crit);
+  CHECK(sim.critical_time_step(rectangle({0, 0}, 0.5, 0.5), 1000.0) > crit);
   CHECK_THROWS_WITH_AS(sim.step(),
                        doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);
@@ -197,8 +193,8 @@ TEST_CASE("walls: prescribed velocity, reported force equals the contact forces,
   sbfdem::basic_simulation<sbfdem::default_traits<>> sim(p);
   const auto floor = sim.add_segment({-1, 0}, {1, 0});
   const auto plate = sim.add_half_plane({5, 1}, {6, 1}, vec2(0, 0.5));
-  const auto on = sim.add_grain(box({0, 0.5}, 0.4, 0.5), 1000.0);
-  const auto off = sim.add_grain(box({3, 0.5}, 0.4, 0.5), 1000.0);  // beyond the segment's end
+  const auto on = sim.add_grain(rectangle({0, 0.5}, 0.4, 0.5), 1000.0);
+  const auto off = sim.add_grain(rectangle({3, 0.5}, 0.4, 0.5), 1000.0);  // beyond the segment's end
   sim.run(100);
   CHECK(sim.wall(plate).a.y() == rel(1 + 0.5 * 100 * 2e-4, 1e-12));
   CHECK(sim.grain(off).position.y() < 0.5 - 0.5 * 9.81 * 0.02 * 0.02 * 0.99);
@@ -222,7 +218,7 @@ TEST_CASE("a servo wall holds the target normal stress on a block") {
   sbfdem::basic_simulation<quiet_traits> sim(p);
   sim.add_half_plane({-5, 0}, {5, 0});
   const auto top = sim.add_half_plane({5, 1.05}, {-5, 1.05});  // grains below it
-  sim.add_grain(box({0, 0.5}, 0.5, 0.5), 1000.0);
+  sim.add_grain(rectangle({0, 0.5}, 0.5, 0.5), 1000.0);
   dem::servo_params<double> s;
   s.target_stress = 2e4;
   s.stress_length = 1.0;
@@ -256,7 +252,7 @@ double balance_error(double dt) {
   sim.add_half_plane({-5, 0}, {5, 0});
   sim.add_half_plane({-2, 5}, {-2, -5}, vec2(1.0, 0));  // a pusher from the left
   for (int i = 0; i < 6; ++i)
-    sim.add_grain(box({-1.5 + 0.55 * i, 0.3 + 0.6 * (i % 2)}, 0.25, 0.25, 0.1 * i), 1000.0, 0,
+    sim.add_grain(rectangle({-1.5 + 0.55 * i, 0.3 + 0.6 * (i % 2)}, 0.25, 0.25, 0.1 * i), 1000.0, 0,
                   vec2(0.5 - 0.2 * i, 0), 0.1 * i);
   sim.update_forces();  // one grain starts overlapping the floor: count its elastic energy
   const double e0 = sim.energy().total();
@@ -292,7 +288,7 @@ TEST_CASE("observers and counters; the same scene twice gives a bitwise-identica
         [&](const sbfdem::simulation&, const dem::contact<double>&) { ++contacts; });
     sim.add_half_plane({-5, 0}, {5, 0});
     for (int i = 0; i < 8; ++i)
-      sim.add_grain(box({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0,
+      sim.add_grain(rectangle({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0,
                     vec2(0, -1));
     sim.run(3000);
     CHECK(steps == 3000);
@@ -319,7 +315,7 @@ struct profiled_traits : sbfdem::default_traits<> {
 TEST_CASE("an optional profiler sees every stage of every step") {
   sbfdem::basic_simulation<profiled_traits> sim(soft_params());
   sim.add_half_plane({-5, 0}, {5, 0});
-  sim.add_grain(box({0, 0.49}, 0.5, 0.5), 1000.0);
+  sim.add_grain(rectangle({0, 0.49}, 0.5, 0.5), 1000.0);
   sim.run(10);
   const auto& p = sim.profiler();
   CHECK(p.begun == p.ended);
@@ -339,7 +335,7 @@ TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
   sim.add_half_plane({-5, 10}, {-5, 0});
   sim.add_half_plane({5, 0}, {5, 10});
   for (int i = 0; i < 60; ++i)
-    sim.add_grain(box({-4.4 + 0.8 * (i % 12), 0.4 + 0.8 * (i / 12)}, 0.35, 0.3, 0.3 * i), 1000.0);
+    sim.add_grain(rectangle({-4.4 + 0.8 * (i % 12), 0.4 + 0.8 * (i / 12)}, 0.35, 0.3, 0.3 * i), 1000.0);
   sim.run(2000);  // warm: buffers reach their working size
   const std::size_t before = allocation_count;
   sim.run(1000);

@@ -143,9 +143,10 @@ class stress_breakage {
     return *std::move(g);
   }
   // The same, or nothing when the grain's S-element cannot be built (for output of every grain).
+  // The contacts are gathered once per step: a frame of every grain costs O(grains + contacts).
   template <class Sim>
   std::optional<loaded_grain<double>> try_load(Sim& sim, dem::grain_id id) {
-    gather_contacts(sim);
+    if (gathered_at_step_ != steps_) gather_contacts(sim);
     const stress_element* e = element_for(sim.grain(id));
     if (!e) return std::nullopt;
     return loaded(sim, id, *e);
@@ -165,6 +166,7 @@ class stress_breakage {
   Eigen::VectorXd loads_;
   loaded_grain<double> grain_;
   unsigned long long steps_ = 0;
+  unsigned long long gathered_at_step_ = ~0ULL;  // steps_ when contacts_ was last gathered
 
   void mark_unbreakable(dem::grain_id id) {
     if (unbreakable_.size() <= id) unbreakable_.resize(id + 1, false);
@@ -175,6 +177,7 @@ class stress_breakage {
   // The contact forces on each grain, bucketed by grain id (buckets reused between checks).
   template <class Sim>
   void gather_contacts(const Sim& sim) {
+    gathered_at_step_ = steps_;
     for (const dem::grain_id id : touched_) contacts_[id].clear();
     touched_.clear();
     const auto add = [&](const dem::body_ref& b, const vec2& p, const vec2& f) {

@@ -1,6 +1,6 @@
 #pragma once
 // A grain stub with a prescribed geometry and stress, so a breakage criterion or split rule can be
-// unit-tested without a simulation or an S-element.
+// unit-tested without a simulation or an S-element; and the simple shapes tests build scenes from.
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -42,6 +42,16 @@ geometry::convex_polygon<Scalar> regular_polygon(std::size_t n, Scalar radius, S
     v[i] = centre + radius * point2<Scalar>(std::cos(t), std::sin(t));
   }
   return geometry::convex_polygon<Scalar>(std::move(v), "regular polygon");
+}
+
+// Rectangle of half-sizes (half_x, half_y) centred at `centre`, turned by `angle` [rad].
+template <class Scalar = double>
+geometry::convex_polygon<Scalar> rectangle(const point2<Scalar>& centre, Scalar half_x, Scalar half_y,
+                                           Scalar angle = 0) {
+  const Eigen::Matrix<Scalar, 2, 2> r = rotation(angle);
+  std::vector<point2<Scalar>> v = {{-half_x, -half_y}, {half_x, -half_y}, {half_x, half_y}, {-half_x, half_y}};
+  for (point2<Scalar>& p : v) p = point2<Scalar>(centre + r * p);
+  return geometry::convex_polygon<Scalar>(std::move(v), "rectangle");
 }
 
 }  // namespace sbfdem::testing
