@@ -26,3 +26,6 @@ inline cli_result run_sbfdem(const std::string& arguments) {
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   return r;
 }
+
+// Runs `sbfdem <args>` with stderr merged into stdout.
+inline cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }

@@ -9,7 +9,6 @@
 namespace fs = std::filesystem;
 
 namespace {
-cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sbfdem_test_cli_biaxial_" + name);

@@ -8,10 +8,6 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
-}  // namespace
-
 TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragments") {
   const fs::path d = fs::temp_directory_path() / "sbfdem_test_cli_crush";
   fs::remove_all(d);

@@ -22,9 +22,6 @@ using json = nlohmann::json;
 
 namespace {
 
-// Runs `sbfdem <args>` with stderr merged into stdout.
-cli_result sbfdem(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
-
 fs::path scenes() { return fs::path(__FILE__).parent_path().parent_path() / "examples" / "scenes"; }
 
 json read_json(const fs::path& p) {

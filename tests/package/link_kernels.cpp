@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sbfdem/sbfdem.hpp"
+#include "sbfdem/testing/grain_stub.hpp"
 
 namespace {
 
@@ -22,9 +23,7 @@ double relative_error(const Eigen::Vector3d& got, const Eigen::Vector3d& expecte
 }  // namespace
 
 double sbfdem_link_kernels() {
-  std::vector<vec2> ring;
-  for (int i = 0; i < 5; ++i) ring.emplace_back(std::cos(1.2566370614359172 * i + 0.3), std::sin(1.2566370614359172 * i + 0.3));
-  const sbfdem::geometry::polygon pentagon(ring, "link-test pentagon");
+  const sbfdem::geometry::polygon pentagon = sbfdem::testing::regular_polygon<double>(5, 1.0, 0.3);
   const sb::material mat{10.0, 0.25, 2.0, sb::plane::stress};
   const Eigen::Vector3d eps(1e-3, -2e-4, 5e-4);  // (eps_x, eps_y, gamma_xy)
   const auto field = [&](const vec2& x) { return vec2(eps(0) * x.x() + 0.5 * eps(2) * x.y(), 0.5 * eps(2) * x.x() + eps(1) * x.y()); };

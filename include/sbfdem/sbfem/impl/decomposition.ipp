@@ -95,9 +95,9 @@ small_block small_sylvester(const A11& a11, const A22& a22, const C& c) {
 
 // Swaps the adjacent diagonal blocks of sizes p, q at offset `off` of the quasi-triangular t,
 // updating the Schur vectors u (Bai & Demmel 1993: Sylvester solve, then QR of [-X; I]).
-// The s x s rotation (s <= 4) is applied to rows through fixed-capacity columns, and to columns
-// as s contiguous axpy sweeps into `work` (at least m x 4, allocated once by the caller): no heap
-// allocation and no strided row access per swap, which dominate at this size.
+// The s x s rotation (s <= 4) is applied to rows by plain loops over the s contiguous entries of
+// each column, and to columns as s contiguous axpy sweeps into `work` (at least m x 4, allocated
+// once by the caller): no heap allocation and no strided row access per swap, which dominate here.
 SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::Index off, int p, int q,
                                Eigen::MatrixXd& work) {
   using block4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
