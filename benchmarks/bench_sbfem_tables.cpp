@@ -1,7 +1,7 @@
 // S-element speed against error: tables (markdown on stdout, CSV files in the directory given as
 // the first argument, default benchmarks/results) for
 //   1. the diametrally loaded regular N-gon (N = 16, 64; reference centre stress from
-//      /work/shared/reference/brazilian-ngon.md), h- and p-refinement;
+//      docs/reference-values.md, R1), h- and p-refinement;
 //   2. the Timoshenko cantilever (L = 4, D = 1, exact boundary displacement), h- and p-refinement;
 //   3. build time against boundary nodes 4..256, eigen against Schur, with the fitted exponent.
 // Times are medians of repeated runs on one thread (std::chrono::steady_clock).

@@ -100,7 +100,7 @@ void patch_test(const s_element& el, double tol, std::size_t points = 1000) {
   }
 }
 
-// The book's route (Song 2018 ch. 3, method.md §1 steps 1-6): EigenSolver on the full Z,
+// The book's route (Song 2018 ch. 3, docs/method.md §1 steps 1-6): EigenSolver on the full Z,
 // the 2n largest real parts, zero modes replaced by translations, modal mass formula.
 void plain_route(const s_element& el, MatrixXd& k, MatrixXd& m, Eigen::VectorXcd& lam) {
   const coefficient_matrices c = coefficients(el.mesh(), el.elasticity(), el.material_data().density);
@@ -500,7 +500,7 @@ TEST_CASE("higher-order nodal loads of a point force use the shape functions") {
 }
 
 TEST_CASE("centre stress of a disc-like N-gon under diametral load converges to the reference (h and p)") {
-  // Reference: /work/shared/reference/brazilian-ngon.md (FreeFem++ P3, N = 16).
+  // Reference: docs/reference-values.md, R1 (FreeFem++ P3, N = 16).
   const double sxx_ref = 0.3191625, syy_ref = -0.9579551;
   const geometry::polygon p = regular(16, 1.0);
   const material mat{1.0, 0.25, 0.0, plane::stress};

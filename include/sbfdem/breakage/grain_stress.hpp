@@ -1,5 +1,5 @@
 #pragma once
-// The stress in a rigid grain from its contact forces (method.md §1, quasi-static load): contact
+// The stress in a rigid grain from its contact forces (docs/method.md §1, quasi-static load): contact
 // forces become consistent nodal forces on the S-element boundary, the d'Alembert load of the
 // rigid acceleration they cause makes the set self-equilibrated, and the precomputed 3 x 2n map
 // gives the stress at the scaling centre. Everything here is in the grain's body frame, relative
@@ -34,11 +34,11 @@ SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);
 // scaling centre) to `loads`. Unlike sbfem::add_point_force (a point on the boundary), `p` may lie
 // inside the grain (a DEM contact point): it is moved along the ray from the centre onto the boundary
 // (the scaled boundary coordinate xi = 1) and the force is shared by the shape functions there
-// (method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
+// (docs/method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
 SBFDEM_KERNEL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                            Eigen::VectorXd& loads, std::size_t grain);
 
-// Adds the d'Alembert load -M a_rigid (method.md §1) of the rigid acceleration that the loads cause
+// Adds the d'Alembert load -M a_rigid (docs/method.md §1) of the rigid acceleration that the loads cause
 // (a = F/m, angular acceleration T/I about the centre) and of the centripetal field -omega^2 r, so
 // the total is self-equilibrated. Same load as sbfem::inertia_load, in O(n) from the precomputed
 // inertia_loads instead of a 2n x 2n product per call.
@@ -51,7 +51,7 @@ struct stress_pair {
 };
 
 // Centre: the precomputed 3 x 2n map; average: the Love formula of the nodal forces
-// (sbfem::love_stress, method.md §1). Equal to sbfem::quasi_static_solve for self-equilibrated
+// (sbfem::love_stress, docs/method.md §1). Equal to sbfem::quasi_static_solve for self-equilibrated
 // loads, without its displacement solve.
 SBFDEM_KERNEL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads);
 

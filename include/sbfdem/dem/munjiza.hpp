@@ -1,7 +1,7 @@
 #pragma once
 // Munjiza's potential contact (Munjiza 2004, ch. 2; Munjiza & Andrews 2000) adapted to S-element
 // sectors: each grain carries the potential φ = 1 − ξ, ξ the radial coordinate of its scaled
-// boundary sectors about the centroid (method.md §1–2); for a convex polygon ξ is its gauge
+// boundary sectors about the centroid (docs/method.md §1–2); for a convex polygon ξ is its gauge
 // function, linear on each sector. The force on the contactor from one pass is
 // F = −p ∫_{Γc ∩ target} φ_target n_c dΓ, integrated exactly along the edges; both passes (each
 // grain as contactor and as target) are summed. Its potential energy is p ∫_overlap (φ_a + φ_b) dA.
@@ -22,7 +22,7 @@ namespace sbfdem::dem {
 
 namespace detail {
 // ξ(x) of a convex polygon about its centroid: max over edges k of
-// cross(x − O, d_k) / cross(v_k − O, v_{k+1} − O) (the sector formula of method.md §1).
+// cross(x − O, d_k) / cross(v_k − O, v_{k+1} − O) (the sector formula of docs/method.md §1).
 template <class S>
 S gauge(const polygon_view<S>& t, const point2<S>& x) {
   S xi = -std::numeric_limits<S>::infinity();

@@ -93,7 +93,7 @@ inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec
 }
 
 // Strain-displacement matrices of one element at eta: B1 = b1 N, B2 = b2 N_eta, with |J|
-// (Song 2018, ch. 2; method.md §1). `x` holds the element's node coordinates (2 x (p+1)).
+// (Song 2018, ch. 2; docs/method.md §1). `x` holds the element's node coordinates (2 x (p+1)).
 struct element_b {
   Eigen::MatrixXd b1, b2, n;  // 3 x 2(p+1), 3 x 2(p+1), 2 x 2(p+1)
   double jacobian = 0.0;
@@ -107,7 +107,7 @@ inline element_b b_matrices(const line_shape& shape, const Eigen::Matrix2Xd& x, 
   element_b r{Eigen::MatrixXd::Zero(3, 2 * k), Eigen::MatrixXd::Zero(3, 2 * k),
               Eigen::MatrixXd::Zero(2, 2 * k), jac};
   for (int j = 0; j < k; ++j) {
-    // b1 N_j and b2 N_j,eta (method.md §1)
+    // b1 N_j and b2 N_j,eta (docs/method.md §1)
     r.b1(0, 2 * j) = pe.y() * nv(j) / jac;
     r.b1(1, 2 * j + 1) = -pe.x() * nv(j) / jac;
     r.b1(2, 2 * j) = -pe.x() * nv(j) / jac;
@@ -131,7 +131,7 @@ inline Eigen::Matrix2Xd element_coordinates(const boundary_mesh& mesh, int e) {
 }
 
 // E0 = ∫B1'DB1|J|, E1 = ∫B2'DB1|J|, E2 = ∫B2'DB2|J|, M0 = ∫N'ρN|J| (Song 2018, ch. 2-3;
-// method.md §1); order+1 Gauss points integrate straight elements exactly.
+// docs/method.md §1); order+1 Gauss points integrate straight elements exactly.
 inline coefficient_matrices coefficients(const boundary_mesh& mesh, const Eigen::Matrix3d& d,
                                          double density) {
   const int n = mesh.dof_count(), k = mesh.shape.order() + 1;

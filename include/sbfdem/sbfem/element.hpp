@@ -2,7 +2,7 @@
 // One convex polygon as one scaled boundary finite element (S-element): stiffness, mass,
 // eigenvalues and the data for stress recovery, from one decomposition of Z.
 //
-// Method (Song 2018, ch. 2-3; method.md §1), with one refinement: the six modes known in closed
+// Method (Song 2018, ch. 2-3; docs/method.md §1), with one refinement: the six modes known in closed
 // form (two translations, lambda = 0; three constant strains and the rotation, lambda = 1) are
 // deflated exactly from Z before the decomposition, so only the remaining 2n-6 modes are
 // computed, and the centre stress comes from the exact constant-strain modes. The kernels are in
@@ -130,12 +130,12 @@ class s_element {
                                          detail::requested_strategy, double,
                                          const std::optional<vec2>&, const element_options&);
 
-  // K, M and the stress-recovery data from the modal basis Z W = W T (method.md §1, steps 5-6).
+  // K, M and the stress-recovery data from the modal basis Z W = W T (docs/method.md §1, steps 5-6).
   SBFDEM_KERNEL void assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
                 const element_options& opt);
 
   // Spectral separation D Y - Y T22 = -T12 so that [E, R + E Y] block-diagonalises T; the
-  // coefficients of the exact modes then give the centre strain (method.md §1, stress recovery).
+  // coefficients of the exact modes then give the centre strain (docs/method.md §1, stress recovery).
   SBFDEM_KERNEL void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
                       const Eigen::VectorXd& p);
 

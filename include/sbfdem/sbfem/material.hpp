@@ -46,7 +46,7 @@ inline void validate(const material& m, std::string_view label = "material") {
   }
 }
 
-// Elasticity matrix D for strains (eps_x, eps_y, gamma_xy) (Song 2018, ch. 2; method.md §1).
+// Elasticity matrix D for strains (eps_x, eps_y, gamma_xy) (Song 2018, ch. 2; docs/method.md §1).
 inline Eigen::Matrix3d elasticity_matrix(const material& m) {
   const double e = m.youngs_modulus, nu = m.poisson_ratio;
   Eigen::Matrix3d d = Eigen::Matrix3d::Zero();

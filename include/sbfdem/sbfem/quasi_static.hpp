@@ -34,7 +34,7 @@ struct quasi_static_result {
 };
 
 // Adds the nodal loads of a point force F at a boundary point (global coordinates): N_i(eta) F,
-// i.e. (1 - s) F and s F for a 2-node element (method.md §1). Throws invalid_parameter when the
+// i.e. (1 - s) F and s F for a 2-node element (docs/method.md §1). Throws invalid_parameter when the
 // point is farther than tolerance * size from the boundary.
 SBFDEM_KERNEL void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
                             double tolerance = 1e-6);

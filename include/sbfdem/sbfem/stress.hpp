@@ -41,25 +41,25 @@ SBFDEM_KERNEL void check_displacements(const s_element& el, const Eigen::VectorX
 }  // namespace detail
 
 // The sector of a point given in global coordinates, with xi = (p x (x2 - x1)) / (x1 x2)
-// (method.md §1). Throws invalid_parameter for a point outside the element.
+// (docs/method.md §1). Throws invalid_parameter for a point outside the element.
 SBFDEM_KERNEL sector_point locate(const s_element& el, const vec2& point);
 
 // Strain at a located point: the exact constant strain of the lambda = 1 modes plus
-// sum_i c_i xi^(lambda_i - 1) psi_i(eta), psi = B1 phi lambda + B2 phi (method.md §1), written with
+// sum_i c_i xi^(lambda_i - 1) psi_i(eta), psi = B1 phi lambda + B2 phi (docs/method.md §1), written with
 // the block T of the higher modes as (B1 Phi T + B2 Phi) xi^(T - I) c.
 SBFDEM_KERNEL voigt3<double> strain_at(const s_element& el, const Eigen::VectorXd& u, const sector_point& sp);
 
 // Stress (sxx, syy, sxy) at a point in global coordinates, from boundary displacements u.
 SBFDEM_KERNEL voigt3<double> stress_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
-// Stress at the scaling centre: only the lambda = 1 modes survive (method.md §1).
+// Stress at the scaling centre: only the lambda = 1 modes survive (docs/method.md §1).
 SBFDEM_KERNEL voigt3<double> stress_at_centre(const s_element& el, const Eigen::VectorXd& u);
 
 // Displacement at a point: u(xi, eta) = N(eta) [E xi^D c_E + Phi xi^T c] (Song 2018, ch. 2).
 SBFDEM_KERNEL vec2 displacement_at(const s_element& el, const Eigen::VectorXd& u, const vec2& point);
 
 // Volume-average stress = Love formula of the nodal forces f = K u: (1/A) sum_a sym(x_a (x) f_a)
-// (method.md §1).
+// (docs/method.md §1).
 SBFDEM_KERNEL voigt3<double> love_stress(const s_element& el, const Eigen::VectorXd& f);
 
 SBFDEM_KERNEL voigt3<double> average_stress(const s_element& el, const Eigen::VectorXd& u);

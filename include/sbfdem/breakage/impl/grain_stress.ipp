@@ -37,7 +37,7 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
     const vec2& a = mesh.nodes[static_cast<std::size_t>(ia)];
     const vec2& b = mesh.nodes[static_cast<std::size_t>(ib)];
     if (cross<double>(a, p) < 0 || cross<double>(p, b) < 0) continue;
-    const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // method.md §1
+    const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
     const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
     if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions

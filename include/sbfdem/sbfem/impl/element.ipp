@@ -27,7 +27,7 @@ namespace sbfdem::sbfem {
 
 namespace detail {
 
-// The preconditioned Z matrix (method.md §1, steps 1-2) and the scaling p with E_k <- P E_k P.
+// The preconditioned Z matrix (docs/method.md §1, steps 1-2) and the scaling p with E_k <- P E_k P.
 struct z_matrix {
   Eigen::MatrixXd z, e0, e1;
   Eigen::VectorXd p;
@@ -182,13 +182,13 @@ SBFDEM_KERNEL_DEF double s_element::critical_time_step() const {
   if (ges.info() != Eigen::Success) {
     throw numerical_error("S-element: the mass matrix is not positive definite");
   }
-  return 2.0 / std::sqrt(ges.eigenvalues().maxCoeff());  // Song 2018, ch. 3; method.md §1
+  return 2.0 / std::sqrt(ges.eigenvalues().maxCoeff());  // Song 2018, ch. 3; docs/method.md §1
 }
 
 SBFDEM_KERNEL_DEF Eigen::VectorXd s_element::body_load(const vec2& g) const {
   Eigen::VectorXd a(dof_count());
   for (Eigen::Index i = 0; i < a.size() / 2; ++i) a.segment<2>(2 * i) = g;
-  return m_ * a;  // method.md §1: body loads as M times the translation mode
+  return m_ * a;  // docs/method.md §1: body loads as M times the translation mode
 }
 
 SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
@@ -205,7 +205,7 @@ SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const d
                           std::to_string(b.zt21) + ")");
   }
   const Eigen::VectorXd pinv = zm.p.cwiseInverse();
-  // K = Phi_q Phi_u^-1, undoing the preconditioning (method.md §1, step 5)
+  // K = Phi_q Phi_u^-1, undoing the preconditioning (docs/method.md §1, step 5)
   k_ = pinv.asDiagonal() * (b.w.bottomRows(n) * wu_inv) * pinv.asDiagonal();
   // Wu' M Wu = X with (T+I)' X + X (T+I) = Wu' M0 Wu (Song 2018, ch. 3, in a non-modal basis)
   const Eigen::MatrixXd a = b.t + Eigen::MatrixXd::Identity(n, n);
