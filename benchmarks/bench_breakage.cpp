@@ -26,7 +26,7 @@ namespace b = sbfdem::breakage;
 using sbfdem::vec2;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 // Accumulated wall time per stage of the DEM step and of the stress checks.
 struct stage_clock {
@@ -43,7 +43,7 @@ struct stage_clock {
 struct rigid_traits : sbfdem::default_traits<> {
   using damping = sbfdem::dem::local_damping;
 };
-template <class Profiler = b::no_profiler>
+template <class Profiler = sbfdem::no_profiler>
 struct breaking_traits : rigid_traits {
   using breakage_model = b::stress_breakage<b::tensile_at_centre<double>, b::split_by_failure_mode, Profiler>;
 };

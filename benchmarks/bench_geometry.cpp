@@ -13,7 +13,7 @@ namespace g = sbfdem::geometry;
 using sbfdem::vec2;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 // A regular n-gon of circumradius 1 about c, rotated by `phase`.
 g::polygon regular(std::size_t n, vec2 c, double phase) {

@@ -13,7 +13,7 @@ namespace sb = sbfdem::sbfem;
 using sbfdem::vec2;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 sbfdem::geometry::polygon regular(int n) {
   std::vector<vec2> v;

@@ -22,7 +22,7 @@ using sbfdem::vec2;
 using Eigen::VectorXd;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 // Median wall time in seconds of f(), repeated until 0.3 s or 15 runs (at least 3).
 double median_time(const std::function<void()>& f) {

@@ -37,7 +37,7 @@ inline pile make_pile(std::size_t n, std::uint64_t seed = 1) {
                               r + 1.5 * r * double(row));
     std::vector<sbfdem::vec2> v;
     for (int i = 0; i < 6; ++i) {
-      const double a = (2 * i + 1) * 3.14159265358979323846 / 6;
+      const double a = (2 * i + 1) * sbfdem::pi / 6;
       v.push_back(centre + r * (1 + u(rng)) * sbfdem::vec2(std::cos(a), std::sin(a)));
     }
     p.grains.push_back(std::move(v));

@@ -27,7 +27,7 @@ using sbfdem::testing::regular_polygon;
 using stress = sbfdem::voigt3<double>;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 const g::polygon unit_square() { return g::polygon({{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}); }
 

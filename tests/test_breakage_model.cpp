@@ -26,7 +26,7 @@ namespace g = sbfdem::geometry;
 using sbfdem::vec2;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 template <class Criterion, class Rule = b::split_by_failure_mode>
 struct breakage_traits : sbfdem::default_traits<> {

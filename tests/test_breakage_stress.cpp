@@ -19,7 +19,7 @@ using sbfdem::vec2;
 using sbfdem::voigt3;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 b::stress_element element_of(const sbfdem::geometry::polygon& p, double density = 2650) {
   return b::make_stress_element(s::make_element(p, s::material{30e9, 0.25, density, s::plane::stress}));

@@ -7,6 +7,7 @@
 
 #include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/described_values.hpp"
+#include "sbfdem/core/reproducible.hpp"
 
 namespace {
 
@@ -92,4 +93,12 @@ TEST_CASE("described_values lists the numbers in description order; has_describe
   p = {};
   p.stiffness = std::numeric_limits<double>::quiet_NaN();  // NaN equals nothing, not even itself
   CHECK_FALSE(sbfdem::has_described_values(p, sbfdem::described_values(p)));
+}
+
+TEST_CASE("pin_product_blocking gives Eigen the pinned cache sizes") {
+  // tests/main.cpp pins them before any test runs; pinning again leaves them as they are.
+  sbfdem::pin_product_blocking();
+  CHECK(Eigen::l1CacheSize() == sbfdem::pinned_l1_cache);
+  CHECK(Eigen::l2CacheSize() == sbfdem::pinned_l2_cache);
+  CHECK(Eigen::l3CacheSize() == sbfdem::pinned_l3_cache);
 }

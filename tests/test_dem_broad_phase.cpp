@@ -14,7 +14,7 @@ namespace geo = sbfdem::geometry;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 struct lcg {
   unsigned long long s;

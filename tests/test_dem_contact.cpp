@@ -20,7 +20,7 @@ namespace geo = sbfdem::geometry;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 doctest::Approx rel(double expected, double tol) {
   return doctest::Approx(expected).epsilon(tol).scale(0);

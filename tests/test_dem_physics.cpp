@@ -15,7 +15,7 @@ namespace geo = sbfdem::geometry;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 // Relative comparison: |x - expected| <= tol |expected| (doctest's Approx adds an absolute scale).
 doctest::Approx rel(double expected, double tol) {

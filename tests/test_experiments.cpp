@@ -16,7 +16,7 @@ namespace g = sbfdem::geometry;
 using sbfdem::vec2;
 
 namespace {
-const double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 g::polygon rect(double w, double h, double x0 = 0) {
   return g::polygon({{x0, 0}, {x0 + w, 0}, {x0 + w, h}, {x0, h}});

@@ -31,7 +31,7 @@ namespace bg = boost::geometry;
 using ring_t = std::vector<vec2>;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 g::polygon regular(std::size_t n, double r, vec2 c = vec2(0, 0), double phase = 0) {
   ring_t v;

@@ -19,7 +19,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 
 geometry::polygon regular(int n, double r, double phase = 0.5 * pi, vec2 offset = vec2::Zero()) {
   std::vector<vec2> v;

@@ -339,7 +339,7 @@ inline void parse_output(const json& j, scene& s) {
 
 // ---- the breakage block ---------------------------------------------------------------------
 
-inline constexpr double degree = 3.14159265358979323846 / 180;
+inline constexpr double degree = sbfdem::pi / 180;
 
 inline const json& need(const json& obj, const char* key, const std::string& path,
                         const char* what) {

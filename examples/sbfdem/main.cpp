@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/core/reproducible.hpp"
 #include "sbfdem/version.hpp"
 
 namespace {
@@ -42,6 +43,7 @@ void print_help(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sbfdem::pin_product_blocking();  // the same bits on every machine (core/reproducible.hpp)
   if (argc < 2) {
     print_help(std::cerr);
     return 2;

@@ -21,7 +21,7 @@ struct decision {
   principal_stress<Scalar> stress;                // principal stresses there [Pa]
   // Angle between a shear fracture and the major compression direction [rad]: pi/4 unless the
   // criterion knows better (Mohr–Coulomb: pi/4 - phi/2).
-  Scalar shear_angle = Scalar(3.14159265358979323846) / Scalar(4);
+  Scalar shear_angle = Scalar(sbfdem::pi) / Scalar(4);
 
   // How far beyond the failure surface, as a fraction (negative: still intact).
   Scalar exceedance() const { return value - Scalar(1); }

@@ -77,7 +77,7 @@ Scalar min_interior_angle(const geometry::convex_polygon<Scalar>& p) {
     const point2<Scalar> e1 = p.vertex(i + 1) - p[i], e2 = p.vertex(i + 2) - p.vertex(i + 1);
     max_turn = std::max(max_turn, std::atan2(cross<Scalar>(e1, e2), e1.dot(e2)));
   }
-  return Scalar(3.14159265358979323846) - max_turn;
+  return Scalar(sbfdem::pi) - max_turn;
 }
 
 template <class Scalar>

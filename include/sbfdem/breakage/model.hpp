@@ -33,6 +33,7 @@
 #include "sbfdem/breakage/stats.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/core/profiler.hpp"
 #include "sbfdem/dem/contact.hpp"
 #include "sbfdem/dem/grain.hpp"
 #include "sbfdem/geometry/clip.hpp"
@@ -54,12 +55,6 @@ enum class time_step_rule {
 // Stages of a stress check, for a benchmark's profiler (the library never reads a clock): `check`
 // spans a whole checking step (it contains the others, splits included).
 enum class stage : std::size_t { contacts, elements, stress, criterion, split, check, count };
-
-// Requirement of a profiler: begin(stage) and end(stage). The default compiles to nothing.
-struct no_profiler {
-  void begin(stage) noexcept {}
-  void end(stage) noexcept {}
-};
 
 struct model_params {
   std::size_t check_interval = 1;  // k: stresses are checked every k steps
@@ -84,7 +79,7 @@ struct breakage_event {
   cut_origin rule = cut_origin::split_rule;                 // which candidate cut made it (fallback_cuts.hpp)
 };
 
-template <class Criterion, class SplitRule = split_by_failure_mode, class Profiler = no_profiler>
+template <class Criterion, class SplitRule = split_by_failure_mode, class Profiler = sbfdem::no_profiler>
 class stress_breakage {
   static_assert(check_breakage_criterion<Criterion>());
   static_assert(check_split_rule<SplitRule>());

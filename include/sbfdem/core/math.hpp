@@ -26,6 +26,9 @@ point2<Scalar> perp(const point2<Scalar>& a) {
   return point2<Scalar>(-a.y(), a.x());
 }
 
+// pi to double precision (one definition for every module).
+inline constexpr double pi = 3.14159265358979323846;
+
 // Rotation matrix of angle theta (radians, counter-clockwise).
 template <class Scalar>
 Eigen::Matrix<Scalar, 2, 2> rotation(Scalar theta) {

@@ -1,16 +1,12 @@
 #pragma once
-// Stage timing hooks of the step pipeline. The default no_profiler compiles to nothing; a
-// benchmark supplies a profiler reading its own clock (the library never reads one).
+// Stages of the step pipeline, for a profiler with begin(stage) and end(stage); the default is
+// sbfdem::no_profiler (core/profiler.hpp), which compiles to nothing.
 #include <cstddef>
+
+#include "sbfdem/core/profiler.hpp"
 
 namespace sbfdem::dem {
 
 enum class stage : std::size_t { broad_phase, grain_contacts, wall_contacts, integration, count };
-
-// Requirement: begin(stage) and end(stage).
-struct no_profiler {
-  void begin(stage) noexcept {}
-  void end(stage) noexcept {}
-};
 
 }  // namespace sbfdem::dem

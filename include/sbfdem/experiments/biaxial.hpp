@@ -20,6 +20,7 @@
 
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/contact_model.hpp"
 #include "sbfdem/experiments/biaxial_params.hpp"
 #include "sbfdem/experiments/breakage_indices.hpp"
@@ -122,7 +123,7 @@ class biaxial_cell {
     attach(sim_, lineage_);
     double d2 = 0;
     for (const geometry::polygon& g : sp.grains) d2 += geometry::area(g);
-    ref_stiffness_ = bp.contact.law.area_stiffness * 4 / 3.14159265358979323846 * d2 / double(sp.grains.size());
+    ref_stiffness_ = bp.contact.law.area_stiffness * 4 / sbfdem::pi * d2 / double(sp.grains.size());
   }
 
   simulation_type& sim() { return sim_; }

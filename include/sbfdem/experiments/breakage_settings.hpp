@@ -10,6 +10,7 @@
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/core/math.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/experiments/stage_timer.hpp"
 
@@ -52,7 +53,7 @@ inline default_breakage_model make_breakage_model(const breakage_settings& b, do
   need(b.min_angle_deg >= 0 && b.min_angle_deg < 60, "min_angle_deg", "must be within [0, 60)");
   breakage::mohr_coulomb<> crit;
   crit.cohesion = b.cohesion;
-  crit.friction_angle = b.friction_angle_deg * 3.14159265358979323846 / 180;
+  crit.friction_angle = b.friction_angle_deg * sbfdem::pi / 180;
   crit.tensile_cutoff = b.tensile_strength;
   crit.weibull = {b.reference_size, b.weibull_modulus, b.random_strength, b.seed};
   breakage::model_params mp = breakage::default_model_params();
@@ -60,7 +61,7 @@ inline default_breakage_model make_breakage_model(const breakage_settings& b, do
   mp.material = {b.youngs_modulus, b.poisson_ratio, 0.0, sbfem::plane::stress};
   mp.guards.min_size = min_size;
   mp.guards.min_area_fraction = b.min_area_fraction;
-  mp.guards.min_angle = b.min_angle_deg * 3.14159265358979323846 / 180;
+  mp.guards.min_angle = b.min_angle_deg * sbfdem::pi / 180;
   mp.on_unstable_fragments = breakage::time_step_rule::reduce_time_step;
   return default_breakage_model(crit, breakage::split_by_failure_mode{b.seed}, mp);
 }

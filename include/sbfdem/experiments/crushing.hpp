@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/crush_params.hpp"
 #include "sbfdem/experiments/frames.hpp"
@@ -54,7 +55,7 @@ inline geometry::polygon crush_grain(const crush_params& c) {
   std::vector<vec2> v = c.vertices;
   if (v.empty()) {
     for (std::size_t k = 0; k < c.sides; ++k) {
-      const double t = 2 * 3.14159265358979323846 * (double(k) + 0.5) / double(c.sides);
+      const double t = 2 * sbfdem::pi * (double(k) + 0.5) / double(c.sides);
       v.emplace_back(0.5 * c.diameter * std::cos(t), 0.5 * c.diameter * std::sin(t));
     }
   }

@@ -98,7 +98,7 @@ inline std::vector<double> draw_diameters(const grading& g, double area, std::mt
         std::size_t(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()), w.size() - 1);
     const double ia = 1 / (g.sizes[k] * g.sizes[k]), ib = 1 / (g.sizes[k + 1] * g.sizes[k + 1]);
     d.push_back(1 / std::sqrt(ia - uniform01(rng) * (ia - ib)));
-    covered += 0.25 * 3.14159265358979323846 * d.back() * d.back();
+    covered += 0.25 * sbfdem::pi * d.back() * d.back();
   }
   std::sort(d.begin(), d.end(), [](double x, double y) { return x > y; });
   return d;
@@ -287,7 +287,7 @@ inline void loosen(const specimen_params& sp, double grain_area, std::mt19937_64
     out.grains[i] = geometry::polygon::from_valid_ccw(std::move(v));
     bound(i);
   }
-  const double max_turn = sp.max_rotation_deg * 3.14159265358979323846 / 180;
+  const double max_turn = sp.max_rotation_deg * sbfdem::pi / 180;
   for (std::size_t i = 0; i < out.grains.size(); ++i) {
     const geometry::polygon straight = out.grains[i];
     double angle = (2 * uniform01(rng) - 1) * max_turn;

@@ -100,7 +100,7 @@ Scalar bounding_radius(const convex_polygon<Scalar>& p) {
 // Diameter of the circle of the same area, sqrt(4 A / pi).
 template <class Scalar>
 Scalar equivalent_diameter(const convex_polygon<Scalar>& p) {
-  return std::sqrt(Scalar(4) * area(p) / Scalar(3.14159265358979323846));
+  return std::sqrt(Scalar(4) * area(p) / Scalar(sbfdem::pi));
 }
 
 // Minimum and maximum Feret (caliper) widths.

@@ -126,7 +126,7 @@ void check_convex_simple(const std::vector<point2<Scalar>>& v, std::string_view 
     winding += std::atan2(turn, dot);
   }
   // A convex ring turns once; a self-intersecting ring with only left turns turns more.
-  const Scalar two_pi = Scalar(2) * Scalar(3.14159265358979323846);
+  const Scalar two_pi = Scalar(2) * Scalar(sbfdem::pi);
   if (std::abs(winding - two_pi) > Scalar(1e-6)) {
     throw invalid_polygon(std::string(label) + ": the boundary is self-intersecting (it winds " +
                           to_string(winding / two_pi) + " times around)");

@@ -10,6 +10,7 @@
 
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
 
 namespace sbfdem::sbfem {
 
@@ -43,8 +44,6 @@ inline constexpr bool is_discretisation_v =
     is_detected_v<discretisation_order_t, D> && is_detected_v<discretisation_count_t, D>;
 
 namespace detail {
-
-inline constexpr double pi = 3.14159265358979323846;
 
 // Legendre polynomial P_n(x) and its derivative (three-term recurrence).
 inline void legendre(int n, double x, double& p, double& dp) {

@@ -23,7 +23,7 @@ struct default_traits {
   using damping = dem::no_damping;
   using integrator = dem::velocity_verlet;
   using breakage_model = no_breakage;
-  using profiler = dem::no_profiler;  // stage timing hooks (optional in a user's traits)
+  using profiler = sbfdem::no_profiler;  // stage timing hooks (optional in a user's traits)
 };
 
 namespace detail {
@@ -31,7 +31,7 @@ template <class T>
 using profiler_alias_t = typename T::profiler;
 template <class T, bool = is_detected_v<profiler_alias_t, T>>
 struct profiler_of {
-  using type = dem::no_profiler;
+  using type = sbfdem::no_profiler;
 };
 template <class T>
 struct profiler_of<T, true> {
@@ -39,7 +39,7 @@ struct profiler_of<T, true> {
 };
 }  // namespace detail
 
-// Traits::profiler when declared, else dem::no_profiler.
+// Traits::profiler when declared, else sbfdem::no_profiler.
 template <class Traits>
 using profiler_t = typename detail::profiler_of<Traits>::type;
 

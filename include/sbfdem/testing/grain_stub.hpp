@@ -36,7 +36,7 @@ template <class Scalar = double>
 geometry::convex_polygon<Scalar> regular_polygon(std::size_t n, Scalar radius, Scalar phase = 0,
                                                  const point2<Scalar>& centre = point2<Scalar>::Zero()) {
   std::vector<point2<Scalar>> v(n);
-  const Scalar step = Scalar(2) * Scalar(3.14159265358979323846) / Scalar(n);
+  const Scalar step = Scalar(2) * Scalar(sbfdem::pi) / Scalar(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Scalar t = phase + step * Scalar(i);
     v[i] = centre + radius * point2<Scalar>(std::cos(t), std::sin(t));
