@@ -7,11 +7,20 @@ set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
 target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)
 
-# A custom experiment (own loading path and breakage criterion) in under 60 lines; CI runs it with
+# A custom experiment (own loading path and breakage criterion) in under 50 lines; CI runs it with
 # a tiny step count.
 add_executable(custom_experiment custom_experiment.cpp)
 target_link_libraries(custom_experiment PRIVATE sbfdem_compiled)
 sbfdem_project_options(custom_experiment)
 if(SBFDEM_BUILD_TESTS)
   add_test(NAME custom_experiment COMMAND custom_experiment 200)
+endif()
+
+# An oedometer test from the public experiment parts (oedometer.hpp: 38 lines of user code); the
+# test runs it on a 0.1 m specimen and fails when a check of the program fails.
+add_executable(oedometer oedometer.cpp)
+target_link_libraries(oedometer PRIVATE sbfdem_compiled)
+sbfdem_project_options(oedometer)
+if(SBFDEM_BUILD_TESTS)
+  add_test(NAME oedometer COMMAND oedometer 0.1)
 endif()

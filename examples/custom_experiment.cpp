@@ -34,16 +34,15 @@ int main(int argc, char** argv) {
   ex::biaxial_test<traits> test(p, traits::breakage_model({3e6}, {}, mp));
   test.consolidate();
   auto& cell = test.cell();
-  using side = ex::detail::biaxial_cell<traits>;
-  for (auto s : {side::left, side::right}) cell.sim().set_wall_velocity(cell.wall(s).id, {0, 0});
+  cell.hold({ex::cell_side::left, ex::cell_side::right});
   cell.move_platens(0.2);  // [m/s] each
-  const double h0 = cell.height();
+  cell.mark_reference();
   for (long i = 1; i <= steps; ++i) {
     cell.sim().step();
     if (i % (steps / 5 > 0 ? steps / 5 : 1) != 0) continue;
     const ex::stress_state s = cell.stress();
     std::printf("eps_a %.4f  sigma1 %.0f Pa  sigma3 %.0f Pa  K0 %.3f  grains %zu  breakages %llu\n",
-                ex::axial_strain(h0, cell.height()), s.sigma1, s.sigma3, s.sigma1 > 0 ? s.sigma3 / s.sigma1 : 0.0,
+                cell.axial_strain(), s.sigma1, s.sigma3, s.sigma1 > 0 ? s.sigma3 / s.sigma1 : 0.0,
                 cell.sim().grain_count(), cell.sim().breakage().stats().events);
   }
   return cell.sim().grain_count() >= test.result().initial_grains ? 0 : 1;

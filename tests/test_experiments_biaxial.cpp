@@ -11,6 +11,8 @@
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
 #include "sbfdem/experiments/lineage.hpp"
+#include "sbfdem/experiments/rectangular_cell.hpp"
+#include "../examples/oedometer.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
@@ -138,4 +140,100 @@ TEST_CASE("single-grain crushing: breaks, keeps area, and the load scales with t
   CHECK(r1.fragment_psd.passing.back() == doctest::Approx(1.0).epsilon(1e-14));
   // Stress is linear in the load (quasi-static, rigid-body contacts): twice the strength, twice the load.
   CHECK(r2.breakage_load / r1.breakage_load == doctest::Approx(2.0).epsilon(0.05));
+}
+
+TEST_CASE("single-grain crushing breaks at the load the criterion and the grain's centre-stress factor give") {
+  using traits = ex::breakable_crush_traits;
+  ex::crush_params c;
+  c.target_displacement = 0.12;
+  ex::breakage_settings b;
+  b.random_strength = false;
+  b.check_interval = 1;
+  // The centre-stress factor: the same grain at rest between two platens that overlap it by the
+  // same small depth (so the two forces balance and no d'Alembert load enters).
+  const sbfdem::geometry::polygon grain = ex::crush_grain(c);
+  double h = 0;
+  for (const sbfdem::vec2& q : grain) h = std::max(h, q.y());
+  sbfdem::basic_simulation<traits> press(ex::host_params<traits>(c.contact), ex::make_breakage_model(b, c.size_cut));
+  const auto id = press.add_grain(grain, c.density);
+  const double depth = 1e-6 * h;
+  const auto bottom = press.add_half_plane({0, depth}, {1, depth});
+  const auto top = press.add_half_plane({1, h - depth}, {0, h - depth});
+  press.update_forces();
+  const double f = press.wall(top).normal_force;
+  REQUIRE(f > 0);
+  REQUIRE(press.wall(bottom).normal_force == doctest::Approx(f).epsilon(1e-9));
+  const sbfdem::breakage::loaded_grain<double> lg = press.breakage().load(press, id);
+  const sbfdem::breakage::principal_stress<double> ps = sbfdem::breakage::principal(lg.centre_stress);
+  // Stress linear in the load, the Mohr-Coulomb value (tension cut-off and shear) homogeneous of
+  // degree 1 in the stress: the grain breaks at F = f / value(f).
+  const double value = press.breakage().criterion().evaluate(lg).value;
+  const double predicted = f / value;
+  MESSAGE("centre stress per unit force x height: sigma_1 " << ps.sigma1 * h / f << ", sigma_2 " << ps.sigma2 * h / f
+          << " (Brazilian disc: +2/pi = 0.637 and -6/pi); predicted break load " << predicted << " N/m");
+  ex::crush_test<traits> test(c, ex::make_breakage_model(b, c.size_cut));
+  const ex::crush_result r = test.run();
+  MESSAGE("measured break load " << r.breakage_load << " N/m, " << r.fragments << " fragments; "
+          << sbfdem::breakage::summary(r.breakage_counts));
+  REQUIRE(r.breakage_events > 0);
+  // The check runs every step, so the load increment between checks is negligible; what remains is
+  // the dynamics of the pressed grain (measured 63904 against 63923 N/m, -0.03 %).
+  CHECK(r.breakage_load == doctest::Approx(predicted).epsilon(1e-3));
+  // Fragments: each split adds one piece, the areas add up to the parent's.
+  CHECK(r.fragments == r.breakage_counts.events + 1);
+  CHECK(r.breakage_counts.events == r.breakage_events);
+  CHECK(r.breakage_counts.criterion_hits == r.breakage_counts.events + r.breakage_counts.refusals());
+  double area = 0;
+  for (const ex::size_sample& s : r.fragment_sizes) area += s.area;
+  CHECK(std::abs(area - sbfdem::geometry::area(grain)) <= 1e-12 * sbfdem::geometry::area(grain));
+  CHECK(r.area_initial == sbfdem::geometry::area(grain));
+}
+
+TEST_CASE("rectangular cell: held walls stay put, closing walls move inwards, strains from the reference size") {
+  ex::biaxial_params p = small_test();
+  const ex::specimen sp = ex::generate_voronoi_specimen(p.specimen);
+  using side = ex::cell_side;
+  ex::rectangular_cell<ex::biaxial_traits> cell(ex::host_params<ex::biaxial_traits>(p.contact), {}, sp.grains,
+                                                {sp.width, sp.height, p.density});
+  ex::set_time_step(cell.sim(), 0.2);
+  CHECK(cell.width() == sp.width);
+  CHECK(cell.height() == sp.height);
+  cell.hold({side::left, side::right});
+  cell.close(side::top, 0.1);
+  cell.close(side::bottom, 0.05);
+  const double dt = cell.sim().params().time_step;
+  cell.sim().run(100);
+  CHECK(cell.wall(side::left).a.x() == 0.0);
+  CHECK(cell.wall(side::right).a.x() == sp.width);
+  CHECK(cell.lateral_strain() == 0.0);
+  CHECK(cell.height() == doctest::Approx(sp.height - 100 * dt * 0.15).epsilon(1e-12));
+  CHECK(cell.axial_strain() == doctest::Approx(100 * dt * 0.15 / sp.height).epsilon(1e-9));
+  CHECK(cell.volumetric_strain() == doctest::Approx(cell.axial_strain()).epsilon(1e-12));
+  const ex::stress_state s = cell.stress();
+  CHECK(s.sigma1 == doctest::Approx(0.5 * (cell.wall_stress(side::top) + cell.wall_stress(side::bottom))).epsilon(1e-12));
+  CHECK_THROWS_AS(ex::rectangular_cell<ex::biaxial_traits>(ex::host_params<ex::biaxial_traits>(p.contact), {}, sp.grains,
+                                                           {0.0, sp.height, p.density}),
+                  sbfdem::invalid_parameter);
+}
+
+TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, 0 < K0 < 1, the PSD ends at 100 %") {
+  oedometer::params p;
+  p.test.specimen.width = p.test.specimen.height = 0.1;
+  p.test.specimen.initial_porosity = 0.3;
+  p.settle.max_speed = 1.0;
+  const oedometer::result r = oedometer::run<ex::biaxial_traits>(p);
+  REQUIRE(r.stages.size() == 3);
+  CHECK(r.lateral_strain == 0.0);
+  double eps = 0;
+  for (std::size_t k = 0; k < r.stages.size(); ++k) {
+    const oedometer::stage& s = r.stages[k];
+    MESSAGE("sigma_v " << s.sigma_v << " Pa, sigma_h " << s.sigma_h << " Pa, K0 " << s.k0 << ", eps_a " << s.axial_strain);
+    CHECK(std::abs(s.sigma_v - p.vertical_stresses[k]) <= p.settle.stress_tolerance * p.vertical_stresses[k]);
+    CHECK(s.k0 > 0.0);
+    CHECK(s.k0 < 1.0);
+    CHECK(s.axial_strain > eps);  // the platens close further at every stage
+    eps = s.axial_strain;
+  }
+  CHECK(r.psd_final.passing.back() == doctest::Approx(1.0).epsilon(1e-14));
+  CHECK(r.breakage.events == 0);  // rigid grains
 }

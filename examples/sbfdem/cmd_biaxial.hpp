@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "experiment_config.hpp"
+#include "experiment_summary.hpp"
 #include "hash_text.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
@@ -130,7 +131,8 @@ inline double peak_memory_mb() {
 inline json summary_json(const experiments::biaxial_result& r) {
   return {{"confining_stress_Pa", r.confining_stress}, {"peak_q_Pa", r.peak_q}, {"axial_strain_at_peak", r.peak_axial_strain},
           {"peak_friction_angle_deg", r.peak_friction_angle}, {"final_friction_angle_deg", r.final_friction_angle},
-          {"breakage_events", r.breakage_events}, {"hardin_br", r.hardin_br}, {"einav_b", r.einav_b},
+          {"breakage_events", r.breakage_events}, {"breakage", breakage_counts_json(r.breakage_counts)},
+          {"hardin_br", r.hardin_br}, {"einav_b", r.einav_b},
           {"grains_initial", r.initial_grains}, {"grains_final", r.final_grains},
           {"specimen_porosity", r.specimen_porosity}, {"consolidated_porosity", r.consolidated_porosity},
           {"consolidated", r.consolidated}, {"consolidation_steps", r.consolidation_steps},
@@ -139,9 +141,9 @@ inline json summary_json(const experiments::biaxial_result& r) {
           {"grain_area_final_m2", r.area_final}, {"state_hash", hex_hash(r.state_hash)}, {"warnings", r.warnings},
           {"seconds", {{"specimen", r.times.specimen}, {"consolidation", r.times.consolidation},
                        {"shearing", r.times.shearing}, {"output", r.times.output}}},
-          {"seconds_by_work", {{"dem", r.times.dem}, {"stress_checks", r.times.stress_checks},
-                               {"breakage", r.times.breakage}, {"output", r.times.output},
-                               {"other", r.times.other}}},
+          {"seconds_by_work", {{"dem", r.times.work.dem}, {"stress_checks", r.times.work.stress_checks},
+                               {"breakage", r.times.work.breakage}, {"output", r.times.work.output},
+                               {"other", r.times.work.other}}},
           {"steps_per_second", steps_per_second(r)},
           {"peak_memory_MB", peak_memory_mb()}};
 }
@@ -158,10 +160,10 @@ inline void print_summary(std::ostream& out, const experiments::biaxial_result& 
                 r.confining_stress / 1e3, r.peak_q / 1e3, 100 * r.peak_axial_strain, r.peak_friction_angle,
                 r.final_friction_angle, r.breakage_events, r.initial_grains, r.final_grains, r.hardin_br, r.einav_b,
                 r.max_inertial_number, r.specimen_porosity, r.consolidated_porosity, r.consolidation_steps,
-                r.shearing_steps, r.times.consolidation, r.times.shearing, r.times.output, r.times.dem,
-                r.times.stress_checks, r.times.breakage, r.times.output, r.times.other, steps_per_second(r),
-                peak_memory_mb());
-  out << buf;
+                r.shearing_steps, r.times.consolidation, r.times.shearing, r.times.output, r.times.work.dem,
+                r.times.work.stress_checks, r.times.work.breakage, r.times.work.output, r.times.work.other,
+                steps_per_second(r), peak_memory_mb());
+  out << buf << "  " << breakage::summary(r.breakage_counts) << "\n";
   for (const std::string& w : r.warnings) out << "  warning: " << w << "\n";
 }
 

@@ -9,6 +9,7 @@
 
 #include "cmd_biaxial.hpp"
 #include "experiment_config.hpp"
+#include "experiment_summary.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
 
@@ -73,9 +74,9 @@ inline int run_crush_command(int argc, char** argv) {
   auto progress = progress_for(o, bar);
   const experiments::crush_result r =
       c.breakage.enabled
-          ? experiments::run_crush<experiments::breakable_biaxial_traits>(
+          ? experiments::run_crush<experiments::breakable_crush_traits>(
                 c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress)
-          : experiments::run_crush<experiments::biaxial_traits>(c.test, no_breakage{}, progress);
+          : experiments::run_crush<experiments::crush_traits>(c.test, no_breakage{}, progress);
   bar->finish();
   char buf[400];
   std::snprintf(buf, sizeof buf,
@@ -83,15 +84,19 @@ inline int run_crush_command(int argc, char** argv) {
                 "breakage events = %zu, fragments = %zu, fragment d50 = %.4g m, %zu steps in %.1f s\n",
                 r.breakage_load, r.displacement_at_break, r.peak_force, r.breakage_events, r.fragments,
                 experiments::size_at_passing(r.fragment_psd, 0.5), r.steps, r.seconds);
-  std::cout << buf;
+  std::cout << buf << breakage::summary(r.breakage_counts) << "\n";
   for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
   json sizes = json::array();
   for (const auto& s : r.fragment_sizes) sizes.push_back({{"d_eq_m", s.size}, {"area_m2", s.area}});
   write_json(o.out_dir + "/summary.json",
              {{"breakage_load_N_per_m", r.breakage_load}, {"displacement_at_break_m", r.displacement_at_break},
-              {"peak_force_N_per_m", r.peak_force}, {"breakage_events", r.breakage_events}, {"fragments", r.fragments},
+              {"peak_force_N_per_m", r.peak_force}, {"breakage_events", r.breakage_events},
+              {"breakage", breakage_counts_json(r.breakage_counts)}, {"fragments", r.fragments},
               {"fragment_sizes", sizes}, {"grain_area_initial_m2", r.area_initial},
-              {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"state_hash", hex_hash(r.state_hash)},
+              {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"seconds", r.seconds},
+              {"seconds_by_work", {{"dem", r.work.dem}, {"stress_checks", r.work.stress_checks},
+                                   {"breakage", r.work.breakage}, {"output", r.work.output}, {"other", r.work.other}}},
+              {"state_hash", hex_hash(r.state_hash)},
               {"warnings", r.warnings}});
   std::cout << "wrote:\n";
   for (const std::string& f : r.files) std::cout << "  " << f << "\n";

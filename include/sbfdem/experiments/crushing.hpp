@@ -1,27 +1,23 @@
 #pragma once
 // Single-grain crushing: one grain between two rigid platens, the top one moving down at a constant
 // speed, the bottom one fixed. Records the platen force against the displacement, the breakage
-// load (the platen force at the first split), the fragments and their size distribution.
+// load (the platen force at the first split), the fragments and their size distribution; output
+// through the recorder, timing and breakage counts through the run report.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
-#include <cstdio>
-#include <filesystem>
-#include <memory>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "sbfdem/core/error.hpp"
-#include "sbfdem/experiments/biaxial.hpp"
+#include "sbfdem/breakage/stats.hpp"
 #include "sbfdem/experiments/crush_params.hpp"
-#include "sbfdem/experiments/frames.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/experiments/psd.hpp"
-#include "sbfdem/io/csv.hpp"
-#include "sbfdem/io/gnuplot.hpp"
-#include "sbfdem/io/vtk.hpp"
+#include "sbfdem/experiments/recorder.hpp"
+#include "sbfdem/experiments/run_report.hpp"
+#include "sbfdem/experiments/traits.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 
 namespace sbfdem::experiments {
@@ -41,12 +37,20 @@ struct crush_result {
   double displacement_at_break = 0;    // [m]
   double peak_force = 0;               // [N/m]
   std::size_t breakage_events = 0, fragments = 0, steps = 0;
+  breakage::breakage_stats breakage_counts;  // criterion hits, splits, refusals by reason, ...
   double area_initial = 0, area_final = 0;
   std::uint64_t state_hash = 0;  // basic_simulation::state_hash() at the end (bitwise determinism)
   std::vector<size_sample> fragment_sizes;  // d_eq and area of every final piece
   grading fragment_psd;                     // by area, at log sieves from size_cut to the diameter
   std::vector<std::string> files, warnings;
   double seconds = 0;
+  work_times work;
+};
+
+// Rigid grains (experiment_traits), and the same with the default breakage model.
+struct crush_traits : experiment_traits {};
+struct breakable_crush_traits : crush_traits {
+  using breakage_model = default_breakage_model;
 };
 
 // The grain of a crushing test, in world coordinates, resting on y = 0.
@@ -66,103 +70,120 @@ inline geometry::polygon crush_grain(const crush_params& c) {
   return geometry::polygon::from_valid_ccw(std::move(moved));
 }
 
-// Runs the test with the traits' breakage model.
+// Runs one crushing test with the traits' breakage model.
+template <class Traits>
+class crush_test {
+ public:
+  using simulation_type = basic_simulation<Traits>;
+
+  crush_test(const crush_params& c, typename Traits::breakage_model model = {}, progress_fn progress = {})
+      : c_((validate(c), c)), report_(std::move(progress)), grain_(crush_grain(c)),
+        sim_(host_params<Traits>(c.contact), std::move(model)), lin_(std::make_shared<lineage>()), out_(c.directory) {
+    sim_.add_grain(grain_, c.density);
+    x0_ = x1_ = grain_[0].x();
+    for (const vec2& q : grain_) {
+      height_ = std::max(height_, q.y());
+      x0_ = std::min(x0_, q.x());
+      x1_ = std::max(x1_, q.x());
+    }
+    bottom_ = sim_.add_half_plane(vec2(0, 0), vec2(1, 0));
+    top_ = sim_.add_half_plane(vec2(1, height_), vec2(0, height_), vec2(0, -c.platen_speed));
+    set_time_step(sim_, c.time_step_fraction);  // Δt: traits.hpp
+    attach(sim_, lin_);
+    r_.area_initial = geometry::area(grain_);
+  }
+
+  simulation_type& sim() { return sim_; }
+
+  crush_result run() {
+    const auto t0 = run_report::clock::now();
+    out_.open_series("force_displacement.csv", crush_columns());
+    const double target = c_.target_displacement * height_;
+    cadence rows(double(c_.record_every)), frames(target / double(std::max<std::size_t>(1, c_.vtk_frames)));
+    for (;;) {
+      const double disp = height_ - sim_.wall(top_).a.y();
+      const bool last = disp >= target;
+      const crush_record rec{sim_.time(), disp, sim_.wall(top_).normal_force, sim_.wall(bottom_).normal_force,
+                             double(sim_.grain_count()), double(lin_->events)};
+      r_.peak_force = std::max(r_.peak_force, rec.force_top);
+      if (lin_->events > 0 && r_.breakage_load == 0) {
+        r_.breakage_load = r_.records.empty() ? rec.force_top : std::max(r_.records.back().force_top, rec.force_top);
+        r_.displacement_at_break = disp;
+      }
+      if (rows.due(double(r_.steps), last)) {
+        r_.records.push_back(rec);
+        out_.row(rec.row());
+      }
+      if (frames.due(disp, last)) out_.frame(sim_, *lin_, platens(), sim_.time());
+      if (last) break;
+      sim_.step();
+      ++r_.steps;
+      report_.progress(r_.steps, 200, disp / target, [&] {
+        return "force " + format_fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " + std::to_string(sim_.grain_count());
+      });
+    }
+    finish();
+    r_.seconds = run_report::since(t0);
+    r_.work = run_report::work(sim_, r_.seconds - out_.seconds(), out_.seconds());
+    return r_;
+  }
+
+ private:
+  // The platens as drawn: a quarter of the grain's width beyond it on each side.
+  std::vector<std::pair<vec2, vec2>> platens() const {
+    const double pad = 0.25 * (x1_ - x0_), yt = sim_.wall(top_).a.y();
+    return {{vec2(x0_ - pad, 0), vec2(x1_ + pad, 0)}, {vec2(x1_ + pad, yt), vec2(x0_ - pad, yt)}};
+  }
+
+  void finish() {
+    r_.breakage_events = lin_->events;
+    r_.fragments = sim_.grain_count();
+    r_.state_hash = sim_.state_hash();
+    for (const auto& q : sim_.grains()) {
+      r_.fragment_sizes.push_back({geometry::equivalent_diameter(q.body_shape), geometry::area(q.body_shape)});
+      r_.area_final += geometry::area(q.body_shape);
+    }
+    const double d_top = std::max(geometry::equivalent_diameter(grain_), 2 * c_.size_cut);
+    r_.fragment_psd = psd_by_area(r_.fragment_sizes, log_sieves(c_.size_cut, d_top, 20));
+    if (r_.breakage_events == 0) report_.warn("the grain did not break");
+    r_.breakage_counts = report_.breakage_counts(sim_);
+    write_outputs();
+    r_.files = out_.files();
+    r_.warnings = report_.warnings();
+  }
+
+  void write_outputs() {
+    if (!out_.writes()) return;
+    std::vector<std::vector<double>> rows;
+    const grading& g = r_.fragment_psd;
+    for (std::size_t i = 0; i < g.sizes.size(); ++i) rows.push_back({g.sizes[i], g.passing[i]});
+    out_.table("fragment_psd.csv", {"size_m", "passing"}, rows);
+    if (c_.plots) {
+      out_.plot({"force_displacement.png", "Single-grain crushing", "platen displacement [m]", "platen force [N/m]",
+                 {{"force_displacement.csv", 2, 3, "top platen"}}, false});
+      out_.plot({"fragment_psd.png", "Fragment size distribution (by area)", "size d_eq [m]", "passing [-]",
+                 {{"fragment_psd.csv", 1, 2, "fragments"}}, true});
+    }
+    const std::string note = out_.finish("crush.pvd");
+    if (!note.empty()) report_.warn(note);
+  }
+
+  crush_params c_;
+  run_report report_;
+  geometry::polygon grain_;
+  simulation_type sim_;
+  std::shared_ptr<lineage> lin_;
+  recorder out_;
+  crush_result r_;
+  dem::wall_id bottom_ = 0, top_ = 0;
+  double height_ = 0, x0_ = 0, x1_ = 0;
+};
+
+// One crushing test.
 template <class Traits>
 crush_result run_crush(const crush_params& c, typename Traits::breakage_model model = {}, progress_fn progress = {}) {
-  validate(c);
-  const auto t0 = std::chrono::steady_clock::now();
-  simulation_params_for<Traits> sp;
-  sp.contact = c.contact;
-  sp.auto_time_step = true;
-  basic_simulation<Traits> sim(sp, std::move(model));
-  const geometry::polygon g = crush_grain(c);
-  sim.add_grain(g, c.density);
-  double h = 0, x0 = g[0].x(), x1 = g[0].x();
-  for (const vec2& q : g) {
-    h = std::max(h, q.y());
-    x0 = std::min(x0, q.x());
-    x1 = std::max(x1, q.x());
-  }
-  const dem::wall_id bottom = sim.add_half_plane(vec2(0, 0), vec2(1, 0));
-  const dem::wall_id top = sim.add_half_plane(vec2(1, h), vec2(0, h), vec2(0, -c.platen_speed));
-  sim.params().time_step = c.time_step_fraction * sim.critical_time_step();
-  auto lin = std::make_shared<lineage>();
-  attach(sim, lin);
-  crush_result r;
-  r.area_initial = geometry::area(g);
-  if (!c.directory.empty()) std::filesystem::create_directories(c.directory + "/frames");
-  std::unique_ptr<io::csv_writer> csv;
-  if (!c.directory.empty()) csv = std::make_unique<io::csv_writer>(c.directory + "/force_displacement.csv", crush_columns());
-  io::pvd_collection pvd;
-  const double target = c.target_displacement * h, pad = 0.25 * (x1 - x0);
-  double next_frame = 0;
-  for (;;) {
-    const double disp = h - sim.wall(top).a.y();
-    const bool last = disp >= target;
-    const crush_record rec{sim.time(), disp, sim.wall(top).normal_force, sim.wall(bottom).normal_force,
-                           double(sim.grain_count()), double(lin->events)};
-    r.peak_force = std::max(r.peak_force, rec.force_top);
-    if (lin->events > 0 && r.breakage_load == 0) {
-      r.breakage_load = r.records.empty() ? rec.force_top : std::max(r.records.back().force_top, rec.force_top);
-      r.displacement_at_break = disp;
-    }
-    if (r.steps % c.record_every == 0 || last) {
-      r.records.push_back(rec);
-      if (csv) csv->row(rec.row());
-    }
-    if (!c.directory.empty() && (disp >= next_frame || last)) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frames/frame_%04zu.vtp", pvd.size());
-      const double yt = sim.wall(top).a.y();
-      io::write_vtp(c.directory + "/" + name,
-                    make_frame(sim, *lin, {{vec2(x0 - pad, 0), vec2(x1 + pad, 0)}, {vec2(x1 + pad, yt), vec2(x0 - pad, yt)}},
-                               [&sim](dem::grain_id id) { return stress_report(sim, id); }));
-      pvd.add(sim.time(), name);
-      next_frame += target / double(std::max<std::size_t>(1, c.vtk_frames));
-    }
-    if (last) break;
-    sim.step();
-    ++r.steps;
-    if (progress && r.steps % 200 == 0) {
-      progress(disp / target, "force " + detail::fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " +
-                                  std::to_string(sim.grain_count()));
-    }
-  }
-  r.breakage_events = lin->events;
-  r.fragments = sim.grain_count();
-  r.state_hash = sim.state_hash();
-  for (const auto& q : sim.grains()) {
-    r.fragment_sizes.push_back({geometry::equivalent_diameter(q.body_shape), geometry::area(q.body_shape)});
-    r.area_final += geometry::area(q.body_shape);
-  }
-  const double d_top = std::max(geometry::equivalent_diameter(g), 2 * c.size_cut);
-  r.fragment_psd = psd_by_area(r.fragment_sizes, log_sieves(c.size_cut, d_top, 20));
-  if (r.breakage_events == 0) r.warnings.push_back("the grain did not break");
-  if (!c.directory.empty()) {
-    csv->flush();
-    r.files.push_back(csv->path());
-    std::vector<std::vector<double>> rows;
-    for (std::size_t i = 0; i < r.fragment_psd.sizes.size(); ++i) rows.push_back({r.fragment_psd.sizes[i], r.fragment_psd.passing[i]});
-    io::write_csv(c.directory + "/fragment_psd.csv", {"size_m", "passing"}, rows);
-    r.files.push_back(c.directory + "/fragment_psd.csv");
-    pvd.write(c.directory + "/crush.pvd");
-    r.files.push_back(c.directory + "/crush.pvd (" + std::to_string(pvd.size()) + " frames in frames/)");
-    if (c.plots) {
-      const std::vector<io::plot> plots{
-          {"force_displacement.png", "Single-grain crushing", "platen displacement [m]", "platen force [N/m]",
-           {{"force_displacement.csv", 2, 3, "top platen"}}, false},
-          {"fragment_psd.png", "Fragment size distribution (by area)", "size d_eq [m]", "passing [-]",
-           {{"fragment_psd.csv", 1, 2, "fragments"}}, true}};
-      const std::string note = io::run_gnuplot(c.directory, "plots.gp", plots);
-      if (note.empty()) {
-        for (const io::plot& p : plots) r.files.push_back(c.directory + "/" + p.png);
-      } else {
-        r.warnings.push_back(note);
-      }
-    }
-  }
-  r.seconds = detail::seconds_since(t0);
-  return r;
+  crush_test<Traits> t(c, std::move(model), std::move(progress));
+  return t.run();
 }
 
 }  // namespace sbfdem::experiments

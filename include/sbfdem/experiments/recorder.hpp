@@ -1,0 +1,143 @@
+#pragma once
+// What an experiment writes, in one place: a CSV time series, VTK frames (frames/frame_NNNN.vtp)
+// with the ParaView collection that opens them, whole CSV tables, and gnuplot PNGs drawn once at
+// the end. With an empty directory nothing is written (the run keeps its results in memory). A
+// cadence says when a row or a frame is due.
+#include <chrono>
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sbfdem/experiments/frames.hpp"
+#include "sbfdem/experiments/lineage.hpp"
+#include "sbfdem/io/csv.hpp"
+#include "sbfdem/io/gnuplot.hpp"
+#include "sbfdem/io/vtk.hpp"
+
+namespace sbfdem::experiments {
+
+// Due at 0, step, 2 step, ... of a growing measure (strain, displacement, step count), and on the
+// last call of a run: due(x, last) is true once x has reached the next mark, which then moves on
+// by one step.
+class cadence {
+ public:
+  explicit cadence(double step) : step_(step) {}
+  bool due(double x, bool last = false) {
+    if (!(x >= next_ || last)) return false;
+    next_ += step_;
+    return true;
+  }
+
+ private:
+  double step_, next_ = 0;
+};
+
+class recorder {
+ public:
+  using clock = std::chrono::steady_clock;
+
+  // Writes into `directory` (created with frames/ when the first file is opened); empty: nothing.
+  explicit recorder(std::string directory) : dir_(std::move(directory)) {}
+
+  bool writes() const noexcept { return !dir_.empty(); }
+  const std::string& directory() const noexcept { return dir_; }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+  // The time series: `file` with these columns; row() appends one (nothing without a directory).
+  void open_series(const std::string& file, std::vector<std::string> columns) {
+    if (!writes()) return;
+    create_directories();
+    series_ = std::make_unique<io::csv_writer>(path(file), std::move(columns));
+  }
+  void row(const std::vector<double>& values) {
+    if (series_) timed([&] { series_->row(values); });
+  }
+
+  // One VTK frame at time t [s] of the run: every grain (stress and criterion from the breakage
+  // model, frames.hpp) and the walls as `wall_segments`.
+  template <class Simulation>
+  void frame(Simulation& sim, const lineage& lin, const std::vector<std::pair<vec2, vec2>>& wall_segments, double t) {
+    if (!writes()) return;
+    timed([&] {
+      create_directories();
+      char name[32];
+      std::snprintf(name, sizeof name, "frames/frame_%04zu.vtp", pvd_.size());
+      io::write_vtp(path(name), make_frame(sim, lin, wall_segments, [&sim](dem::grain_id id) { return stress_report(sim, id); }));
+      pvd_.add(t, name);
+    });
+  }
+  std::size_t frames() const noexcept { return pvd_.size(); }
+
+  // A whole table at once.
+  void table(const std::string& file, const std::vector<std::string>& columns,
+             const std::vector<std::vector<double>>& rows) {
+    if (!writes()) return;
+    timed([&] {
+      create_directories();
+      io::write_csv(path(file), columns, rows);
+      files_.push_back(path(file));
+    });
+  }
+
+  // A figure to draw in finish().
+  void plot(io::plot p) { plots_.push_back(std::move(p)); }
+
+  // Closes the series, writes `pvd_name` for the frames and draws the plots with one gnuplot run
+  // (its script is plots.gp). Returns a note when no PNG could be made (gnuplot absent or failing),
+  // else an empty string.
+  std::string finish(const std::string& pvd_name) {
+    if (!writes()) return {};
+    std::string note;
+    timed([&] {
+      create_directories();
+      if (series_) {
+        series_->flush();
+        files_.insert(files_.begin(), series_->path());
+      }
+      pvd_.write(path(pvd_name));
+      files_.push_back(path(pvd_name) + " (" + std::to_string(pvd_.size()) + " frames in frames/)");
+      if (plots_.empty()) return;
+      note = io::run_gnuplot(dir_, "plots.gp", plots_);
+      if (note.empty()) {
+        for (const io::plot& p : plots_) files_.push_back(path(p.png));
+      }
+    });
+    return note;
+  }
+
+  // Every file written, in order (the series first).
+  const std::vector<std::string>& files() const noexcept { return files_; }
+  // Wall-clock seconds spent writing (and in work handed to timed()).
+  double seconds() const noexcept { return seconds_; }
+  // Runs f and counts its time as output (once when nested).
+  template <class F>
+  void timed(F f) {
+    if (timing_) return f();
+    timing_ = true;
+    const clock::time_point t0 = clock::now();
+    f();
+    seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
+    timing_ = false;
+  }
+
+ private:
+  void create_directories() {
+    if (created_) return;
+    std::filesystem::create_directories(dir_ + "/frames");
+    created_ = true;
+  }
+
+  std::string dir_;
+  std::unique_ptr<io::csv_writer> series_;
+  io::pvd_collection pvd_;
+  std::vector<io::plot> plots_;
+  std::vector<std::string> files_;
+  double seconds_ = 0;
+  bool created_ = false, timing_ = false;
+};
+
+}  // namespace sbfdem::experiments

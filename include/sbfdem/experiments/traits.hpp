@@ -1,0 +1,39 @@
+#pragma once
+// The traits the experiments run on: rigid grains with Cundall's local damping for quasi-static
+// loading, the DEM stages timed for the run report (stage_timer), and the same with the default
+// breakage model (breakage_settings.hpp). Each protocol names its own traits from these.
+#include "sbfdem/dem/damping.hpp"
+#include "sbfdem/experiments/breakage_settings.hpp"
+#include "sbfdem/experiments/stage_timer.hpp"
+#include "sbfdem/simulation/params.hpp"
+#include "sbfdem/simulation/traits.hpp"
+
+namespace sbfdem::experiments {
+
+struct experiment_traits : default_traits<> {
+  using damping = dem::local_damping;
+  using profiler = stage_timer;
+};
+
+struct breakable_experiment_traits : experiment_traits {
+  using breakage_model = default_breakage_model;
+};
+
+// The host parameters of an experiment: its contact model, and Δt lowered by the host when
+// fragments need it.
+template <class Traits>
+simulation_params_for<Traits> host_params(const typename simulation_params_for<Traits>::contact_model_type& contact) {
+  simulation_params_for<Traits> p;
+  p.contact = contact;
+  p.auto_time_step = true;
+  return p;
+}
+
+// The time step of an experiment: `fraction` x the host's critical step. The one place the
+// experiments (biaxial, crushing, the examples) set Δt.
+template <class Simulation>
+void set_time_step(Simulation& sim, double fraction) {
+  sim.params().time_step = fraction * sim.critical_time_step();
+}
+
+}  // namespace sbfdem::experiments
