@@ -52,6 +52,20 @@ TEST_CASE("servo walls hold sigma3 within 1 % at the end of a small consolidatio
   CHECK(t.result().consolidated_porosity < t.result().specimen_porosity);
 }
 
+TEST_CASE("the side-wall servo holds sigma3 within 1 % on every recorded row of the shearing") {
+  ex::biaxial_params p = small_test();
+  p.strain_rate = 0.5;  // the default rate
+  const ex::biaxial_result r = ex::run_biaxial<ex::biaxial_traits>(p);
+  REQUIRE(r.consolidated);
+  REQUIRE(r.records.size() >= 25);
+  double worst = 0;
+  for (const ex::biaxial_record& x : r.records) {
+    worst = std::max(worst, std::abs(x.sigma3 - p.confining_stress) / p.confining_stress);
+  }
+  MESSAGE("largest sigma3 error over " << r.records.size() << " rows: " << 100 * worst << " %");
+  CHECK(worst <= 0.01);
+}
+
 TEST_CASE("small biaxial test with and without breakage") {
   const ex::biaxial_result rigid = ex::run_biaxial<ex::biaxial_traits>(small_test());
   const ex::biaxial_result broken = ex::run_biaxial<ex::breakable_biaxial_traits>(
@@ -65,11 +79,11 @@ TEST_CASE("small biaxial test with and without breakage") {
     CHECK(r->peak_q > 2 * 500e3);
     CHECK(r->peak_axial_strain > 0.0);
     CHECK(r->records.back().axial_strain >= 0.06);
-    // The side walls keep sigma3 within 30 % while shearing this fast (2 /s; the servo lags the
-    // dilation by up to 15.5 % here, under 2 % at the default 0.5 /s). The largest lag is one
-    // record's spike and depends on the trajectory: 11.8 % and 15.5 % on two runs that differ only
-    // in the round-off of the servo gain.
-    for (const ex::biaxial_record& x : r->records) CHECK(std::abs(x.sigma3 - 500e3) < 0.30 * 500e3);
+    // The PI servo of the side walls keeps sigma3 within 1 % on every row, even at 2 /s.
+    double worst = 0;
+    for (const ex::biaxial_record& x : r->records) worst = std::max(worst, std::abs(x.sigma3 - 500e3) / 500e3);
+    MESSAGE("largest sigma3 error " << 100 * worst << " %");
+    CHECK(worst <= 0.01);
   }
   CHECK(rigid.breakage_events == 0);
   CHECK(rigid.hardin_br == 0.0);

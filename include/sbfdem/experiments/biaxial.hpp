@@ -137,8 +137,8 @@ class biaxial_test {
     cell_.mark_reference();
     const double h0 = cell_.reference_height(), target = bp_.target_axial_strain;
     cell_.move_platens(0.5 * bp_.strain_rate * h0);
-    // The side walls must follow the dilation: up to 5x the platen speed.
-    const double side_speed = std::max(bp_.consolidation.max_wall_speed, 2.5 * bp_.strain_rate * h0);
+    const double side_speed = std::max(bp_.consolidation.max_wall_speed, side_speed_factor * bp_.strain_rate * h0);
+    cell_.reset_servo();
     t_start_ = sim.time();
     out_.open_series("series.csv", biaxial_columns());
     cadence rows(bp_.output.record_strain), frames(target / double(std::max<std::size_t>(1, bp_.output.vtk_frames)));
@@ -153,7 +153,7 @@ class biaxial_test {
       }
       if (frames.due(eps, last)) out_.frame(sim, cell_.lin(), cell_.wall_segments(), sim.time() - t_start_);
       if (last) break;
-      cell_.servo({side::right, side::left}, bp_.confining_stress, side_speed);
+      cell_.servo({side::right, side::left}, bp_.confining_stress, side_speed, side_integral_gain);
       sim.step();
       ++result_.shearing_steps;
       report_.progress(result_.shearing_steps, 20, eps / target, [&] {
@@ -173,6 +173,14 @@ class biaxial_test {
   }
 
  private:
+  // The side-wall servo of the shearing. After the peak a small specimen dilates with side walls
+  // several times faster than the platens, and a proportional servo leaves a standing error that
+  // grows with the wall speed. Largest sigma3 error over the recorded rows, 0.16 m specimen of the
+  // tests at 0.5 /s: P control with the speed limit 2.5 eps_rate H0 (before 2026-12-19) 13.5 %;
+  // limit 25 eps_rate H0: 2.2 %; and PI with kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
+  static constexpr double side_speed_factor = 25;    // speed limit / (eps_rate H0) [-]
+  static constexpr double side_integral_gain = 0.02;  // kappa of the PI servo [-]
+
   static typename cell_type::params_type checked_host_params(const biaxial_params& bp) {
     static_assert(std::is_same_v<typename cell_type::simulation_type::contact_model_type, experiment_contact>,
                   "biaxial_test: the traits' contact law, friction and damping must be those of "

@@ -97,8 +97,11 @@ class rectangular_cell {
   // ---- wall control ---------------------------------------------------------------------
   // Servo on `sides` towards `target` [Pa] with the gain that corrects a fraction of the stress
   // error in one step: G = alpha L / (K dt), K the summed stiffness of the wall's contacts as their
-  // law reports it (Itasca PFC servo); call it every step (K and L change).
-  void servo(std::initializer_list<side> sides, double target, double max_speed) {
+  // law reports it (Itasca PFC servo); call it every step (K and L change). With integral_gain
+  // kappa > 0 the cell adds an integral term (PI control): v = G e + I, I += kappa G e per step,
+  // both within +-max_speed, so that a wall that must keep moving (a dilating specimen) does so
+  // without a standing stress error; reset_servo() clears I.
+  void servo(std::initializer_list<side> sides, double target, double max_speed, double integral_gain = 0) {
     double k[4] = {0, 0, 0, 0};
     for (const auto& c : sim_.contacts()) {
       if (c.second.kind != dem::body_kind::wall) continue;
@@ -109,8 +112,15 @@ class rectangular_cell {
     for (side s : sides) {
       const double len = length(s);
       const double gain = cp_.servo_relaxation * len / (std::max(k[index(s)], ref_stiffness_) * sim_.params().time_step);
-      sim_.set_servo(walls_[index(s)], {target, len, gain, max_speed});
+      if (integral_gain > 0) {
+        close(s, pi_speed(s, gain * (target - wall(s).normal_force / len), integral_gain, max_speed));
+      } else {
+        sim_.set_servo(walls_[index(s)], {target, len, gain, max_speed});
+      }
     }
+  }
+  void reset_servo() {
+    for (double& i : integral_) i = 0;
   }
   // Servo stage: `sides` servo-controlled to `target` [Pa] (the other walls keep their control)
   // until settled (settle_params); on_check(stress_error, kinetic_ratio) at every check.
@@ -213,6 +223,14 @@ class rectangular_cell {
 
  private:
   static constexpr std::size_t index(side s) { return std::size_t(s); }
+  // The PI speed of wall s (inwards) for the proportional speed G e.
+  double pi_speed(side s, double proportional, double integral_gain, double max_speed) {
+    double& i = integral_[index(s)];
+    i += integral_gain * proportional;
+    const double v = std::clamp(proportional + i, -max_speed, max_speed);
+    i = std::clamp(i, -max_speed, max_speed);
+    return v;
+  }
   template <class P>
   using area_stiffness_t = decltype(std::declval<const P&>().contact.law.area_stiffness);
   static double default_reference(const params_type& p, const std::vector<geometry::polygon>& grains) {
@@ -239,6 +257,7 @@ class rectangular_cell {
   std::shared_ptr<lineage> lineage_;
   dem::wall_id walls_[4] = {0, 0, 0, 0};
   double ref_stiffness_ = 0;  // one contact of the mean grain, for a wall without contacts
+  double integral_[4] = {0, 0, 0, 0};  // the PI servo's integral term by wall [m/s]
   double w0_ = 0, h0_ = 0;
 };
 
