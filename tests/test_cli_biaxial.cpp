@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -40,6 +41,17 @@ TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
   for (const char* f : {"series.csv", "psd.csv", "biaxial.pvd", "frames/frame_0000.vtp", "config.json", "summary.json"}) {
     CHECK_MESSAGE(fs::exists(d / "out" / f), f);
   }
+  // The breakage counts: splits are the breakage events, hits = splits + refusals.
+  std::ifstream in(d / "out" / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& b = j.at("breakage");
+  CHECK(b.at("splits").get<int>() == j.at("breakage_events").get<int>());
+  CHECK(b.at("criterion_hits").get<int>() == b.at("splits").get<int>() + b.at("refused").get<int>());
+  CHECK(j.at("grains_final").get<int>() == j.at("grains_initial").get<int>() + b.at("splits").get<int>());
+  for (const char* k : {"below_comminution_limit", "misses", "sliver", "sharp_angle", "short_edge", "no_cut", "time_step"}) {
+    CHECK_MESSAGE(b.at("refused_by_reason").contains(k), k);
+  }
+  CHECK(o.output.find("criterion hits") != std::string::npos);
 }
 
 TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -21,6 +22,16 @@ TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragm
   for (const char* f : {"force_displacement.csv", "fragment_psd.csv", "crush.pvd", "summary.json"}) {
     CHECK_MESSAGE(fs::exists(d / "out" / f), f);
   }
+  // The breakage counts: every criterion hit split (none refused), one more piece per split.
+  std::ifstream in(d / "out" / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& b = j.at("breakage");
+  CHECK(b.at("splits").get<int>() == j.at("breakage_events").get<int>());
+  CHECK(b.at("criterion_hits").get<int>() == b.at("splits").get<int>() + b.at("refused").get<int>());
+  CHECK(b.at("refused").get<int>() == 0);
+  CHECK(b.at("elements_not_built").get<int>() == 0);
+  CHECK(j.at("fragments").get<int>() == b.at("splits").get<int>() + 1);
+  CHECK(o.output.find("criterion hits") != std::string::npos);
   std::ofstream(d / "bad.json") << R"({"crush": {"vertices": [[0, 0], [1]]}})";
   const cli_result bad = sbfdem("crush " + (d / "bad.json").string() + " --out " + (d / "never").string());
   CHECK(bad.status == 1);

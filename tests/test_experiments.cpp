@@ -1,15 +1,22 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
 #include "sbfdem/experiments/granular_measures.hpp"
 #include "sbfdem/experiments/psd.hpp"
+#include "sbfdem/experiments/lineage.hpp"
+#include "sbfdem/experiments/recorder.hpp"
+#include "sbfdem/experiments/run_report.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/geometry/validate.hpp"
+#include "sbfdem/simulation/simulation.hpp"
 
 namespace ex = sbfdem::experiments;
 namespace g = sbfdem::geometry;
@@ -234,4 +241,97 @@ TEST_CASE("cell stresses, friction angle, strains, coordination and inertial num
   // I = 0.1 /s x 0.02 m x sqrt(2650 / 1e5): 2e-3 x 0.16279
   CHECK(ex::inertial_number(0.1, 0.02, 2650, 1e5) == doctest::Approx(0.002 * std::sqrt(0.0265)).epsilon(1e-14));
   CHECK_THROWS_AS(ex::cell_stress(1, 1, 1, 1, 0.0, 1.0), sbfdem::numerical_error);
+}
+
+TEST_CASE("cadence: due at 0, step, 2 step, ... and on the last call") {
+  ex::cadence c(0.1);
+  CHECK(c.due(0.0));
+  CHECK_FALSE(c.due(0.05));
+  CHECK(c.due(0.1));
+  CHECK_FALSE(c.due(0.15));
+  CHECK(c.due(0.15, true));
+  CHECK(c.due(0.31));  // the mark moves by one step per hit, not to the value
+  CHECK_FALSE(c.due(0.35));
+}
+
+namespace {
+std::size_t lines_of(const std::filesystem::path& p, const std::string& containing = "") {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);) n += l.find(containing) != std::string::npos ? 1 : 0;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("recorder: the series, frames with their .pvd and tables, in one directory; nothing without one") {
+  namespace fs = std::filesystem;
+  const fs::path d = fs::temp_directory_path() / "sbfdem_test_recorder";
+  fs::remove_all(d);
+  sbfdem::simulation sim;
+  auto lin = std::make_shared<ex::lineage>();
+  ex::attach(sim, lin);
+  sim.add_grain(rect(0.1, 0.1), 1000.0);
+  sim.add_half_plane(vec2(0, 0), vec2(1, 0));
+  ex::recorder out(d.string());
+  out.open_series("series.csv", {"t", "x"});
+  for (int k = 0; k < 3; ++k) out.row({double(k), 2.0 * k});
+  out.frame(sim, *lin, {{vec2(0, 0), vec2(1, 0)}}, 0.0);
+  out.frame(sim, *lin, {{vec2(0, 0), vec2(1, 0)}}, 0.5);
+  out.table("table.csv", {"a"}, {{1.0}, {2.0}});
+  CHECK(out.finish("run.pvd").empty());
+  CHECK(out.frames() == 2);
+  REQUIRE(out.files().size() == 3);
+  CHECK(out.files()[0] == (d / "series.csv").string());
+  CHECK(lines_of(d / "series.csv") == 4);
+  CHECK(lines_of(d / "table.csv") == 3);
+  CHECK(lines_of(d / "run.pvd", "<DataSet") == 2);
+  CHECK(fs::exists(d / "frames" / "frame_0001.vtp"));
+  CHECK(lines_of(d / "frames" / "frame_0000.vtp", "NumberOfPolys=\"1\"") == 1);
+  CHECK_THROWS_AS(out.frame(sim, *lin, {{vec2(0, 0), vec2(1, 0)}, {vec2(1, 0), vec2(1, 1)}}, 1.0),
+                  sbfdem::invalid_parameter);  // more segments than walls
+  fs::remove_all(d);
+  ex::recorder none("");
+  none.open_series("series.csv", {"t"});
+  none.row({1.0});
+  none.frame(sim, *lin, {}, 0.0);
+  CHECK(none.finish("run.pvd").empty());
+  CHECK(none.files().empty());
+  CHECK_FALSE(fs::exists(d));
+}
+
+namespace {
+struct counted_model {
+  sbfdem::breakage::breakage_stats counts;
+  const sbfdem::breakage::breakage_stats& stats() const { return counts; }
+};
+struct counted_sim {
+  using breakage_model = counted_model;
+  counted_model model;
+  const counted_model& breakage() const { return model; }
+};
+}  // namespace
+
+TEST_CASE("run report: a refused split or a missing S-element makes a warning, none otherwise") {
+  counted_sim sim;
+  sim.model.counts.criterion_hits = 5;
+  sim.model.counts.events = 5;
+  ex::run_report quiet;
+  CHECK(quiet.breakage_counts(sim).events == 5);
+  CHECK(quiet.warnings().empty());
+  sim.model.counts.criterion_hits = 7;
+  sim.model.counts.no_cut = 2;
+  ex::run_report refused;
+  CHECK(refused.breakage_counts(sim).refusals() == 2);
+  REQUIRE(refused.warnings().size() == 1);
+  CHECK(refused.warnings()[0].find("WARNING: 2 splits the criterion asked for were refused") != std::string::npos);
+  sim.model.counts.no_cut = 0;
+  sim.model.counts.element_failures = 1;
+  ex::run_report no_element;
+  no_element.breakage_counts(sim);
+  CHECK(no_element.warnings().size() == 1);
+  // No breakage model: all zero, no warning.
+  ex::run_report rigid;
+  sbfdem::simulation plain;
+  CHECK(rigid.breakage_counts(plain).criterion_hits == 0);
+  CHECK(rigid.warnings().empty());
 }

@@ -223,14 +223,30 @@ TEST_CASE("rectangular cell: held walls stay put, closing walls move inwards, st
   CHECK(cell.height() == doctest::Approx(sp.height - 100 * dt * 0.15).epsilon(1e-12));
   CHECK(cell.axial_strain() == doctest::Approx(100 * dt * 0.15 / sp.height).epsilon(1e-9));
   CHECK(cell.volumetric_strain() == doctest::Approx(cell.axial_strain()).epsilon(1e-12));
+  // Platens servo-controlled to 200 kPa, side walls still held: sigma1 is the platen force over
+  // the width, here summed independently from the contacts on the platens.
+  const ex::settle_result settled = cell.settle({side::top, side::bottom}, 200e3, ex::settle_params{});
+  REQUIRE(settled.settled);
+  CHECK(cell.wall(side::left).a.x() == 0.0);
+  CHECK(cell.wall(side::right).a.x() == sp.width);
+  double platen_force = 0;
+  for (const auto& c : cell.sim().contacts()) {
+    for (side s : {side::top, side::bottom}) {
+      if (c.second.kind == sbfdem::dem::body_kind::wall && c.second.id == cell.wall(s).id) {
+        platen_force += c.force().dot(cell.wall(s).normal());
+      }
+    }
+  }
   const ex::stress_state s = cell.stress();
-  CHECK(s.sigma1 == doctest::Approx(0.5 * (cell.wall_stress(side::top) + cell.wall_stress(side::bottom))).epsilon(1e-12));
+  CHECK(s.sigma1 == doctest::Approx(0.5 * platen_force / cell.width()).epsilon(1e-9));
+  CHECK(std::abs(s.sigma1 - 200e3) <= 0.01 * 200e3);
+  CHECK(s.sigma3 > 0.0);
   CHECK_THROWS_AS(ex::rectangular_cell<ex::biaxial_traits>(ex::host_params<ex::biaxial_traits>(p.contact), {}, sp.grains,
                                                            {0.0, sp.height, p.density}),
                   sbfdem::invalid_parameter);
 }
 
-TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, 0 < K0 < 1, the PSD ends at 100 %") {
+TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, K0 within Jaky's range, the PSD ends at 100 %") {
   oedometer::params p;
   p.test.specimen.width = p.test.specimen.height = 0.1;
   p.test.specimen.initial_porosity = 0.3;
@@ -243,8 +259,11 @@ TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, 0 < K0 <
     const oedometer::stage& s = r.stages[k];
     MESSAGE("sigma_v " << s.sigma_v << " Pa, sigma_h " << s.sigma_h << " Pa, K0 " << s.k0 << ", eps_a " << s.axial_strain);
     CHECK(std::abs(s.sigma_v - p.vertical_stresses[k]) <= p.settle.stress_tolerance * p.vertical_stresses[k]);
-    CHECK(s.k0 > 0.0);
-    CHECK(s.k0 < 1.0);
+    // Jaky's K0 = 1 - sin phi' (docs/method.md §4.7) for phi' between the inter-particle friction
+    // angle atan(0.5) = 26.6 deg and 60 deg (above the peak of these angular grains, 55 deg in the
+    // biaxial test above): 0.134 < K0 < 0.553. Measured 0.50, 0.34, 0.26.
+    CHECK(s.k0 > 1 - std::sin(60 * 3.14159265358979323846 / 180));
+    CHECK(s.k0 < 1 - std::sin(std::atan(p.test.contact.friction.friction_coefficient)));
     CHECK(s.axial_strain > eps);  // the platens close further at every stage
     eps = s.axial_strain;
   }

@@ -14,7 +14,7 @@
 #include "hash_text.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
-#include "sbfdem/io/csv.hpp"
+#include "sbfdem/experiments/recorder.hpp"
 #include "sbfdem/io/gnuplot.hpp"
 
 namespace sbfdem::cli {
@@ -210,22 +210,21 @@ inline int run_biaxial_command(int argc, char** argv) {
   write_json(o.out_dir + "/summary.json", stresses.size() == 1 ? summary[0] : summary);
   std::vector<std::string> files{o.out_dir + "/config.json", o.out_dir + "/summary.json"};
   if (stresses.size() > 1) {
+    experiments::recorder study(o.out_dir);
     std::vector<std::vector<double>> rows;
-    std::vector<io::plot> plots{{"q_axial_strain_all.png", "Deviator stress", "axial strain [-]", "q [Pa]", {}, false}};
+    io::plot q{"q_axial_strain_all.png", "Deviator stress", "axial strain [-]", "q [Pa]", {}, false};
     for (const auto& r : results) {
       rows.push_back({r.confining_stress, r.peak_q, r.peak_axial_strain, r.peak_friction_angle, r.final_friction_angle,
                       double(r.breakage_events), r.hardin_br, r.einav_b});
       const std::string dir = "sigma3_" + std::to_string(long(r.confining_stress / 1e3)) + "kPa";
-      plots[0].series.push_back({dir + "/series.csv", 2, 6, dir});
+      q.series.push_back({dir + "/series.csv", 2, 6, dir});
     }
-    io::write_csv(o.out_dir + "/peaks.csv", {"sigma3_Pa", "peak_q_Pa", "axial_strain_at_peak", "peak_friction_angle_deg",
-                                             "final_friction_angle_deg", "breakage_events", "hardin_br", "einav_b"}, rows);
-    files.push_back(o.out_dir + "/peaks.csv");
-    if (c.test.output.plots) {
-      const std::string note = io::run_gnuplot(o.out_dir, "plots_all.gp", plots);
-      if (note.empty()) files.push_back(o.out_dir + "/q_axial_strain_all.png");
-      else std::cout << "note: " << note << "\n";
-    }
+    study.table("peaks.csv", {"sigma3_Pa", "peak_q_Pa", "axial_strain_at_peak", "peak_friction_angle_deg",
+                              "final_friction_angle_deg", "breakage_events", "hardin_br", "einav_b"}, rows);
+    if (c.test.output.plots) study.plot(std::move(q));
+    const std::string note = study.finish("", "plots_all.gp");
+    if (!note.empty()) std::cout << "note: " << note << "\n";
+    files.insert(files.end(), study.files().begin(), study.files().end());
   }
   std::cout << "wrote:\n";
   for (const auto& r : results) {

@@ -116,7 +116,7 @@ class biaxial_test {
     const settle_params sp{cp.stress_tolerance, cp.kinetic_tolerance, cp.max_wall_speed, cp.max_steps, cp.check_every};
     const settle_result s = cell_.settle({side::bottom, side::right, side::top, side::left}, bp_.confining_stress, sp,
                                          [&](double err, double ke) {
-      report_.progress(0, 1, 0.0, [&] {
+      report_.progress(0.0, [&] {
         return "consolidating: stress error " + format_fixed(100 * err, 2) + " %, Ek/Ee " + format_fixed(ke, 6);
       });
     });
@@ -156,7 +156,7 @@ class biaxial_test {
       cell_.servo({side::right, side::left}, bp_.confining_stress, side_speed, side_integral_gain);
       sim.step();
       ++result_.shearing_steps;
-      report_.progress(result_.shearing_steps, 20, eps / target, [&] {
+      report_.progress_every(result_.shearing_steps, 20, eps / target, [&] {
         return "eps_a " + format_fixed(100 * eps, 2) + " %  q " + format_fixed(cell_.stress().q() / 1e3, 1) +
                " kPa  grains " + std::to_string(sim.grain_count());
       });

@@ -118,7 +118,7 @@ class crush_test {
       if (last) break;
       sim_.step();
       ++r_.steps;
-      report_.progress(r_.steps, 200, disp / target, [&] {
+      report_.progress_every(r_.steps, 200, disp / target, [&] {
         return "force " + format_fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " + std::to_string(sim_.grain_count());
       });
     }

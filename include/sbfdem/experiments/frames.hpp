@@ -4,12 +4,14 @@
 // broken (a fragment of a split) and wall (1 for wall cells).
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "sbfdem/breakage/principal.hpp"
 #include "sbfdem/core/detection.hpp"
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/io/vtk.hpp"
@@ -43,11 +45,16 @@ grain_stress_report stress_report(Simulation& sim, dem::grain_id id) {
   }
 }
 
-// The frame: `wall_segments` are the walls as drawn (one per wall, in the host's order), `report`
+// The frame: `wall_segments` are the walls as drawn (one per wall, in the host's order; more
+// segments than walls are refused), `report`
 // gives each grain's grain_stress_report.
 template <class Simulation, class Report>
 io::vtk_polydata make_frame(const Simulation& sim, const lineage& lin,
                             const std::vector<std::pair<vec2, vec2>>& wall_segments, Report report) {
+  if (wall_segments.size() > sim.walls().size()) {
+    throw invalid_parameter("make_frame: " + std::to_string(wall_segments.size()) + " wall segments for " +
+                            std::to_string(sim.walls().size()) + " walls");
+  }
   io::vtk_polydata d;
   const std::size_t nc = wall_segments.size() + sim.grains().size();
   io::vtk_cell_field id{"id", 1, true, {}}, parent{"parent_id", 1, true, {}}, ps{"principal_stress", 2, false, {}},

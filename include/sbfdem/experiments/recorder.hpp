@@ -40,7 +40,8 @@ class recorder {
  public:
   using clock = std::chrono::steady_clock;
 
-  // Writes into `directory` (created with frames/ when the first file is opened); empty: nothing.
+  // Writes into `directory` (created when the first file is opened, frames/ with the first
+  // frame); empty: nothing.
   explicit recorder(std::string directory) : dir_(std::move(directory)) {}
 
   bool writes() const noexcept { return !dir_.empty(); }
@@ -64,6 +65,7 @@ class recorder {
     if (!writes()) return;
     timed([&] {
       create_directories();
+      if (pvd_.size() == 0) std::filesystem::create_directories(dir_ + "/frames");
       char name[32];
       std::snprintf(name, sizeof name, "frames/frame_%04zu.vtp", pvd_.size());
       io::write_vtp(path(name), make_frame(sim, lin, wall_segments, [&sim](dem::grain_id id) { return stress_report(sim, id); }));
@@ -86,10 +88,10 @@ class recorder {
   // A figure to draw in finish().
   void plot(io::plot p) { plots_.push_back(std::move(p)); }
 
-  // Closes the series, writes `pvd_name` for the frames and draws the plots with one gnuplot run
-  // (its script is plots.gp). Returns a note when no PNG could be made (gnuplot absent or failing),
-  // else an empty string.
-  std::string finish(const std::string& pvd_name) {
+  // Closes the series, writes `pvd_name` for the frames (none when it is empty) and draws the
+  // plots with one gnuplot run of `script`. Returns a note when no PNG could be made (gnuplot
+  // absent or failing), else an empty string.
+  std::string finish(const std::string& pvd_name, const std::string& script = "plots.gp") {
     if (!writes()) return {};
     std::string note;
     timed([&] {
@@ -98,10 +100,12 @@ class recorder {
         series_->flush();
         files_.insert(files_.begin(), series_->path());
       }
-      pvd_.write(path(pvd_name));
-      files_.push_back(path(pvd_name) + " (" + std::to_string(pvd_.size()) + " frames in frames/)");
+      if (!pvd_name.empty()) {
+        pvd_.write(path(pvd_name));
+        files_.push_back(path(pvd_name) + " (" + std::to_string(pvd_.size()) + " frames in frames/)");
+      }
       if (plots_.empty()) return;
-      note = io::run_gnuplot(dir_, "plots.gp", plots_);
+      note = io::run_gnuplot(dir_, script, plots_);
       if (note.empty()) {
         for (const io::plot& p : plots_) files_.push_back(path(p.png));
       }
@@ -117,17 +121,22 @@ class recorder {
   template <class F>
   void timed(F f) {
     if (timing_) return f();
+    struct stopwatch {  // adds the time and ends the timing even when f throws
+      recorder& r;
+      clock::time_point t0 = clock::now();
+      ~stopwatch() {
+        r.seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
+        r.timing_ = false;
+      }
+    } watch{*this};
     timing_ = true;
-    const clock::time_point t0 = clock::now();
     f();
-    seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
-    timing_ = false;
   }
 
  private:
   void create_directories() {
     if (created_) return;
-    std::filesystem::create_directories(dir_ + "/frames");
+    std::filesystem::create_directories(dir_);
     created_ = true;
   }
 

@@ -54,7 +54,7 @@ struct settle_result {
 };
 
 // One contact's stiffness of the mean grain under the area-penalty law, k_A d_mean^2 with
-// d_mean^2 = 4 A_mean / pi (docs/method.md §3).
+// d_mean^2 = 4 A_mean / pi (docs/method.md §2.2, §4.7).
 inline double area_penalty_reference_stiffness(double area_stiffness, const std::vector<geometry::polygon>& grains) {
   double d2 = 0;
   for (const geometry::polygon& g : grains) d2 += geometry::area(g);

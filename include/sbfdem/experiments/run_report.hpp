@@ -80,11 +80,15 @@ class run_report {
   }
   static double since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
 
-  // Progress: the status is built only when there is a callback and `count` is a multiple of
-  // `every` (status() returns the line).
+  // Progress: passes the fraction done and status() to the callback (status() is called only when
+  // there is one); progress_every does so when `count` is a multiple of `every`.
   template <class Status>
-  void progress(std::size_t count, std::size_t every, double fraction, Status status) const {
-    if (progress_ && count % every == 0) progress_(fraction, status());
+  void progress(double fraction, Status status) const {
+    if (progress_) progress_(fraction, status());
+  }
+  template <class Status>
+  void progress_every(std::size_t count, std::size_t every, double fraction, Status status) const {
+    if (count % every == 0) progress(fraction, status);
   }
 
   void warn(std::string w) { warnings_.push_back(std::move(w)); }
