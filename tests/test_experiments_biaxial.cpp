@@ -241,6 +241,11 @@ TEST_CASE("rectangular cell: held walls stay put, closing walls move inwards, st
   CHECK(s.sigma1 == doctest::Approx(0.5 * platen_force / cell.width()).epsilon(1e-9));
   CHECK(std::abs(s.sigma1 - 200e3) <= 0.01 * 200e3);
   CHECK(s.sigma3 > 0.0);
+  CHECK_THROWS_AS(cell.servo({side::top}, 0.0, 1.0), sbfdem::invalid_parameter);
+  ex::settle_params never;
+  never.check_every = 0;
+  CHECK_THROWS_AS(cell.settle({side::top}, 1e5, never), sbfdem::invalid_parameter);
+  CHECK_THROWS_AS(cell.servo({side::top}, std::nan(""), 1.0), sbfdem::invalid_parameter);
   CHECK_THROWS_AS(ex::rectangular_cell<ex::biaxial_traits>(ex::host_params<ex::biaxial_traits>(p.contact), {}, sp.grains,
                                                            {0.0, sp.height, p.density}),
                   sbfdem::invalid_parameter);

@@ -69,7 +69,7 @@ class rectangular_cell {
   using side = cell_side;
 
   // The grains (world coordinates, inside the box) in a host with `sim_params` and `model`. The
-  // time step is the caller's: set sim().params().time_step before the first step.
+  // time step is the caller's: set_time_step (traits.hpp) before the first step.
   rectangular_cell(const params_type& sim_params, typename Traits::breakage_model model,
                    const std::vector<geometry::polygon>& grains, const cell_params& cp)
       : cp_(checked(cp, grains)), sim_(sim_params, std::move(model)), lineage_(std::make_shared<lineage>()) {
@@ -102,6 +102,11 @@ class rectangular_cell {
   // both within +-max_speed, so that a wall that must keep moving (a dilating specimen) does so
   // without a standing stress error; reset_servo() clears I.
   void servo(std::initializer_list<side> sides, double target, double max_speed, double integral_gain = 0) {
+    if (!(target > 0 && target < 1e300) || !(max_speed >= 0) || !(integral_gain >= 0)) {
+      throw invalid_parameter("cell.servo: target must be > 0 [Pa], max_speed >= 0 [m/s] and integral_gain >= 0, got " +
+                              std::to_string(target) + ", " + std::to_string(max_speed) + ", " +
+                              std::to_string(integral_gain));
+    }
     double k[4] = {0, 0, 0, 0};
     for (const auto& c : sim_.contacts()) {
       if (c.second.kind != dem::body_kind::wall) continue;
@@ -126,6 +131,9 @@ class rectangular_cell {
   // until settled (settle_params); on_check(stress_error, kinetic_ratio) at every check.
   template <class OnCheck>
   settle_result settle(std::initializer_list<side> sides, double target, const settle_params& sp, OnCheck on_check) {
+    if (sp.check_every == 0 || !(sp.stress_tolerance > 0) || !(sp.kinetic_tolerance > 0)) {
+      throw invalid_parameter("cell.settle: check_every must be >= 1 and both tolerances > 0");
+    }
     settle_result r;
     for (std::size_t n = 1; n <= sp.max_steps; ++n) {
       servo(sides, target, sp.max_speed);
