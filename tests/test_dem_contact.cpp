@@ -234,11 +234,10 @@ void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec
            double dt, std::size_t steps, double jump, bool expect_contact = true) {
   sbfdem::simulation_params_for<Traits> p;
   set_stiffness(p.contact.law);
-  p.time_step = dt;
-  p.auto_time_step = true;
   sbfdem::basic_simulation<Traits> sim(p);
   sim.add_grain(geo::polygon(a), 1000.0, 0, va, wa);
   sim.add_grain(geo::polygon(b), 1000.0, 0, vb, 0);
+  sim.params().time_step = std::min(dt, sim.time_step_limit());  // dt, or the stable limit if lower
   sim.update_forces();
   double k0 = sim.energy().kinetic();
   double e_prev = sim.energy().total(), worst = 0;
@@ -296,9 +295,12 @@ TEST_CASE("hard geometry: a vertex sliding past a corner") {
 }
 
 TEST_CASE("hard geometry: a small fragment deep inside a large grain's overlap") {
-  // Fully inside, the area penalty has no gradient (zero force); Munjiza's potential pushes it out.
+  // Fully inside, the area penalty has no gradient; its fallback (docs/method.md §2.2) pushes the
+  // fragment out along the line of centroids, a force that does not derive from the potential, so
+  // energy is not conserved while it is engulfed (measured: jumps up to 1.2e-3 of the largest
+  // kinetic energy). Munjiza's potential pushes it out conservatively.
   const std::vector<vec2> frag = {{0.1, 0.1}, {0.15, 0.1}, {0.12, 0.14}};
-  watch<frictionless_traits>(frag, {0.1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-5, 2000, 1e-6);
+  watch<frictionless_traits>(frag, {0.1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-5, 2000, 2.5e-3);
   watch<munjiza_traits>(frag, {0.1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-6, 20000, 1e-6);
 }
 

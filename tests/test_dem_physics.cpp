@@ -379,3 +379,40 @@ TEST_CASE("Cundall local damping: a grain falling freely accelerates at (1 − �
   CHECK(sim.grain(id).velocity.y() == rel(-1e-3 - 0.7 * 9.81 * 1.0, 1e-9));
   CHECK(sim.energy().dissipated_damping == rel(0.3 / 0.7 * sim.energy().kinetic(), 1e-3));
 }
+
+TEST_CASE("an engulfed fragment is pushed out along the line of centroids, momentum kept to 1e-12") {
+  // A 0.1 x 0.1 square wholly inside a 1 x 1 one: the area law's chord is empty, so without the
+  // fallback (docs/method.md §2.2) the pair would feel no force and stay embedded forever.
+  sbfdem::simulation_params<> p;
+  p.contact.law.area_stiffness = 1e10;
+  p.contact.friction.tangential_stiffness = 1e8;
+  p.auto_time_step = true;
+  sbfdem::simulation sim(p);
+  const auto big = sim.add_grain(rectangle({0.0, 0.0}, 0.5, 0.5), 1000.0);
+  const auto small = sim.add_grain(rectangle({0.1, 0.05}, 0.05, 0.05), 1000.0);
+  sim.update_forces();
+  REQUIRE(sim.contacts().size() == 1);
+  const auto& c = sim.contacts().front();
+  CHECK(c.engulfed);
+  CHECK(sim.stats().engulfed_contacts == 1);
+  // Force on the small square k A L, L = 2 sqrt(A / π), along (0.1, 0.05) from the big centroid.
+  const double a = 0.01, f = 1e10 * a * 2 * std::sqrt(a / pi);
+  const vec2 on_small = c.first.id == small ? c.force() : vec2(-c.force());
+  CHECK(on_small.norm() == rel(f, 1e-12));
+  CHECK(std::abs(sbfdem::cross<double>(on_small, vec2(0.1, 0.05))) <= 1e-12 * f * 0.12);
+  CHECK(on_small.dot(vec2(0.1, 0.05)) > 0);
+  std::size_t steps = 0;
+  while (!sim.contacts().empty() && steps < 1000) {
+    sim.step();
+    ++steps;
+  }
+  CHECK(sim.contacts().empty());  // out within 1000 steps (it takes 8)
+  CHECK(sim.stats().engulfed_pushes > 0);
+  CHECK(sim.stats().engulfed_contacts == 0);
+  const double scale = sim.grain(small).mass * sim.grain(small).velocity.norm();
+  CHECK(sim.grain(small).velocity.dot(vec2(0.1, 0.05)) > 0);
+  CHECK(sim.linear_momentum().norm() <= 1e-12 * scale);
+  CHECK(std::abs(sim.angular_momentum()) <= 1e-12 * scale * 1.0);
+  MESSAGE("steps to separate: " << steps);
+  (void)big;
+}

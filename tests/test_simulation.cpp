@@ -190,12 +190,36 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   CHECK_THROWS_WITH_AS(sim.step(),
                        doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);
-  sim.params().auto_time_step = true;
+  CHECK(sim.time_step_limit() == rel(p.time_step_safety * crit, 1e-12));
+  sim.params().auto_time_step = true;  // the stable step: the host sets Δt
   sim.step();
-  CHECK(sim.params().time_step == rel(0.5 * crit, 1e-12));
-  CHECK(sim.stats().time_step_adjustments == 1);
+  CHECK(sim.params().time_step == rel(p.time_step_safety * crit, 1e-12));
+  CHECK(sim.stats().time_step_reductions == 0);  // no split
+  sim.params().auto_time_step = false;
   sim.params().time_step = -1;
   CHECK_THROWS_AS(sim.step(), sbfdem::invalid_parameter);
+}
+
+TEST_CASE("a split lowers a fixed time step to the children's limit, and counts it") {
+  sbfdem::simulation_params<> p = soft_params();
+  sbfdem::simulation sim(p);
+  const auto id = sim.add_grain(rectangle({0, 0}, 1.0, 1.0), 1000.0);
+  const double whole = sim.time_step_limit();
+  sim.params().time_step = 0.9 * whole;
+  sim.step();  // accepted: below the limit
+  // The 2 x 2 square cut into 2 x 0.2 and 2 x 1.8: the thin one has the smaller critical step.
+  const std::vector<geo::polygon> halves = {rectangle({0, -0.9}, 1.0, 0.1), rectangle({0, 0.1}, 1.0, 0.9)};
+  const double predicted = sim.time_step_limit_with(halves, 1000.0);
+  CHECK(predicted == rel(p.time_step_safety * sim.critical_time_step(halves[0], 1000.0), 1e-12));
+  REQUIRE(predicted < sim.params().time_step);
+  sim.replace_grain(id, halves);
+  CHECK(sim.params().time_step == rel(predicted, 1e-12));
+  CHECK(sim.time_step_limit() == rel(predicted, 1e-12));
+  CHECK(sim.stats().time_step_reductions == 1);
+  sim.step();  // the lowered fixed Δt is accepted
+  // A fixed Δt above the limit set by the user is still refused.
+  sim.params().time_step = 1.01 * predicted;
+  CHECK_THROWS_AS(sim.step(), sbfdem::numerical_error);
 }
 
 TEST_CASE("walls: prescribed velocity, reported force equals the contact forces, segment ends") {

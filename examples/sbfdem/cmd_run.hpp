@@ -680,7 +680,9 @@ double total_area(const Sim& sim) {
   return a;
 }
 
-// The breakage counters, the area balance (splits keep the area to round-off) and the log.
+// The breakage counters (criterion hits, splits by the cut that made them, refusals by reason,
+// S-elements not built, grains marked unbreakable: breakage/stats.hpp), the area balance (splits
+// keep the area to round-off), the one-line summary and the log.
 inline json breakage_json(const br::breakage_stats& st, double area0, double area,
                           const sbfdem::io::breakage_log* log) {
   static const char* const reasons[] = {"split", "below_comminution_limit", "misses", "sliver",
@@ -689,22 +691,60 @@ inline json breakage_json(const br::breakage_stats& st, double area0, double are
   for (std::size_t k = 1; k < st.refused.size(); ++k) refused[reasons[k]] = st.refused[k];
   refused["time_step"] = st.refused_time_step;
   refused["no_cut"] = st.no_cut;
+  json splits = json::object();
+  for (std::size_t k = 0; k < st.splits_by_cut.size(); ++k) splits[br::name(br::cut_origin(k))] = st.splits_by_cut[k];
   return {{"events", st.events},
           {"checks", st.checks},
           {"elements_built", st.elements_built},
           {"element_failures", st.element_failures},
           {"stress_evaluations", st.stress_evaluations},
           {"criterion_hits", st.criterion_hits},
+          {"splits_by_cut", splits},
           {"refused", refused},
+          {"refusals", st.refusals()},
+          {"marked_unbreakable", st.marked_unbreakable},
           {"time_step_reductions", st.time_step_reductions},
+          {"summary", br::summary(st)},
           {"area_initial", area0},
           {"area_final", area},
           {"area_relative_change", (area - area0) / area0},
           {"log", log ? json(log->path()) : json(nullptr)}};
 }
 
+// What the host decided about Δt (simulation/time_step.hpp): the mode, the step at the start and
+// now, the critical step and the safety factor of the limit, and how often a split lowered Δt.
 template <class Sim>
-json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0) {
+json time_step_json(const Sim& sim, double initial_time_step) {
+  return {{"mode", sim.params().auto_time_step ? "auto" : "fixed"},
+          {"initial", initial_time_step},
+          {"final", sim.params().time_step},
+          {"critical", sim.critical_time_step()},
+          {"safety", sim.params().time_step_safety},
+          {"limit", sim.time_step_limit()},
+          {"reductions", sim.stats().time_step_reductions}};
+}
+
+// Warnings of a run: splits refused or S-elements not built (the grains stayed whole, stronger
+// than their criterion), a fixed Δt lowered by splits, engulfed bodies pushed out by the fallback.
+template <class Sim>
+json warnings_json(const Sim& sim) {
+  json w = json::array();
+  if constexpr (!std::is_same_v<typename Sim::breakage_model, sbfdem::no_breakage>) {
+    const br::breakage_stats& st = sim.breakage().stats();
+    if (st.refusals() > 0 || st.element_failures > 0) w.push_back(br::summary(st));
+  }
+  if (sim.stats().time_step_reductions > 0 && !sim.params().auto_time_step)
+    w.push_back("the fixed time step was lowered " + std::to_string(sim.stats().time_step_reductions) +
+                " times after splits, to " + std::to_string(sim.params().time_step) + " s");
+  if (sim.stats().engulfed_pushes > 0)
+    w.push_back(std::to_string(sim.stats().engulfed_pushes) +
+                " contact evaluations had one body wholly inside the other (pushed out by the fallback "
+                "force, docs/method.md 2.2)");
+  return w;
+}
+
+template <class Sim>
+json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0, double initial_time_step) {
   std::size_t with_walls = 0;
   for (const auto& c : sim.contacts()) with_walls += c.second.kind == sbfdem::dem::body_kind::wall;
   json walls = json::array();
@@ -721,11 +761,14 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
           {"time", sim.time()},
           {"time_step", sim.params().time_step},
           {"critical_time_step", sim.critical_time_step()},
+          {"time_step_decisions", time_step_json(sim, initial_time_step)},
           {"grains", sim.grain_count()},
           {"contacts",
            {{"total", sim.contacts().size()},
             {"grain_grain", sim.contacts().size() - with_walls},
-            {"grain_wall", with_walls}}},
+            {"grain_wall", with_walls},
+            {"engulfed", sim.stats().engulfed_contacts},
+            {"engulfed_evaluations", sim.stats().engulfed_pushes}}},
           {"broad_phase_rebuilds", sim.stats().broad_phase_rebuilds},
           {"energy_initial", energy_json(e0)},
           {"energy", energy_json(e)},
@@ -733,6 +776,7 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
           {"linear_momentum", {p.x(), p.y()}},
           {"angular_momentum", sim.angular_momentum()},
           {"walls", walls},
+          {"warnings", warnings_json(sim)},
           {"state_hash", sbfdem::cli::hex_hash(sim.state_hash())}};
 }
 
@@ -750,8 +794,7 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
     if (w.servo) sim.set_servo(id, *w.servo);
     if (w.friction >= 0) sim.set_wall_friction(id, w.friction);
   }
-  if (s.auto_time_step)
-    sim.params().time_step = s.params.time_step_safety * sim.critical_time_step();
+  if (s.auto_time_step) sim.params().auto_time_step = true;  // the host sets Δt: the stable step
   try {
     sim.check_time_step();
   } catch (const sbfdem::error& e) {
@@ -801,7 +844,7 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
     }
     if (i % every == 0) write(i);
   }
-  json summary = summary_json(sim, e0);
+  json summary = summary_json(sim, e0, dt);
   if constexpr (!std::is_same_v<typename Traits::breakage_model, sbfdem::no_breakage>)
     summary["breakage"] = breakage_json(sim.breakage().stats(), area0, total_area(sim), log.get());
   std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";

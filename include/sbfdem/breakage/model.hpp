@@ -48,7 +48,7 @@ namespace sbfdem::breakage {
 enum class time_step_rule {
   refuse_split,      // keep the grain whole this time (it is checked again later)
   mark_unbreakable,  // keep it whole and never check it again
-  reduce_time_step,  // split, then lower the time step to the new stable limit
+  reduce_time_step,  // split; the host then lowers the time step to the new stable limit
 };
 
 // Stages of a stress check, for a benchmark's profiler (the library never reads a clock): `check`
@@ -304,15 +304,15 @@ class stress_breakage {
     ++stats_.refused[rule_status];
   }
 
-  // The time-step rule, applied before the split from the children's predicted stable steps.
+  // The time-step rule, applied before the split: the host's limit with the children added
+  // (simulation/time_step.hpp owns Δt; after a split it lowers Δt itself when needed).
   template <class Sim>
   bool time_step_allows(Sim& sim, const fragments<double>& f, double density, dem::grain_id id) {
-    const double limit = sim.params().time_step_safety *
-                         std::min(sim.critical_time_step(f.children[0], density),
-                                  sim.critical_time_step(f.children[1], density));
+    const double limit = sim.time_step_limit_with({f.children[0], f.children[1]}, density);
     if (!(sim.params().time_step > limit)) return true;
     switch (params_.on_unstable_fragments) {
       case time_step_rule::reduce_time_step:
+        ++stats_.time_step_reductions;
         return true;
       case time_step_rule::mark_unbreakable:
         mark_unbreakable(id);
@@ -341,14 +341,6 @@ class stress_breakage {
     ev.children = {children[0], children[1]};
     ++stats_.events;
     ++stats_.splits_by_cut[static_cast<std::size_t>(cut.origin)];
-    if (params_.on_unstable_fragments == time_step_rule::reduce_time_step) {
-      const double limit = sim.params().time_step_safety * sim.critical_time_step();
-      if (sim.params().time_step > limit) {
-        sim.params().time_step = limit;
-        ++stats_.time_step_reductions;
-      }
-    }
-    sim.check_time_step();
     for (const auto& o : observers_) o(ev);
   }
 };

@@ -24,7 +24,7 @@ struct breakage_stats {
   // rule's own cut.
   std::array<count, fragment_status_count> refused{};
   count refused_time_step = 0;  // refused by the time-step rule
-  count time_step_reductions = 0;
+  count time_step_reductions = 0;  // splits made although they lowered the host's stable limit below Δt
   // The split rule's own cut refused by a guard, whether or not a fallback cut then split.
   std::array<count, fragment_status_count> rule_refused{};
   // Splits made, by the cut that made them (events is their sum).

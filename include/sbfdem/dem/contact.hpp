@@ -18,6 +18,7 @@ struct contact {
   Scalar overlap = 0;                                  // overlap area [m^2]
   Scalar length = 0;  // contact length: the chord of first's boundary inside second [m]
   Scalar stiffness = 0;  // the law's tangent normal stiffness [N/m^2] (damping, servo, time step)
+  bool engulfed = false;  // one body wholly inside the other: the law's fallback push (§2.2)
   vector_type force() const { return normal_force + tangential_force; }
 };
 

@@ -20,6 +20,7 @@ struct normal_response {
   Scalar torque = 0;                              // on body a about its centroid [N]
   Scalar energy = 0;                              // elastic energy stored [J/m]
   Scalar stiffness = 0;                           // tangent normal stiffness [N/m^2]
+  bool engulfed = false;                          // a fallback pushed out a body inside the other
 };
 
 // Requirements: grain_grain(overlap, polygon_view a, polygon_view b) and
@@ -61,13 +62,14 @@ struct overlap_area_penalty {
 
   template <class S>
   normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a,
-                                 const polygon_view<S>&) const {
+                                 const polygon_view<S>& b) const {
+    if (engulfed(ov)) return push_out(ov, a.centroid, point2<S>(a.centroid - b.centroid));
     return respond(ov, a.centroid);
   }
   template <class S>
   normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g,
                                 const wall_view<S>&) const {
-    return respond(ov, g.centroid);
+    return respond(ov, g.centroid);  // a grain wholly in a wall's solid feels nothing (§2.2)
   }
   // A contact chord never exceeds the grain's diameter: k d^2.
   template <class S>
@@ -77,7 +79,33 @@ struct overlap_area_penalty {
   // The force, torque and energy come from a's pieces and the area alone.
   bool reads_b_pieces() const { return false; }
 
+  // One grain wholly inside the other: a's boundary inside b is a closed loop or empty, so the
+  // chord, and the area law's force, vanish (docs/method.md §2.2).
+  template <class S>
+  static bool engulfed(const overlap<S>& ov) {
+    return ov.area > 0 && ov.chord.squaredNorm() <= S(1e-18) * ov.area;
+  }
+
  private:
+  // The fallback for an engulfed grain: the force k A L along `out` (b's centroid to a's) through
+  // the overlap centroid, with L = 2 sqrt(A / π) the diameter of a disc of
+  // the overlap's area (at most the engulfed body's size, so k L^2 stays under stiffness_bound);
+  // the energy reported is the area law's k A^2 / 2. Not derived from a potential: it only has to
+  // push the body out in finite time (docs/method.md §2.2).
+  template <class S>
+  normal_response<S> push_out(const overlap<S>& ov, const point2<S>& c, point2<S> out) const {
+    if (!(out.squaredNorm() > 0)) out = point2<S>(1, 0);  // coincident centroids: any fixed direction
+    const S k(area_stiffness);
+    const S length = S(2) * std::sqrt(ov.area / S(3.14159265358979323846));
+    normal_response<S> r;
+    r.force = (k * ov.area * length / out.norm()) * out;
+    r.torque = cross<S>(point2<S>(ov.centroid - c), r.force);
+    r.energy = k * ov.area * ov.area / S(2);
+    r.stiffness = k * length * length;
+    r.engulfed = true;
+    return r;
+  }
+
   template <class S>
   normal_response<S> respond(const overlap<S>& ov, const point2<S>& c) const {
     const point2<S>& chord = ov.chord;

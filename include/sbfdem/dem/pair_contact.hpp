@@ -76,6 +76,7 @@ void resolve(const overlap<S>& ov, const normal_response<S>& r, const body_motio
   c.overlap = ov.area;
   c.length = ov.chord.norm();
   c.stiffness = r.stiffness;
+  c.engulfed = r.engulfed;
   const point2<S> f = c.force();
   out.touching = true;
   out.torque_first = cross<S>(ra, f);

@@ -118,7 +118,7 @@ class biaxial_cell {
     walls_[top] = sim_.add_half_plane(vec2(1, h), vec2(0, h));
     walls_[left] = sim_.add_half_plane(vec2(0, 1), vec2(0, 0));
     for (dem::wall_id id : walls_) sim_.set_wall_friction(id, bp.wall_friction);
-    sim_.params().time_step = bp.time_step_fraction * sim_.critical_time_step();
+    sim_.check_time_step();  // the host sets Δt (make_params)
     attach(sim_, lineage_);
     double d2 = 0;
     for (const geometry::polygon& g : sp.grains) d2 += geometry::area(g);
@@ -209,7 +209,9 @@ class biaxial_cell {
                   "experiment_contact (biaxial_params::contact)");
     typename simulation_type::params_type p;
     p.contact = bp.contact;
-    p.auto_time_step = true;  // fragments may lower the stable step; the host then lowers dt
+    // The host owns Δt: the stable step with the test's safety factor, lowered after splits.
+    p.time_step_safety = bp.time_step_fraction;
+    p.auto_time_step = true;
     return p;
   }
 

@@ -73,6 +73,7 @@ crush_result run_crush(const crush_params& c, typename Traits::breakage_model mo
   const auto t0 = std::chrono::steady_clock::now();
   simulation_params_for<Traits> sp;
   sp.contact = c.contact;
+  sp.time_step_safety = c.time_step_fraction;  // the host owns Δt: the stable step
   sp.auto_time_step = true;
   basic_simulation<Traits> sim(sp, std::move(model));
   const geometry::polygon g = crush_grain(c);
@@ -85,7 +86,7 @@ crush_result run_crush(const crush_params& c, typename Traits::breakage_model mo
   }
   const dem::wall_id bottom = sim.add_half_plane(vec2(0, 0), vec2(1, 0));
   const dem::wall_id top = sim.add_half_plane(vec2(1, h), vec2(0, h), vec2(0, -c.platen_speed));
-  sim.params().time_step = c.time_step_fraction * sim.critical_time_step();
+  sim.check_time_step();  // the host sets Δt
   auto lin = std::make_shared<lineage>();
   attach(sim, lin);
   crush_result r;

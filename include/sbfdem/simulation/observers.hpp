@@ -29,9 +29,11 @@ struct simulation_stats {
   unsigned long long narrow_phase_tests = 0;  // candidate pairs tested, all steps
   unsigned long long candidate_pairs = 0;     // current Verlet list size
   unsigned long long contacts = 0;            // current active contacts (grain and wall)
+  unsigned long long engulfed_contacts = 0;    // current contacts with one body wholly inside the other
+  unsigned long long engulfed_pushes = 0;      // force evaluations of such contacts, all steps
   unsigned long long grains_added = 0;
   unsigned long long grains_removed = 0;
-  unsigned long long time_step_adjustments = 0;
+  unsigned long long time_step_reductions = 0;  // splits after which the host lowered Δt
 };
 
 }  // namespace sbfdem

@@ -8,6 +8,10 @@
 
 namespace sbfdem {
 
+// The default time_step_safety: Δt / Δt_crit below the smallest stable ratio measured on dense
+// packings (benchmarks/bench_time_step.cpp, benchmarks/RESULTS.md "Time step (issue 11)").
+inline constexpr double default_time_step_safety = 0.5;
+
 template <class Scalar = double, class ContactModel = dem::contact_model<>>
 struct simulation_params {
   using contact_model_type = ContactModel;
@@ -16,9 +20,10 @@ struct simulation_params {
   ContactModel contact{};                           // normal law, friction, damping
   Scalar skin = Scalar(-1);  // Verlet buffer [m]; negative: 0.1 x the largest bounding radius
   // The stable limit is time_step_safety x 2 sqrt(m/k) minimised over the grains (m includes the
-  // rotational inertia as I/r^2, k the contact law's stiffness bound); step() refuses a larger Δt.
-  Scalar time_step_safety = Scalar(0.5);
-  bool auto_time_step = false;  // instead of refusing, lower Δt to the stable limit
+  // rotational inertia as I/r^2, k the contact law's stiffness bound): step() refuses a larger
+  // fixed Δt; a split that lowers the limit lowers Δt to it (simulation/time_step.hpp).
+  Scalar time_step_safety = Scalar(default_time_step_safety);
+  bool auto_time_step = false;  // the stable step: Δt = the limit, recomputed when grains change
 };
 
 // The parameters of basic_simulation<Traits>: its scalar and its contact model.
@@ -41,7 +46,8 @@ void describe(V& v, simulation_params<double, ContactModel>& p) {
   v.field("skin", p.skin, {"m", interval::any(), "Verlet buffer; negative: 0.1 x the largest bounding radius"});
   v.field("time_step_safety", p.time_step_safety,
           {"-", interval::positive(), "Δt may be at most this fraction of the critical step"});
-  v.field("auto_time_step", p.auto_time_step, {"", interval::any(), "lower Δt to the stable limit instead of refusing"});
+  v.field("auto_time_step", p.auto_time_step,
+          {"", interval::any(), "Δt = time_step_safety x the critical step, set by the host whenever grains change"});
 }
 
 }  // namespace sbfdem

@@ -131,8 +131,10 @@ class basic_simulation {
 
   // Replaces a grain by children given in world coordinates (a split): each child moves with the
   // parent's rigid motion, v_i = v + ω × (c_i − c), ω_i = ω, so linear and angular momentum are
-  // kept; each contact's history goes to the child containing the contact point. Observers see
-  // the removal, each addition, then grain_replaced(parent, children).
+  // kept; each contact's history goes to the child containing the contact point. When the children
+  // lower the stable limit below Δt, Δt is lowered to it (time_step.hpp) and
+  // stats().time_step_reductions counts it. Observers see the removal, each addition, then
+  // grain_replaced(parent, children).
   std::vector<grain_id> replace_grain(grain_id parent_id, const std::vector<polygon_type>& children) {
     const grain_type parent = grain(parent_id);
     if (children.empty())
@@ -146,6 +148,8 @@ class basic_simulation {
                               parent.velocity + parent.angular_velocity * perp<S>(r), parent.angular_velocity));
     }
     pairs_.hand_over(parent_id, ids, store_);
+    // A split may lower the stable limit: Δt follows it (a fixed Δt too), counted (time_step.hpp).
+    if (time_step_.after_split(params_, store_.grains())) ++stats_.time_step_reductions;
     for (const auto& f : observers_.grain_replaced) f(*this, parent_id, ids);
     return ids;
   }
@@ -214,20 +218,26 @@ class basic_simulation {
   // FNV-1a over the bits of every grain and wall state and the time (diagnostics.hpp).
   std::uint64_t state_hash() const { return sbfdem::state_hash(time_, store_.grains(), walls_.all()); }
 
-  // ---- time step (time_step.hpp) --------------------------------------------------------
+  // ---- time step (time_step.hpp: the host alone sets Δt) -----------------------------------
   // min over grains of 2 sqrt(m_eff / k); infinite when there are no grains.
   S critical_time_step() const { return time_step_.critical(store_.grains(), params_.contact).first; }
   // The critical step the grain `world_shape` of `density` would have if it were added (the same
-  // formula), so that a caller can check a grain before adding it (breakage checks fragments).
+  // formula), so that a caller can check a grain before adding it.
   S critical_time_step(const polygon_type& world_shape, S density) const {
     return time_step_guard<S>::critical_step(grain_at_rest(world_shape, density), params_.contact);
   }
-  // Throws numerical_error naming the limiting grain when Δt exceeds time_step_safety x the
-  // critical step, unless auto_time_step is set (then Δt is lowered). Breakage calls it after
-  // each split.
-  void check_time_step() {
-    if (time_step_.check(params_, store_.grains())) ++stats_.time_step_adjustments;
+  // The largest Δt the host accepts now: time_step_safety x critical_time_step().
+  S time_step_limit() const { return time_step_.limit(params_, store_.grains()); }
+  // The limit if the grains `shapes` of `density` were added (breakage asks it before a split).
+  S time_step_limit_with(const std::vector<polygon_type>& shapes, S density) const {
+    S limit = time_step_limit();
+    for (const polygon_type& p : shapes)
+      limit = std::min(limit, S(params_.time_step_safety) * critical_time_step(p, density));
+    return limit;
   }
+  // Sets Δt before a step: the limit when auto_time_step is set; else throws numerical_error naming
+  // the limiting grain when the fixed Δt exceeds the limit.
+  void check_time_step() { time_step_.before_step(params_, store_.grains()); }
 
   // ---- stepping -------------------------------------------------------------------------
   void step() {
@@ -363,6 +373,9 @@ class basic_simulation {
     profiler_.end(dem::stage::wall_contacts);
     accelerate(dt);
     stats_.contacts = contacts_.size();
+    stats_.engulfed_contacts = 0;
+    for (const contact_type& c : contacts_) stats_.engulfed_contacts += c.engulfed ? 1 : 0;
+    stats_.engulfed_pushes += stats_.engulfed_contacts;
     ++stats_.force_evaluations;
     forces_valid_ = true;
     if (!observers_.contact.empty())

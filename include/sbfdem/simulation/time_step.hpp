@@ -1,9 +1,12 @@
 #pragma once
-// The time step guard of the host: the critical step 2 sqrt(m_eff / k) minimised over the grains,
-// m_eff = min(m, I / r^2) and k = max(the contact law's stiffness bound, the friction's tangential
-// stiffness) (Cundall & Strack 1979; O'Sullivan & Bray 2004); the check that Δt stays below
-// time_step_safety x that step, lowering Δt instead when auto_time_step is set. The minimum is
-// cached until the grains or the contact model's parameters change.
+// The time step of the host, its only owner (docs/method.md §2.6): the critical step 2 sqrt(m_eff / k)
+// minimised over the grains, m_eff = min(m, I / r^2) and k = max(the contact law's stiffness bound,
+// the friction's tangential stiffness) (Cundall & Strack 1979; O'Sullivan & Bray 2004), and the
+// stable limit time_step_safety x that step. Two modes: a fixed Δt (the user's time_step, refused
+// when above the limit) or the stable step (auto_time_step: Δt is the limit, recomputed whenever
+// the grains change). A split that lowers the limit below a fixed Δt lowers Δt to the limit and is
+// counted (time_step_reductions) instead of stopping the run. The critical step is cached until the
+// grains or the contact model's parameters change.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,27 +50,59 @@ class time_step_guard {
   // Grains were added or removed.
   void invalidate() noexcept { valid_ = false; }
 
-  // Refuses a Δt above time_step_safety x the critical step (numerical_error naming the grain), or
-  // lowers it there when auto_time_step is set; returns true when it lowered Δt.
+  // time_step_safety x the critical step (infinite without grains).
   template <class Params>
-  bool check(Params& p, const std::vector<dem::grain<S>>& grains) const {
-    if (!(p.time_step > 0) || !std::isfinite(p.time_step))
-      throw invalid_parameter("time_step must be positive and finite, got " + num(p.time_step));
-    if (!(p.time_step_safety > 0) || !std::isfinite(p.time_step_safety))
-      throw invalid_parameter("time_step_safety must be positive and finite, got " + num(p.time_step_safety));
-    const auto [crit, who] = critical(grains, p.contact);
-    const S limit = p.time_step_safety * crit;
-    if (!(p.time_step > limit)) return false;
+  S limit(const Params& p, const std::vector<dem::grain<S>>& grains) const {
+    check_safety(p);
+    return S(p.time_step_safety) * critical(grains, p.contact).first;
+  }
+
+  // Before a step. The stable step (auto_time_step): Δt becomes the limit. A fixed Δt above the
+  // limit is refused (numerical_error naming the limiting grain).
+  template <class Params>
+  void before_step(Params& p, const std::vector<dem::grain<S>>& grains) const {
+    const S lim = limit(p, grains);
     if (p.auto_time_step) {
-      p.time_step = limit;
-      return true;
+      set(p, lim);
+      return;
     }
-    throw numerical_error("time step " + num(p.time_step) + " s exceeds the stable limit " + num(limit) +
+    check_positive(p);
+    if (!(p.time_step > lim)) return;
+    const dem::grain_id who = critical(grains, p.contact).second;
+    throw numerical_error("time step " + num(p.time_step) + " s exceeds the stable limit " + num(lim) +
                           " s (= " + num(p.time_step_safety) + " x critical step, set by grain " +
                           std::to_string(who) + "); lower time_step or set auto_time_step");
   }
 
+  // After a split: Δt is lowered to the limit when above it, in both modes (a split must not stop a
+  // run); in the stable-step mode Δt becomes the limit. Returns true when Δt was lowered.
+  template <class Params>
+  bool after_split(Params& p, const std::vector<dem::grain<S>>& grains) const {
+    const S lim = limit(p, grains);
+    if (p.auto_time_step) return set(p, lim);
+    if (!(p.time_step > lim)) return false;
+    p.time_step = lim;
+    return true;
+  }
+
  private:
+  template <class Params>
+  static bool set(Params& p, S lim) {
+    if (!std::isfinite(lim)) return false;  // no grains: nothing bounds Δt, keep it
+    const bool lowered = !(p.time_step <= lim);
+    p.time_step = lim;
+    return lowered;
+  }
+  template <class Params>
+  static void check_safety(const Params& p) {
+    if (!(p.time_step_safety > 0) || !std::isfinite(p.time_step_safety))
+      throw invalid_parameter("time_step_safety must be positive and finite, got " + num(p.time_step_safety));
+  }
+  template <class Params>
+  static void check_positive(const Params& p) {
+    if (!(p.time_step > 0) || !std::isfinite(p.time_step))
+      throw invalid_parameter("time_step must be positive and finite, got " + num(p.time_step));
+  }
   static std::string num(S x) {
     std::ostringstream s;
     s.precision(6);
