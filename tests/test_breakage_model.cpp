@@ -76,6 +76,7 @@ TEST_CASE("Brazilian 32-gon between platens breaks at the predicted load along t
   p.contact.law.area_stiffness = 1e15;
   p.contact.damping.coefficient = 0.7;
   p.time_step = 3e-7;  // the half discs need < 4.9e-7 s (with 5e-7 the time-step rule refuses the split)
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model{{st}});
   sim.add_grain(disc, 2650.0);
   const auto top = add_platens(sim, r, 0.02);
@@ -113,6 +114,7 @@ TEST_CASE("square under uniaxial compression with Mohr–Coulomb: predicted load
   p.contact.law.area_stiffness = 1e13;
   p.contact.damping.coefficient = 0.7;
   p.time_step = 2e-6;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model{{c, phi, 1e9}});
   sim.add_grain(sq, 2650.0);
   const auto top = add_platens(sim, a, 5e-4);
@@ -164,6 +166,7 @@ crushing_result crush(int cols, int steps, double min_size, std::uint64_t seed) 
   p.contact.law.area_stiffness = 1e13;
   p.contact.damping.coefficient = 0.3;
   p.time_step = 4e-6;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   b::model_params mp = b::default_model_params();
   mp.guards.min_size = min_size;
   mp.on_unstable_fragments = b::time_step_rule::reduce_time_step;
@@ -254,6 +257,7 @@ TEST_CASE("counters: 'none' compiles the hook out; checks every k steps; the com
   using traits = breakage_traits<b::tensile_at_centre<double>>;
   sbfdem::simulation_params_for<traits> p;
   p.time_step = 1e-6;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   b::model_params mp = b::default_model_params();
   mp.check_interval = 10;
   sbfdem::basic_simulation<traits> checked(p, traits::breakage_model({1e12}, {}, mp));
@@ -283,6 +287,7 @@ TEST_CASE("a criterion that asks for samples gets the centre and the sector mid-
   sbfdem::simulation_params_for<traits> p;
   p.contact.law.area_stiffness = 1e15;
   p.time_step = 3e-7;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model{{1e12, {0.5, 1.0}}});
   const double r = 0.01;
   const auto id = sim.add_grain(sbfdem::testing::regular_polygon<double>(16, r, pi / 2, vec2(0.3, 0.2)), 2650.0);
@@ -301,6 +306,7 @@ TEST_CASE("load() sees the host's contacts of the last step, also between checks
   using traits = breakage_traits<b::tensile_at_centre<double>>;
   sbfdem::simulation_params_for<traits> p;
   p.time_step = 1e-6;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   b::model_params mp = b::default_model_params();
   mp.check_interval = 10;  // steps 1..9 gather nothing: load() must gather for itself
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model({1e12}, {}, mp));
@@ -393,6 +399,7 @@ brazilian_outcome brazilian(const offset_cut& rule, const b::fragment_guards<dou
   p.contact.law.area_stiffness = 1e15;
   p.contact.damping.coefficient = 0.7;
   p.time_step = 3e-7;
+  p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   b::model_params mp = b::default_model_params();
   mp.guards = guards;
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model({1e6}, rule, mp));

@@ -195,6 +195,29 @@ TEST_CASE("\"law\": \"munjiza\": a block resting on the floor sinks to the depth
   CHECK(h - last[0][4] == rel(depth, 2e-10));  // measured 9.5e-11 (states.csv has 12 digits)
 }
 
+TEST_CASE("a split the guards refuse is counted by reason and warned about in the summary") {
+  // brazilian_disc.json with an edge guard no fragment can pass: the criterion asks, every cut
+  // (the rule's and its fallbacks) is refused, the disc stays whole.
+  json scene = read_json(scenes() / "brazilian_disc.json");
+  scene["breakage"]["guards"] = {{"min_edge_length", 10.0}};
+  const fs::path dir = out_dir("refused_split");
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << scene.dump(1);
+  const cli_result r = sbfdem("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const json s = read_json(dir / "out" / "summary.json");
+  const json& b = s["breakage"];
+  CHECK(s["grains"] == 1);
+  CHECK(b["events"] == 0);
+  CHECK(b["criterion_hits"].get<int>() > 0);
+  CHECK(b["refusals"] == b["criterion_hits"]);
+  CHECK(b["refused"]["short_edge"] == b["criterion_hits"]);
+  REQUIRE(s["warnings"].size() == 1);
+  CHECK(s["warnings"][0].get<std::string>().find("WARNING") != std::string::npos);
+  CHECK(s["time_step_decisions"]["reductions"] == 0);
+}
+
 TEST_CASE(
     "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
     "logged in breakage.csv") {
@@ -209,6 +232,20 @@ TEST_CASE(
   CHECK(b["elements_built"] == 3);  // the disc, then each half once it is checked
   CHECK(b["time_step_reductions"] == 1);  // "reduce_time_step": the halves are stiffer
   CHECK(s["time"].get<double>() == rel(0.003, 1e-3));  // the duration, at the lowered step
+  // The breakage counts behind the split, and the host's time-step decisions ("time_step": "auto").
+  CHECK(b["criterion_hits"] == 1);
+  CHECK(b["splits_by_cut"]["split_rule"] == 1);
+  CHECK(b["refusals"] == 0);
+  CHECK(b["marked_unbreakable"] == 0);
+  CHECK(b["summary"].get<std::string>().rfind("breakage: 1 criterion hits, 1 splits", 0) == 0);
+  CHECK(s["warnings"].empty());  // nothing refused, no S-element failed, Δt set by the host
+  const json& dt = s["time_step_decisions"];
+  CHECK(dt["mode"] == "auto");
+  CHECK(dt["reductions"] == 1);  // the split lowered the stable step
+  CHECK(dt["final"].get<double>() < dt["initial"].get<double>());
+  CHECK(dt["final"].get<double>() == rel(dt["safety"].get<double>() * dt["critical"].get<double>(), 1e-12));
+  CHECK(dt["limit"].get<double>() == rel(dt["final"].get<double>(), 1e-12));
+  CHECK(s["contacts"]["engulfed_evaluations"] == 0);
   CHECK(std::abs(b["area_relative_change"].get<double>()) < 1e-12);
   std::string header;
   const std::vector<std::vector<double>> log = csv_rows(out / "breakage.csv", header);

@@ -12,6 +12,7 @@
 
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "sbfdem/testing/dense_packing.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
 using sbfdem::vec2;
@@ -378,4 +379,74 @@ TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
   // A buffer may still grow (geometrically) while the pile compacts; a per-step allocation
   // would show up here as >= 1000.
   CHECK(allocation_count - before <= 2);
+}
+
+// The time step's default safety factor (docs/method.md §2.6, benchmarks/RESULTS.md "Time step
+// (issue 11)") on small dense packings pressed into their box, under gravity, with the experiments'
+// contact: at the accepted limit nothing grows over 1e5 steps; at 1.5x the limit the packing that
+// sets the default (hexagons with local damping 0.7, largest stable ratio 0.279 for 8 x 8 in the
+// benchmark) blows up. The other packings are stable well above 1.5x (the estimate is conservative
+// for them: benchmarks/RESULTS.md), so only this one can show the blow-up.
+namespace {
+#if defined(__SANITIZE_ADDRESS__)
+#define SBFDEM_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SBFDEM_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef SBFDEM_TEST_SANITIZED
+constexpr std::size_t stability_steps = 10000;  // ASan + UBSan at -O1 run about 10x slower
+#else
+constexpr std::size_t stability_steps = 100000;
+#endif
+
+struct stability_traits : sbfdem::default_traits<> {
+  using damping = dem::viscous_and_local_damping;
+};
+
+sbfdem::simulation_params_for<stability_traits> stability_params(double local_damping) {
+  sbfdem::simulation_params_for<stability_traits> p;
+  p.gravity = vec2(0, -9.81);
+  p.contact.law.area_stiffness = 2.5e12;  // experiments/biaxial_params.hpp
+  p.contact.friction.tangential_stiffness = 5e8;
+  p.contact.friction.friction_coefficient = 0.5;
+  p.contact.damping.local.coefficient = local_damping;
+  return p;
+}
+
+struct stability_case {
+  const char* name;
+  sbfdem::testing::dense_packing packing;
+  double local_damping;
+};
+
+std::vector<stability_case> stability_cases() {
+  namespace t = sbfdem::testing;
+  const double squeeze = 0.005;
+  return {{"hexagons 7 x 7, local damping", t::hexagon_packing(7, 7, 0.005, squeeze), 0.7},
+          {"voronoi, local damping", t::voronoi_packing(0.06, 0.06, 0.01, 0.03, squeeze, 7), 0.7},
+          {"voronoi + fragments/10", t::fragment_packing(0.04, 0.04, 0.01, 0.02, squeeze, 7), 0.0}};
+}
+}  // namespace
+
+TEST_CASE("dense packings at the accepted time-step limit: no energy or kinetic-energy growth over 1e5 steps") {
+  for (const stability_case& c : stability_cases()) {
+    const sbfdem::testing::stability_result r = sbfdem::testing::stability_run<stability_traits>(
+        c.packing, stability_params(c.local_damping), 2650, sbfdem::default_time_step_safety, stability_steps, 1.1);
+    INFO(std::string(c.name) << ": " << c.packing.grains.size() << " grains");
+    MESSAGE(std::string(c.name) << ": " << c.packing.grains.size() << " grains, max energy ratio " << r.max_energy_ratio
+                   << ", kinetic first/last tenth " << r.kinetic_first << " / " << r.kinetic_last);
+    CHECK_FALSE(r.blew_up);
+    CHECK(r.max_energy_ratio <= 1.015);  // measured 1.0071 (hexagons), 1.0018, 1.00003
+    CHECK(r.kinetic_last <= 1.5 * r.kinetic_first);
+  }
+}
+
+TEST_CASE("at 1.5x the accepted time-step limit the hexagon packing with local damping blows up") {
+  const stability_case c = stability_cases()[0];
+  const sbfdem::testing::stability_result r = sbfdem::testing::stability_run<stability_traits>(
+      c.packing, stability_params(c.local_damping), 2650, 1.5 * sbfdem::default_time_step_safety, stability_steps,
+      1.1);
+  CHECK(r.blew_up);
 }

@@ -8,9 +8,10 @@
 
 namespace sbfdem {
 
-// The default time_step_safety: Δt / Δt_crit below the smallest stable ratio measured on dense
-// packings (benchmarks/bench_time_step.cpp, benchmarks/RESULTS.md "Time step (issue 11)").
-inline constexpr double default_time_step_safety = 0.5;
+// The default time_step_safety: below the smallest stable Δt / Δt_crit measured on dense packings,
+// 0.279 for hexagons with local damping 0.7 (benchmarks/bench_time_step.cpp, benchmarks/RESULTS.md
+// "Time step (issue 11)", docs/method.md §2.6).
+inline constexpr double default_time_step_safety = 0.2;
 
 template <class Scalar = double, class ContactModel = dem::contact_model<>>
 struct simulation_params {
