@@ -71,6 +71,7 @@ sbfdem::simulation_params_for<rigid_traits> box_params() {
   p.contact.law.area_stiffness = 1e13;
   p.contact.damping.coefficient = 0.3;
   p.time_step = 4e-6;
+  p.time_step_safety = 0.5;  // the limit the recorded tables ran at (the default is 0.2 since issue 11)
   return p;
 }
 

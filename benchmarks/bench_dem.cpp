@@ -77,6 +77,9 @@ pile_simulation& settled(std::size_t n) {
   sim->add_half_plane(vec2(0, 0), vec2(1, 0));
   sim->add_half_plane(vec2(0, 1), vec2(0, 0));
   sim->add_half_plane(vec2(p.width, 0), vec2(p.width, 1));
+  // 0.5 x critical, as in the recorded tables (the measured stable limit of dense hexagons is
+  // 0.41: benchmarks/RESULTS.md "Time step (issue 11)"; the pile's short runs stay bounded).
+  sim->params().time_step_safety = 0.5;
   sim->params().time_step = 0.5 * sim->critical_time_step();
   sim->run(n <= 10000 ? 1000 : 200);
   return *sim;
