@@ -12,6 +12,7 @@
 
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "sbfdem/testing/dense_packing.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
 using sbfdem::vec2;
@@ -190,12 +191,36 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   CHECK_THROWS_WITH_AS(sim.step(),
                        doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);
-  sim.params().auto_time_step = true;
+  CHECK(sim.time_step_limit() == rel(p.time_step_safety * crit, 1e-12));
+  sim.params().auto_time_step = true;  // the stable step: the host sets Δt
   sim.step();
-  CHECK(sim.params().time_step == rel(0.5 * crit, 1e-12));
-  CHECK(sim.stats().time_step_adjustments == 1);
+  CHECK(sim.params().time_step == rel(p.time_step_safety * crit, 1e-12));
+  CHECK(sim.stats().time_step_reductions == 0);  // no split
+  sim.params().auto_time_step = false;
   sim.params().time_step = -1;
   CHECK_THROWS_AS(sim.step(), sbfdem::invalid_parameter);
+}
+
+TEST_CASE("a split lowers a fixed time step to the children's limit, and counts it") {
+  sbfdem::simulation_params<> p = soft_params();
+  sbfdem::simulation sim(p);
+  const auto id = sim.add_grain(rectangle({0, 0}, 1.0, 1.0), 1000.0);
+  const double whole = sim.time_step_limit();
+  sim.params().time_step = 0.9 * whole;
+  sim.step();  // accepted: below the limit
+  // The 2 x 2 square cut into 2 x 0.2 and 2 x 1.8: the thin one has the smaller critical step.
+  const std::vector<geo::polygon> halves = {rectangle({0, -0.9}, 1.0, 0.1), rectangle({0, 0.1}, 1.0, 0.9)};
+  const double predicted = sim.time_step_limit_with(halves, 1000.0);
+  CHECK(predicted == rel(p.time_step_safety * sim.critical_time_step(halves[0], 1000.0), 1e-12));
+  REQUIRE(predicted < sim.params().time_step);
+  sim.replace_grain(id, halves);
+  CHECK(sim.params().time_step == rel(predicted, 1e-12));
+  CHECK(sim.time_step_limit() == rel(predicted, 1e-12));
+  CHECK(sim.stats().time_step_reductions == 1);
+  sim.step();  // the lowered fixed Δt is accepted
+  // A fixed Δt above the limit set by the user is still refused.
+  sim.params().time_step = 1.01 * predicted;
+  CHECK_THROWS_AS(sim.step(), sbfdem::numerical_error);
 }
 
 TEST_CASE("walls: prescribed velocity, reported force equals the contact forces, segment ends") {
@@ -354,4 +379,74 @@ TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
   // A buffer may still grow (geometrically) while the pile compacts; a per-step allocation
   // would show up here as >= 1000.
   CHECK(allocation_count - before <= 2);
+}
+
+// The time step's default safety factor (docs/method.md §2.6, benchmarks/RESULTS.md "Time step
+// (issue 11)") on small dense packings pressed into their box, under gravity, with the experiments'
+// contact: at the accepted limit nothing grows over 1e5 steps; at 1.5x the limit the packing that
+// sets the default (hexagons with local damping 0.7, largest stable ratio 0.279 for 8 x 8 in the
+// benchmark) blows up. The other packings are stable well above 1.5x (the estimate is conservative
+// for them: benchmarks/RESULTS.md), so only this one can show the blow-up.
+namespace {
+#if defined(__SANITIZE_ADDRESS__)
+#define SBFDEM_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SBFDEM_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef SBFDEM_TEST_SANITIZED
+constexpr std::size_t stability_steps = 10000;  // ASan + UBSan at -O1 run about 10x slower
+#else
+constexpr std::size_t stability_steps = 100000;
+#endif
+
+struct stability_traits : sbfdem::default_traits<> {
+  using damping = dem::viscous_and_local_damping;
+};
+
+sbfdem::simulation_params_for<stability_traits> stability_params(double local_damping) {
+  sbfdem::simulation_params_for<stability_traits> p;
+  p.gravity = vec2(0, -9.81);
+  p.contact.law.area_stiffness = 2.5e12;  // experiments/biaxial_params.hpp
+  p.contact.friction.tangential_stiffness = 5e8;
+  p.contact.friction.friction_coefficient = 0.5;
+  p.contact.damping.local.coefficient = local_damping;
+  return p;
+}
+
+struct stability_case {
+  const char* name;
+  sbfdem::testing::dense_packing packing;
+  double local_damping;
+};
+
+std::vector<stability_case> stability_cases() {
+  namespace t = sbfdem::testing;
+  const double squeeze = 0.005;
+  return {{"hexagons 7 x 7, local damping", t::hexagon_packing(7, 7, 0.005, squeeze), 0.7},
+          {"voronoi, local damping", t::voronoi_packing(0.06, 0.06, 0.01, 0.03, squeeze, 7), 0.7},
+          {"voronoi + fragments/10", t::fragment_packing(0.04, 0.04, 0.01, 0.02, squeeze, 7), 0.0}};
+}
+}  // namespace
+
+TEST_CASE("dense packings at the accepted time-step limit: no energy or kinetic-energy growth over 1e5 steps") {
+  for (const stability_case& c : stability_cases()) {
+    const sbfdem::testing::stability_result r = sbfdem::testing::stability_run<stability_traits>(
+        c.packing, stability_params(c.local_damping), 2650, sbfdem::default_time_step_safety, stability_steps, 1.1);
+    INFO(std::string(c.name) << ": " << c.packing.grains.size() << " grains");
+    MESSAGE(std::string(c.name) << ": " << c.packing.grains.size() << " grains, max energy ratio " << r.max_energy_ratio
+                   << ", kinetic first/last tenth " << r.kinetic_first << " / " << r.kinetic_last);
+    CHECK_FALSE(r.blew_up);
+    CHECK(r.max_energy_ratio <= 1.015);  // measured 1.0071 (hexagons), 1.0018, 1.00003
+    CHECK(r.kinetic_last <= 1.5 * r.kinetic_first);
+  }
+}
+
+TEST_CASE("at 1.5x the accepted time-step limit the hexagon packing with local damping blows up") {
+  const stability_case c = stability_cases()[0];
+  const sbfdem::testing::stability_result r = sbfdem::testing::stability_run<stability_traits>(
+      c.packing, stability_params(c.local_damping), 2650, 1.5 * sbfdem::default_time_step_safety, stability_steps,
+      1.1);
+  CHECK(r.blew_up);
 }

@@ -29,11 +29,14 @@ simulation_params_for<Traits> host_params(const typename simulation_params_for<T
   return p;
 }
 
-// The time step of an experiment: `fraction` x the host's critical step. The one place the
-// experiments (biaxial, crushing, the examples) set Δt.
+// The time step of an experiment: the host owns Δt (simulation/time_step.hpp); an experiment only
+// chooses the safety factor `fraction` of the host's critical step, and the host sets Δt to that
+// limit now and lowers it when fragments need it (auto_time_step). The one place the experiments
+// (biaxial, crushing, the examples) touch the time step.
 template <class Simulation>
 void set_time_step(Simulation& sim, double fraction) {
-  sim.params().time_step = fraction * sim.critical_time_step();
+  sim.params().time_step_safety = fraction;
+  sim.check_time_step();
 }
 
 }  // namespace sbfdem::experiments
