@@ -396,7 +396,9 @@ namespace {
 #endif
 #endif
 #ifdef SBFDEM_TEST_SANITIZED
-constexpr std::size_t stability_steps = 10000;  // ASan + UBSan at -O1 run about 10x slower
+// ASan + UBSan at -O1 ran 1e4 steps of the three packings in 54 s of CPU (about 50x Release per
+// step): 3000 there (the hexagons at 1.5x blow up within 2000 steps), 1e5 in Release.
+constexpr std::size_t stability_steps = 3000;
 #else
 constexpr std::size_t stability_steps = 100000;
 #endif
