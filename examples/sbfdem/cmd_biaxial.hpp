@@ -113,6 +113,12 @@ void visit(V& v, biaxial_config& c) {
   v.object("breakage", [&](V& s) { visit_breakage(s, c.breakage); });
 }
 
+// Refuses a configuration that cannot make a test, before anything runs.
+inline void check_config(const biaxial_config& c) {
+  experiments::validate(c.test);
+  if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
+}
+
 namespace detail {
 // Steps (consolidation + shearing) per second of their wall time.
 inline double steps_per_second(const experiments::biaxial_result& r) {
@@ -185,9 +191,11 @@ inline int run_biaxial_command(int argc, char** argv) {
   biaxial_config c = load_config<biaxial_config>(o);
   std::vector<double> stresses = c.confining_stresses;
   if (stresses.empty()) stresses.push_back(c.test.confining_stress);
-  // Check everything before the first run (and before creating the output directory).
-  experiments::validate(c.test);
-  if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
+  check_config(c);  // everything before the first run (and before creating the output directory)
+  if (o.check) {
+    std::cout << "ok\n";
+    return 0;
+  }
   std::filesystem::create_directories(o.out_dir);
   write_json(o.out_dir + "/config.json", to_json(c));
   std::vector<experiments::biaxial_result> results;

@@ -48,6 +48,20 @@ void visit(V& v, crush_config& c) {
   v.object("breakage", [&](V& s) { visit_breakage(s, c.breakage); });
 }
 
+// Takes the vertices into the test and refuses a configuration that cannot make a test.
+inline void check_config(crush_config& c) {
+  c.test.vertices.clear();
+  for (std::size_t i = 0; i < c.vertices.size(); ++i) {
+    if (c.vertices[i].size() != 2) {
+      throw config_error("field 'crush.vertices[" + std::to_string(i) + "]' must be [x, y]");
+    }
+    c.test.vertices.emplace_back(c.vertices[i][0], c.vertices[i][1]);
+  }
+  experiments::validate(c.test);
+  (void)experiments::crush_grain(c.test);
+  if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
+}
+
 inline int run_crush_command(int argc, char** argv) {
   const experiment_options o = parse_options(argc, argv, "crush");
   if (o.print_default) {
@@ -55,16 +69,12 @@ inline int run_crush_command(int argc, char** argv) {
     return 0;
   }
   crush_config c = load_config<crush_config>(o);
-  for (std::size_t i = 0; i < c.vertices.size(); ++i) {
-    if (c.vertices[i].size() != 2) {
-      throw config_error("field 'crush.vertices[" + std::to_string(i) + "]' must be [x, y]");
-    }
-    c.test.vertices.emplace_back(c.vertices[i][0], c.vertices[i][1]);
+  check_config(c);
+  if (o.check) {
+    std::cout << "ok\n";
+    return 0;
   }
   c.test.directory = o.out_dir;
-  experiments::validate(c.test);
-  (void)experiments::crush_grain(c.test);
-  if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
   std::filesystem::create_directories(o.out_dir);
   write_json(o.out_dir + "/config.json", to_json(c));
   std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir

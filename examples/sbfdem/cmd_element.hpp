@@ -11,6 +11,7 @@
 #include <iterator>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -179,9 +180,8 @@ inline json run(const json& in) {
   return out;
 }
 
-inline int command(int argc, char** /*argv*/) {
-  if (argc > 1) throw sbfdem::config_error("sbfdem element takes no arguments: it reads JSON on standard input");
-  const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
+// The element's output for JSON input text.
+inline json run_text(std::string_view text) {
   json in;
   try {
     in = json::parse(text);
@@ -189,10 +189,19 @@ inline int command(int argc, char** /*argv*/) {
     throw sbfdem::config_error(std::string("malformed JSON on standard input (") + e.what() + ")");
   }
   try {
-    std::cout << run(in).dump() << "\n";
+    return run(in);
   } catch (const json::exception& e) {
     throw sbfdem::config_error(std::string("invalid input (") + e.what() + ")");
   }
+}
+
+inline int command(int argc, char** argv) {
+  const bool check = argc == 2 && std::string(argv[1]) == "--check";  // print "ok" instead of the output
+  if (argc > 1 && !check)
+    throw sbfdem::config_error("sbfdem element takes no arguments but --check: it reads JSON on standard input");
+  const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
+  const json out = run_text(text);
+  std::cout << (check ? std::string("ok") : out.dump()) << "\n";
   return 0;
 }
 

@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <iterator>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -561,16 +563,21 @@ inline scene parse_scene(const json& j) {
   return s;
 }
 
+inline scene parse_scene_text(std::string_view text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw sbfdem::config_error(source + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  return parse_scene(j);
+}
+
 inline scene read_scene(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw sbfdem::config_error("cannot open scene file '" + path + "'");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw sbfdem::config_error(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  return parse_scene(j);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_scene_text(text, path);
 }
 
 // ---- checks before the start ------------------------------------------------------------------
@@ -736,11 +743,9 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0)
           {"state_hash", sbfdem::cli::hex_hash(sim.state_hash())}};
 }
 
-// Builds the simulation, refuses it if unstable or overlapping, runs it and writes the outputs.
-template <class Traits>
-json run_scene(const scene& s, const std::filesystem::path& out_dir,
-               typename Traits::breakage_model model) {
-  sbfdem::basic_simulation<Traits> sim(s.params, std::move(model));
+// Puts the scene's grains and walls into `sim` and refuses it if unstable or overlapping.
+template <class Sim>
+void prepare(Sim& sim, const scene& s) {
   for (const grain_spec& g : s.grains)
     sim.add_grain(g.shape, g.density, g.material, g.velocity, g.angular_velocity);
   for (std::size_t k = 0; k < s.walls.size(); ++k) {
@@ -758,6 +763,29 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
     fail("time_step", std::string(e.what()) + " (in the scene: \"time_step\": \"auto\")");
   }
   check_initial_overlaps(sim, s.overlap_tolerance);
+}
+
+inline breakage_model make_breakage_model(const breakage_spec& b) {
+  return breakage_model(b.criterion, b.split_rule, b.params);
+}
+
+// Everything `run` refuses, refused without running a step.
+inline void check_scene(const scene& s) {
+  if (s.breakage) {
+    sbfdem::basic_simulation<breakage_traits> sim(s.params, make_breakage_model(*s.breakage));
+    prepare(sim, s);
+  } else {
+    sbfdem::basic_simulation<rigid_traits> sim(s.params, sbfdem::no_breakage{});
+    prepare(sim, s);
+  }
+}
+
+// Builds the simulation, refuses it if unstable or overlapping, runs it and writes the outputs.
+template <class Traits>
+json run_scene(const scene& s, const std::filesystem::path& out_dir,
+               typename Traits::breakage_model model) {
+  sbfdem::basic_simulation<Traits> sim(s.params, std::move(model));
+  prepare(sim, s);
   const double dt = sim.params().time_step;
   // Steps at the initial time step (the cadence); a run given a duration lasts that long even when
   // breakage lowers the time step.
@@ -810,18 +838,18 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
 
 inline json run(const scene& s, const std::filesystem::path& out_dir) {
   if (s.breakage)
-    return run_scene<breakage_traits>(
-        s, out_dir, breakage_model(s.breakage->criterion, s.breakage->split_rule, s.breakage->params));
+    return run_scene<breakage_traits>(s, out_dir, make_breakage_model(*s.breakage));
   return run_scene<rigid_traits>(s, out_dir, sbfdem::no_breakage{});
 }
 
 inline int command(int argc, char** argv) {
   std::string scene_path, out;
+  bool check = false;  // read and check the scene, print "ok", run nothing
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::cout
-          << "usage: sbfdem run SCENE.json [--out DIR]\n"
+          << "usage: sbfdem run SCENE.json [--out DIR] [--check]\n"
              "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json (and\n"
              "  DIR/breakage.csv when the scene has a breakage block) and prints the summary\n"
              "  (DIR defaults to SCENE_out; format: README, Scene runner)\n";
@@ -829,11 +857,13 @@ inline int command(int argc, char** argv) {
     }
     if (a == "--out" && i + 1 < argc)
       out = argv[++i];
+    else if (a == "--check")
+      check = true;
     else if (!a.empty() && a[0] != '-' && scene_path.empty())
       scene_path = a;
     else {
       std::cerr << "sbfdem run: unexpected argument '" << a
-                << "' (usage: sbfdem run SCENE.json [--out DIR])\n";
+                << "' (usage: sbfdem run SCENE.json [--out DIR] [--check])\n";
       return 2;
     }
   }
@@ -842,6 +872,11 @@ inline int command(int argc, char** argv) {
     return 2;
   }
   const scene s = read_scene(scene_path);
+  if (check) {
+    check_scene(s);
+    std::cout << "ok\n";
+    return 0;
+  }
   const std::filesystem::path dir =
       out.empty() ? std::filesystem::path(scene_path).stem().string() + "_out" : out;
   std::cout << run(s, dir).dump(2) << "\n";

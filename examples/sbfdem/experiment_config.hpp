@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <ctime>
 #include <fstream>
+#include <iterator>
+#include <string_view>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -130,6 +132,7 @@ struct experiment_options {
   std::string config_file;  // empty: the embedded default
   std::string out_dir;      // empty: ./sbfdem-out/<experiment>-<timestamp>
   bool print_default = false;
+  bool check = false;  // read and check the configuration, print "ok", run nothing
   bool quiet = false;
 };
 
@@ -139,9 +142,10 @@ inline experiment_options parse_options(int argc, char** argv, const char* exper
     const std::string a = argv[i];
     if (a == "--print-default-config") o.print_default = true;
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--check") o.check = true;
     else if (a == "--out" && i + 1 < argc) o.out_dir = argv[++i];
     else if (!a.empty() && a[0] == '-') throw config_error("unknown option '" + a + "' (usage: sbfdem " + experiment +
-                                                         " [CONFIG.json] [--out DIR] [--print-default-config] [--quiet])");
+                                                         " [CONFIG.json] [--out DIR] [--print-default-config] [--check] [--quiet])");
     else if (o.config_file.empty()) o.config_file = a;
     else throw config_error("more than one configuration file given ('" + a + "')");
   }
@@ -156,26 +160,30 @@ inline experiment_options parse_options(int argc, char** argv, const char* exper
   return o;
 }
 
-inline json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config_error("cannot read the configuration file '" + path + "'");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw config_error("'" + path + "' is not valid JSON: " + e.what());
-  }
-}
-
-// Reads `Config` from the options' file (or keeps the defaults), through visit(visitor, config).
+// Reads `Config` from JSON text through visit(visitor, config); `source` names it in messages.
 template <class Config>
-Config load_config(const experiment_options& o) {
+Config read_config_text(std::string_view text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw config_error("'" + source + "' is not valid JSON: " + e.what());
+  }
   Config c;
-  if (o.config_file.empty()) return c;
-  const json j = read_json_file(o.config_file);
   json_reader r(j, "");
   visit(r, c);
   r.done();
   return c;
+}
+
+// Reads `Config` from the options' file (or keeps the defaults).
+template <class Config>
+Config load_config(const experiment_options& o) {
+  if (o.config_file.empty()) return Config{};
+  std::ifstream in(o.config_file);
+  if (!in) throw config_error("cannot read the configuration file '" + o.config_file + "'");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return read_config_text<Config>(text, o.config_file);
 }
 
 template <class Config>
