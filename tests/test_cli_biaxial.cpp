@@ -26,8 +26,8 @@ std::string write(const fs::path& p, const std::string& text) {
 TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
   const fs::path d = scratch("run");
   const std::string cfg = write(d / "tiny.json", R"({
-    "specimen": {"width": 0.12, "height": 0.12, "seed": 2},
-    "biaxial": {"strain_rate": 4.0, "target_axial_strain": 0.02,
+    "biaxial": {"specimen": {"width": 0.12, "height": 0.12, "seed": 2},
+                "strain_rate": 4.0, "target_axial_strain": 0.02,
                 "output": {"vtk_frames": 2, "plots": false, "psd_strains": [0.0, 0.02]}},
     "breakage": {"check_interval": 50}
   })");
@@ -46,7 +46,7 @@ TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") 
   const cli_result o = sbfdem("biaxial --print-default-config");
   CHECK(o.status == 0);
   CHECK(o.output.rfind("{", 0) == 0);
-  for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0"}) {
+  for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0", "\"width\": 0.25"}) {
     CHECK_MESSAGE(o.output.find(k) != std::string::npos, k);
   }
 }
@@ -57,14 +57,14 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
     const char* json;
     const char* message;
   } cases[] = {
-      {R"({"biaxial": {"strain_rat": 1}})", "unknown field 'biaxial.strain_rat'"},
-      {R"({"biaxial": {"strain_rate": "fast"}})", "field 'biaxial.strain_rate' must be a number"},
-      {R"({"biaxial": {"strain_rate": -1}})", "biaxial.strain_rate: must be > 0"},
-      {R"({"specimen": {"tessellation": "hex"}})", "field 'specimen.tessellation' must be one of"},
-      {R"({"specimen": {"target": {"sizes": [0.02, 0.01]}}})", "specimen.target point 1"},
-      {R"({"breakage": {"cohesion": 0}})", "breakage.cohesion: must be > 0"},
-      {R"({"biaxial": {"output": {"vtk_frames": -2}}})", "field 'biaxial.output.vtk_frames' must be a non-negative integer"},
-      {R"({"biaxial": )", "is not valid JSON"},
+      {R"({"biaxial": {"strain_rat": 1}})", "biaxial.strain_rat: unknown field (did you mean 'strain_rate'?)"},
+      {R"({"biaxial": {"strain_rate": "fast"}})", "biaxial.strain_rate: must be a number, got a string"},
+      {R"({"biaxial": {"strain_rate": -1}})", "biaxial.strain_rate: must be in (0, 1000] [1/s], got -1"},
+      {R"({"biaxial": {"specimen": {"tessellation": "hex"}}})", "biaxial.specimen.tessellation: must be one of \"laguerre\", \"voronoi\", got \"hex\""},
+      {R"({"biaxial": {"specimen": {"target": {"sizes": [0.02, 0.01]}}}})", "specimen.target point 1"},
+      {R"({"breakage": {"cohesion": 0}})", "breakage.cohesion: must be in (0, 1e+12] [Pa], got 0"},
+      {R"({"biaxial": {"output": {"vtk_frames": -2}}})", "biaxial.output.vtk_frames: must be an integer in [0, 10000], got -2"},
+      {R"({"biaxial": )", "not valid JSON at byte 13"},
   };
   int k = 0;
   for (const auto& c : cases) {

@@ -24,7 +24,7 @@ TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragm
   std::ofstream(d / "bad.json") << R"({"crush": {"vertices": [[0, 0], [1]]}})";
   const cli_result bad = sbfdem("crush " + (d / "bad.json").string() + " --out " + (d / "never").string());
   CHECK(bad.status == 1);
-  CHECK(bad.output.find("field 'crush.vertices[1]' must be [x, y]") != std::string::npos);
+  CHECK(bad.output.find("crush.vertices[1]: must be a point [x, y], got an array") != std::string::npos);
   std::ofstream(d / "bad2.json") << R"({"crush": {"platen_speed": 0}})";
-  CHECK(sbfdem("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be > 0") != std::string::npos);
+  CHECK(sbfdem("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be in (0, 1000] [m/s], got 0") != std::string::npos);
 }

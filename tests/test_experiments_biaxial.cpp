@@ -23,6 +23,8 @@ ex::biaxial_params small_test() {
   p.specimen.width = 0.16;
   p.specimen.height = 0.16;
   p.specimen.seed = 3;
+  p.specimen.initial_porosity = 0;       // dense, with slow servo walls, as this test was tuned
+  p.consolidation.max_wall_speed = 0.05;
   p.strain_rate = 2.0;
   p.target_axial_strain = 0.06;
   p.output.record_strain = 0.002;

@@ -18,99 +18,22 @@
 
 namespace sbfdem::cli {
 
+// The configuration file: {"biaxial": the test (experiments::biaxial_params), "breakage": the
+// grains' strength (experiments::breakage_settings), "confining_stresses": a parametric study}.
+// The defaults are the library's: biaxial_params{} is the test `sbfdem biaxial` runs.
 struct biaxial_config {
-  experiments::biaxial_params test = default_test();
+  experiments::biaxial_params test{};
   experiments::breakage_settings breakage{};
   std::vector<double> confining_stresses;  // a parametric study when not empty [Pa]
-
-  // The main job: ~500 grains of 10-40 mm generated loose (porosity 0.3: spread and turned, see
-  // voronoi_specimen.hpp) and consolidated with fast servo walls, sigma3 = 500 kPa, breakage on,
-  // to 10 % axial strain.
-  static experiments::biaxial_params default_test() {
-    experiments::biaxial_params p;
-    p.specimen.width = 0.25;
-    p.specimen.height = 0.5;
-    p.specimen.initial_porosity = 0.3;
-    p.consolidation.max_wall_speed = 1.0;
-    return p;
-  }
 };
 
-// The fields mirror the library's structs (specimen_params, biaxial_params, breakage_settings),
-// so a message about a bad value names the field as it is written in the file.
 template <class V>
-void visit_contact(V& s, experiments::experiment_contact& c) {
-  s.field("area_stiffness", c.law.area_stiffness);
-  s.field("tangential_stiffness", c.friction.tangential_stiffness);
-  s.field("friction_coefficient", c.friction.friction_coefficient);
-  s.field("local_damping", c.damping.coefficient);
-}
-
-template <class V>
-void visit_breakage(V& s, experiments::breakage_settings& b) {
-  s.field("enabled", b.enabled);
-  s.field("cohesion", b.cohesion);
-  s.field("friction_angle_deg", b.friction_angle_deg);
-  s.field("tensile_strength", b.tensile_strength);
-  s.field("reference_size", b.reference_size);
-  s.field("weibull_modulus", b.weibull_modulus);
-  s.field("random_strength", b.random_strength);
-  s.field("seed", b.seed);
-  s.field("check_interval", b.check_interval);
-  s.field("youngs_modulus", b.youngs_modulus);
-  s.field("poisson_ratio", b.poisson_ratio);
-  s.field("min_area_fraction", b.min_area_fraction);
-  s.field("min_angle_deg", b.min_angle_deg);
-}
-
-template <class V>
-void visit(V& v, biaxial_config& c) {
-  experiments::biaxial_params& p = c.test;
-  v.object("specimen", [&](V& s) {
-    s.field("width", p.specimen.width);
-    s.field("height", p.specimen.height);
-    s.object("target", [&](V& t) {
-      t.field("sizes", p.specimen.target.sizes);
-      t.field("passing", p.specimen.target.passing);
-    });
-    s.field("gap", p.specimen.gap);
-    s.field("seed_fill", p.specimen.seed_fill);
-    s.field("seed", p.specimen.seed);
-    s.field("max_passes", p.specimen.max_passes);
-    s.field("initial_porosity", p.specimen.initial_porosity);
-    s.field("max_rotation_deg", p.specimen.max_rotation_deg);
-    s.choice("tessellation", p.specimen.tessellation,
-             {{"laguerre", experiments::tessellation::laguerre}, {"voronoi", experiments::tessellation::voronoi}});
-  });
-  v.object("biaxial", [&](V& s) {
-    s.field("confining_stress", p.confining_stress);
-    s.field("confining_stresses", c.confining_stresses);
-    s.field("strain_rate", p.strain_rate);
-    s.field("target_axial_strain", p.target_axial_strain);
-    s.field("density", p.density);
-    s.object("contact", [&](V& t) { visit_contact(t, p.contact); });
-    s.field("wall_friction", p.wall_friction);
-    s.field("time_step_fraction", p.time_step_fraction);
-    s.field("servo_relaxation", p.servo_relaxation);
-    s.field("size_cut", p.size_cut);
-    s.field("fractal_dimension", p.fractal_dimension);
-    s.field("inertial_limit", p.inertial_limit);
-    s.object("consolidation", [&](V& t) {
-      t.field("stress_tolerance", p.consolidation.stress_tolerance);
-      t.field("kinetic_tolerance", p.consolidation.kinetic_tolerance);
-      t.field("max_wall_speed", p.consolidation.max_wall_speed);
-      t.field("max_steps", p.consolidation.max_steps);
-      t.field("check_every", p.consolidation.check_every);
-    });
-    s.object("output", [&](V& t) {
-      t.field("record_strain", p.output.record_strain);
-      t.field("psd_strains", p.output.psd_strains);
-      t.field("vtk_frames", p.output.vtk_frames);
-      t.field("plots", p.output.plots);
-      t.field("sieves", p.output.sieves);
-    });
-  });
-  v.object("breakage", [&](V& s) { visit_breakage(s, c.breakage); });
+void describe(V& v, biaxial_config& c) {
+  v.object("biaxial", c.test);
+  v.object("breakage", c.breakage);
+  v.field("confining_stresses", c.confining_stresses,
+          {"Pa", interval::open_closed(0, experiments::max_stress),
+           "a parametric study: one test per sigma3 (empty: biaxial.confining_stress)", 0, 20});
 }
 
 // Refuses a configuration that cannot make a test, before anything runs.
@@ -188,6 +111,10 @@ inline int run_biaxial_command(int argc, char** argv) {
     std::cout << to_json(biaxial_config{}).dump(2) << "\n";
     return 0;
   }
+  if (o.print_fields) {
+    std::cout << field_table<biaxial_config>();
+    return 0;
+  }
   biaxial_config c = load_config<biaxial_config>(o);
   std::vector<double> stresses = c.confining_stresses;
   if (stresses.empty()) stresses.push_back(c.test.confining_stress);
@@ -197,7 +124,7 @@ inline int run_biaxial_command(int argc, char** argv) {
     return 0;
   }
   std::filesystem::create_directories(o.out_dir);
-  write_json(o.out_dir + "/config.json", to_json(c));
+  write_config(o.out_dir + "/config.json", c);
   std::vector<experiments::biaxial_result> results;
   json summary = json::array();
   for (double s3 : stresses) {

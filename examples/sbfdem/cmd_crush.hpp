@@ -14,49 +14,21 @@
 
 namespace sbfdem::cli {
 
+// The configuration file: {"crush": the test (experiments::crush_params), "breakage": the grain's
+// strength (experiments::breakage_settings, deterministic by default)}.
 struct crush_config {
   experiments::crush_params test{};
-  experiments::breakage_settings breakage = default_breakage();
-  std::vector<std::vector<double>> vertices;  // [[x, y], ...] [m]; empty: a regular polygon
-
-  // One 20 mm grain of deterministic strength (no random draw) so the breakage load is repeatable.
-  static experiments::breakage_settings default_breakage() {
-    experiments::breakage_settings b;
-    b.random_strength = false;
-    b.check_interval = 1;
-    return b;
-  }
+  experiments::breakage_settings breakage = experiments::deterministic_breakage_settings();
 };
 
 template <class V>
-void visit(V& v, crush_config& c) {
-  experiments::crush_params& p = c.test;
-  v.object("crush", [&](V& s) {
-    s.field("sides", p.sides);
-    s.field("diameter", p.diameter);
-    s.field("vertices", c.vertices);
-    s.field("density", p.density);
-    s.object("contact", [&](V& t) { visit_contact(t, p.contact); });
-    s.field("platen_speed", p.platen_speed);
-    s.field("target_displacement", p.target_displacement);
-    s.field("time_step_fraction", p.time_step_fraction);
-    s.field("size_cut", p.size_cut);
-    s.field("record_every", p.record_every);
-    s.field("vtk_frames", p.vtk_frames);
-    s.field("plots", p.plots);
-  });
-  v.object("breakage", [&](V& s) { visit_breakage(s, c.breakage); });
+void describe(V& v, crush_config& c) {
+  v.object("crush", c.test);
+  v.object("breakage", c.breakage);
 }
 
-// Takes the vertices into the test and refuses a configuration that cannot make a test.
-inline void check_config(crush_config& c) {
-  c.test.vertices.clear();
-  for (std::size_t i = 0; i < c.vertices.size(); ++i) {
-    if (c.vertices[i].size() != 2) {
-      throw config_error("field 'crush.vertices[" + std::to_string(i) + "]' must be [x, y]");
-    }
-    c.test.vertices.emplace_back(c.vertices[i][0], c.vertices[i][1]);
-  }
+// Refuses a configuration that cannot make a test, before anything runs.
+inline void check_config(const crush_config& c) {
   experiments::validate(c.test);
   (void)experiments::crush_grain(c.test);
   if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
@@ -68,6 +40,10 @@ inline int run_crush_command(int argc, char** argv) {
     std::cout << to_json(crush_config{}).dump(2) << "\n";
     return 0;
   }
+  if (o.print_fields) {
+    std::cout << field_table<crush_config>();
+    return 0;
+  }
   crush_config c = load_config<crush_config>(o);
   check_config(c);
   if (o.check) {
@@ -76,7 +52,7 @@ inline int run_crush_command(int argc, char** argv) {
   }
   c.test.directory = o.out_dir;
   std::filesystem::create_directories(o.out_dir);
-  write_json(o.out_dir + "/config.json", to_json(c));
+  write_config(o.out_dir + "/config.json", c);
   std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir
             << "\n" << std::flush;
   std::shared_ptr<io::progress_bar> bar;

@@ -28,8 +28,7 @@ inline void check_biaxial_input(std::string_view json) {
 
 // A configuration of `sbfdem crush`.
 inline void check_crush_input(std::string_view json) {
-  sbfdem::cli::crush_config c = sbfdem::cli::read_config_text<sbfdem::cli::crush_config>(json, "configuration");
-  sbfdem::cli::check_config(c);
+  sbfdem::cli::check_config(sbfdem::cli::read_config_text<sbfdem::cli::crush_config>(json, "configuration"));
 }
 
 }  // namespace sbfdem_cli

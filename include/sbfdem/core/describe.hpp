@@ -15,7 +15,8 @@
 // The visitor protocol (every visitor provides these three members):
 //   v.field(name, T& value, const field_info& info)
 //       T: a floating-point or integral number, bool, std::string, point2<double>, or a
-//       std::vector of numbers or of point2<double>. `info.range` applies to each number.
+//       std::vector of numbers, of point2<double> or of described structs (each item is
+//       described with the path name[i]). `info.range` applies to each number.
 //   v.choice(name, E& value, const choice_list<E>& names, const char* help)
 //       an enumeration written as one of the strings of `names`.
 //   v.object(name, Sub& sub)
@@ -56,6 +57,7 @@ struct interval {
   static interval open(double a, double b) { return {a, b, true, true}; }            // (a, b)
   static interval closed_open(double a, double b) { return {a, b, false, true}; }    // [a, b)
   static interval open_closed(double a, double b) { return {a, b, true, false}; }    // (a, b]
+  static interval magnitude(double m) { return {-m, m, false, false}; }             // |x| <= m
 
   bool contains(double x) const {
     if (!(x == x)) return false;  // NaN
@@ -108,6 +110,25 @@ inline std::string dotted(const std::string& path, const char* name) {
 
 }  // namespace detail
 
+// Refuses `x` outside `info.range`, naming the dotted field `where`:
+// "breakage.tensile_strength: must be > 0 [Pa], got -1".
+inline void check_field_value(const std::string& where, double x, const field_info& info) {
+  if (info.range.contains(x)) return;
+  const std::string unit =
+      info.unit && *info.unit && std::string(info.unit) != "-" ? std::string(" [") + info.unit + "]" : "";
+  throw invalid_parameter(where + ": must be " + info.range.text() + unit + ", got " + interval::number(x));
+}
+
+// Refuses a list of `n` items outside [info.min_items, info.max_items], naming the field.
+inline void check_field_length(const std::string& where, std::size_t n, const field_info& info) {
+  if (n >= info.min_items && n <= info.max_items) return;
+  throw invalid_parameter(where + ": must hold " +
+                          (info.max_items == std::numeric_limits<std::size_t>::max()
+                               ? "at least " + std::to_string(info.min_items)
+                               : std::to_string(info.min_items) + " to " + std::to_string(info.max_items)) +
+                          " items, got " + std::to_string(n));
+}
+
 // A visitor that refuses the first number outside its range, naming the dotted field:
 // "biaxial.contact.area_stiffness: must be > 0 [N/m^4], got -1".
 class field_checker {
@@ -127,8 +148,11 @@ class field_checker {
         const std::string item = where + "[" + std::to_string(i) + "]";
         if constexpr (detail::is_number_v<typename T::value_type>) {
           check_number(item, static_cast<double>(value[i]), info);
-        } else {
+        } else if constexpr (std::is_same_v<typename T::value_type, point2<double>>) {
           check_point(item, value[i]);
+        } else {
+          field_checker inner(item);
+          describe(inner, value[i]);
         }
       }
     }
@@ -150,20 +174,13 @@ class field_checker {
   struct is_vector<std::vector<T, A>> : std::true_type {};
 
   static void check_number(const std::string& where, double x, const field_info& info) {
-    if (info.range.contains(x)) return;
-    std::string unit = info.unit && *info.unit && std::string(info.unit) != "-" ? std::string(" [") + info.unit + "]" : "";
-    throw invalid_parameter(where + ": must be " + info.range.text() + unit + ", got " + interval::number(x));
+    check_field_value(where, x, info);
   }
   static void check_point(const std::string& where, const point2<double>& p) {
     if (!p.allFinite()) throw invalid_parameter(where + ": must be a finite point [x, y]");
   }
   static void check_length(const std::string& where, std::size_t n, const field_info& info) {
-    if (n >= info.min_items && n <= info.max_items) return;
-    throw invalid_parameter(where + ": must hold " +
-                            (info.max_items == std::numeric_limits<std::size_t>::max()
-                                 ? "at least " + std::to_string(info.min_items)
-                                 : std::to_string(info.min_items) + " to " + std::to_string(info.max_items)) +
-                            " values, got " + std::to_string(n));
+    check_field_length(where, n, info);
   }
 
   std::string path_;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/dem/contact_model.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
@@ -16,10 +17,19 @@ namespace sbfdem::experiments {
 struct consolidation_params {
   double stress_tolerance = 0.01;   // |sigma_wall - sigma3| / sigma3 on every wall [-]
   double kinetic_tolerance = 1e-4;  // kinetic energy / elastic contact energy [-]
-  double max_wall_speed = 0.05;     // servo speed limit [m/s] (in shearing at least 5x the platen speed)
+  double max_wall_speed = 1.0;      // servo speed limit [m/s] (in shearing at least 5x the platen speed)
   std::size_t max_steps = 200000;   // give up (with a warning) after this many steps
   std::size_t check_every = 50;     // steps between checks of the criteria
 };
+
+template <class V>
+void describe(V& v, consolidation_params& p) {
+  v.field("stress_tolerance", p.stress_tolerance, {"-", interval::positive(), "done when |sigma_wall - sigma3| / sigma3 is below this on every wall"});
+  v.field("kinetic_tolerance", p.kinetic_tolerance, {"-", interval::positive(), "and kinetic / elastic contact energy below this"});
+  v.field("max_wall_speed", p.max_wall_speed, {"m/s", interval::open_closed(0, 1e3), "servo speed limit (in shearing at least 5x the platen speed)"});
+  v.field("max_steps", p.max_steps, {"", interval::closed(1, 1e9), "give up (with a warning) after this many steps"});
+  v.field("check_every", p.check_every, {"", interval::closed(1, 1e6), "steps between checks of the criteria"});
+}
 
 // What to write (nothing when directory is empty) and how often.
 struct output_params {
@@ -31,11 +41,21 @@ struct output_params {
   std::size_t sieves = 25;                             // log-spaced sieves from size_cut to d_max
 };
 
+// The directory is the program's --out, not a parameter of the file.
+template <class V>
+void describe(V& v, output_params& p) {
+  v.field("record_strain", p.record_strain, {"-", interval::open_closed(0, 1), "a time-series row every this increment of eps_a"});
+  v.field("psd_strains", p.psd_strains, {"-", interval::closed(0, 1), "particle size distributions at these eps_a", 0, 100});
+  v.field("vtk_frames", p.vtk_frames, {"", interval::closed(0, 10000), "VTK frames over the shearing (plus eps_a = 0)"});
+  v.field("plots", p.plots, {"", interval::any(), "PNG plots through gnuplot"});
+  v.field("sieves", p.sieves, {"", interval::closed(2, 1000), "log-spaced sieves from size_cut to d_max"});
+}
+
 // The contact model of the experiments: area penalty, Coulomb spring, Cundall's local damping.
 using experiment_contact = dem::contact_model<dem::overlap_area_penalty, dem::coulomb_spring, dem::local_damping>;
 
 struct biaxial_params {
-  specimen_params specimen{};
+  specimen_params specimen = default_specimen();
   double density = 2650;  // grain density [kg/m^3]
   experiment_contact contact = default_biaxial_contact();
   double confining_stress = 500e3;    // sigma3 [Pa]
@@ -50,6 +70,17 @@ struct biaxial_params {
   double fractal_dimension = 1.5;    // D of Einav's ultimate grading in the plane [-]
   double inertial_limit = 1e-3;      // warn when the inertial number exceeds this [-]
 
+  // The default test (the `sbfdem biaxial` default): ~500 grains of 10-40 mm in 0.25 x 0.5 m,
+  // generated loose (porosity 0.3: spread and turned, see voronoi_specimen.hpp) and consolidated
+  // with fast servo walls (consolidation.max_wall_speed 1 m/s).
+  static specimen_params default_specimen() {
+    specimen_params s;
+    s.width = 0.25;
+    s.height = 0.5;
+    s.initial_porosity = 0.3;
+    return s;
+  }
+
   // Contact stiffness for a grain modulus of ~1 GPa at 10-40 mm, friction 0.5, local damping 0.7.
   static experiment_contact default_biaxial_contact() {
     experiment_contact c;
@@ -61,33 +92,60 @@ struct biaxial_params {
   }
 };
 
-// Refuses parameters that cannot make a test, naming the field.
-inline void validate(const biaxial_params& b) {
+// The largest stiffness, stress and speed the experiments accept: beyond them the first step's
+// forces overflow or the time step underflows.
+inline constexpr double max_stiffness = 1e20;  // [N/m^4], [N/m^2]
+inline constexpr double max_stress = 1e12;     // [Pa]
+
+template <class V>
+void describe(V& v, biaxial_params& p) {
+  v.object("specimen", p.specimen);
+  v.field("density", p.density, {"kg/m^3", interval::open_closed(0, 1e5), "grain density"});
+  v.object("contact", p.contact);
+  v.field("confining_stress", p.confining_stress, {"Pa", interval::open_closed(0, max_stress), "sigma3"});
+  v.field("strain_rate", p.strain_rate, {"1/s", interval::open_closed(0, 1e3), "axial strain rate of the shearing"});
+  v.field("target_axial_strain", p.target_axial_strain, {"-", interval::open(0, 0.5), "stop the shearing at this axial strain"});
+  v.field("time_step_fraction", p.time_step_fraction, {"-", interval::open_closed(0, 0.5), "time step / critical time step"});
+  v.field("servo_relaxation", p.servo_relaxation, {"-", interval::open_closed(0, 1), "servo gain as a fraction of the one-step correction"});
+  v.field("wall_friction", p.wall_friction, {"-", interval::closed(0, 10), "Coulomb friction of all four walls (0: lubricated)"});
+  v.object("consolidation", p.consolidation);
+  v.object("output", p.output);
+  v.field("size_cut", p.size_cut, {"m", interval::positive(), "comminution limit (Hardin d_cut, Einav d_m), below the smallest size of the grading"});
+  v.field("fractal_dimension", p.fractal_dimension, {"-", interval::open(1, 2), "D of Einav's ultimate grading in the plane"});
+  v.field("inertial_limit", p.inertial_limit, {"-", interval::positive(), "warn when the inertial number exceeds this"});
+}
+
+// Refuses a contact model the experiments cannot run (`path` names it): the described ranges, and
+// stiffnesses within max_stiffness.
+inline void validate_contact(const experiment_contact& c, const std::string& path) {
+  check_fields(c, path);
+  if (!(c.law.area_stiffness <= max_stiffness))
+    throw invalid_parameter(path + ".law.area_stiffness: must be <= " + interval::number(max_stiffness) +
+                            " [N/m^4] (the first step's forces would overflow), got " + interval::number(c.law.area_stiffness));
+  if (!(c.friction.tangential_stiffness <= max_stiffness))
+    throw invalid_parameter(path + ".friction.tangential_stiffness: must be <= " + interval::number(max_stiffness) +
+                            " [N/m^2] (the first step's forces would overflow), got " +
+                            interval::number(c.friction.tangential_stiffness));
+}
+
+// Refuses parameters that cannot make a test, naming the dotted field (`path` prefixes them):
+// every described range, then the rules between fields.
+inline void validate(const biaxial_params& b, const std::string& path = "biaxial") {
+  check_fields(b, path);
+  validate_contact(b.contact, path + ".contact");
   validate(b.specimen);
-  const auto need = [](bool ok, const char* field, const char* what) {
-    if (!ok) throw invalid_parameter(std::string("biaxial.") + field + ": " + what);
+  const auto need = [&](bool ok, const char* field, const std::string& what) {
+    if (!ok) throw invalid_parameter(path + "." + field + ": " + what);
   };
-  need(b.density > 0, "density", "must be > 0 [kg/m^3]");
-  need(b.confining_stress > 0, "confining_stress", "must be > 0 [Pa]");
-  need(b.strain_rate > 0, "strain_rate", "must be > 0 [1/s]");
-  need(b.target_axial_strain > 0 && b.target_axial_strain < 0.5, "target_axial_strain", "must be within (0, 0.5)");
-  need(b.time_step_fraction > 0 && b.time_step_fraction <= 0.5, "time_step_fraction", "must be within (0, 0.5]");
-  need(b.servo_relaxation > 0 && b.servo_relaxation <= 1, "servo_relaxation", "must be within (0, 1]");
-  need(b.wall_friction >= 0, "wall_friction", "must be >= 0");
-  need(b.contact.law.area_stiffness > 0, "contact.area_stiffness", "must be > 0 [N/m^4]");
-  need(b.contact.friction.tangential_stiffness >= 0, "contact.tangential_stiffness", "must be >= 0 [N/m^2]");
-  need(b.contact.friction.friction_coefficient >= 0, "contact.friction_coefficient", "must be >= 0");
-  need(b.contact.damping.coefficient >= 0 && b.contact.damping.coefficient < 1, "contact.local_damping",
-       "must be within [0, 1)");
-  need(b.consolidation.stress_tolerance > 0, "consolidation.stress_tolerance", "must be > 0");
-  need(b.consolidation.kinetic_tolerance > 0, "consolidation.kinetic_tolerance", "must be > 0");
-  need(b.consolidation.max_wall_speed > 0, "consolidation.max_wall_speed", "must be > 0 [m/s]");
-  need(b.consolidation.check_every > 0, "consolidation.check_every", "must be > 0");
-  need(b.output.record_strain > 0, "output.record_strain", "must be > 0");
-  need(b.output.sieves >= 2, "output.sieves", "must be >= 2");
-  need(b.size_cut > 0 && b.size_cut < b.specimen.target.sizes.front(), "size_cut",
-       "must be > 0 and below the smallest size of the specimen grading [m]");
-  need(b.fractal_dimension > 1 && b.fractal_dimension < 2, "fractal_dimension", "must be within (1, 2)");
+  const double d_min = b.specimen.target.sizes.front();
+  need(b.size_cut < d_min, "size_cut", "must be below the smallest size of the specimen grading (" + interval::number(d_min) + " m), got " + interval::number(b.size_cut));
+  // The grains a box holds at most (the smallest grains filling it): bounded by memory.
+  const double grains = b.specimen.width * b.specimen.height / (d_min * d_min);
+  need(grains <= 1e6, "specimen", "width x height / d_min^2 = " + interval::number(grains) + " grains at most; the bound is 1e6");
+  // The smallest grain's rotational inertia ~ density d^4 / 10 must stay a normal number.
+  const double inertia = b.density * d_min * d_min * d_min * d_min / 10;
+  need(inertia > 1e-290, "density", "with grains of " + interval::number(d_min) + " m the rotational inertia density d_min^4 / 10 = " +
+                                        interval::number(inertia) + " underflows (must be > 1e-290)");
 }
 
 }  // namespace sbfdem::experiments

@@ -10,6 +10,7 @@
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
+#include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/experiments/stage_timer.hpp"
 
@@ -35,21 +36,39 @@ struct breakage_settings {
   double min_angle_deg = 10;         // smallest interior angle of a child [deg]
 };
 
-// The model, with `min_size` [m] as the comminution limit (grains below it never split).
+// The largest strength accepted [Pa].
+inline constexpr double max_grain_strength = 1e12;
+
+template <class V>
+void describe(V& v, breakage_settings& b) {
+  v.field("enabled", b.enabled, {"", interval::any(), "grains break (false: rigid grains)"});
+  v.field("cohesion", b.cohesion, {"Pa", interval::open_closed(0, max_grain_strength), "Mohr-Coulomb cohesion c at the reference size"});
+  v.field("friction_angle_deg", b.friction_angle_deg, {"deg", interval::closed_open(0, 90), "Mohr-Coulomb friction angle phi"});
+  v.field("tensile_strength", b.tensile_strength, {"Pa", interval::open_closed(0, max_grain_strength), "tension cut-off at the reference size"});
+  v.field("reference_size", b.reference_size, {"m", interval::positive(), "d0 of the Weibull size effect"});
+  v.field("weibull_modulus", b.weibull_modulus, {"-", interval::open_closed(0, 1e3), "m: strength ~ (d/d0)^(-2/m) and the scatter of the random strength"});
+  v.field("random_strength", b.random_strength, {"", interval::any(), "a Weibull-distributed strength per grain"});
+  v.field("seed", b.seed, {"", interval::any(), "seed of the random strengths and of the conjugate-plane draws"});
+  v.field("check_interval", b.check_interval, {"", interval::closed(1, 1e6), "stresses checked every this many steps"});
+  v.field("youngs_modulus", b.youngs_modulus, {"Pa", interval::open_closed(0, 1e15), "Young's modulus of the grains' S-elements"});
+  v.field("poisson_ratio", b.poisson_ratio, {"-", interval::open(-1, 0.5), "Poisson's ratio of the grains"});
+  v.field("min_area_fraction", b.min_area_fraction, {"-", interval::closed_open(0, 0.5), "smallest child / parent area of a split"});
+  v.field("min_angle_deg", b.min_angle_deg, {"deg", interval::closed_open(0, 60), "smallest interior angle of a child"});
+}
+
+// The breakage of `sbfdem crush`: deterministic strength (no random draw, so the breakage load is
+// repeatable), stresses checked every step.
+inline breakage_settings deterministic_breakage_settings() {
+  breakage_settings b;
+  b.random_strength = false;
+  b.check_interval = 1;
+  return b;
+}
+
+// The model, with `min_size` [m] as the comminution limit (grains below it never split); refuses
+// settings outside their described ranges, naming the field "breakage.<name>".
 inline default_breakage_model make_breakage_model(const breakage_settings& b, double min_size) {
-  const auto need = [](bool ok, const char* field, const char* what) {
-    if (!ok) throw invalid_parameter(std::string("breakage.") + field + ": " + what);
-  };
-  need(b.cohesion > 0, "cohesion", "must be > 0 [Pa]");
-  need(b.friction_angle_deg >= 0 && b.friction_angle_deg < 90, "friction_angle_deg", "must be within [0, 90)");
-  need(b.tensile_strength > 0, "tensile_strength", "must be > 0 [Pa]");
-  need(b.reference_size > 0, "reference_size", "must be > 0 [m]");
-  need(b.weibull_modulus > 0, "weibull_modulus", "must be > 0");
-  need(b.check_interval >= 1, "check_interval", "must be >= 1");
-  need(b.youngs_modulus > 0, "youngs_modulus", "must be > 0 [Pa]");
-  need(b.poisson_ratio > -1 && b.poisson_ratio < 0.5, "poisson_ratio", "must be within (-1, 0.5)");
-  need(b.min_area_fraction >= 0 && b.min_area_fraction < 0.5, "min_area_fraction", "must be within [0, 0.5)");
-  need(b.min_angle_deg >= 0 && b.min_angle_deg < 60, "min_angle_deg", "must be within [0, 60)");
+  check_fields(b, "breakage");
   breakage::mohr_coulomb<> crit;
   crit.cohesion = b.cohesion;
   crit.friction_angle = b.friction_angle_deg * 3.14159265358979323846 / 180;

@@ -1,10 +1,11 @@
 #pragma once
-// The parameters of the single-grain crushing test (experiments/crushing.hpp) and the check that
-// refuses a set that cannot make a test.
+// The parameters of the single-grain crushing test (experiments/crushing.hpp), their description
+// and the check that refuses a set that cannot make a test.
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/experiments/biaxial_params.hpp"
@@ -27,19 +28,37 @@ struct crush_params {
   std::string directory;              // empty: nothing written
 };
 
-inline void validate(const crush_params& c) {
-  const auto need = [](bool ok, const char* field, const char* what) {
-    if (!ok) throw invalid_parameter(std::string("crush.") + field + ": " + what);
-  };
-  need(c.vertices.empty() ? (c.sides >= 3 && c.diameter > 0) : c.vertices.size() >= 3, "grain",
-       "needs sides >= 3 and diameter > 0 [m], or at least 3 vertices");
-  need(c.density > 0, "density", "must be > 0 [kg/m^3]");
-  need(c.platen_speed > 0, "platen_speed", "must be > 0 [m/s]");
-  need(c.target_displacement > 0 && c.target_displacement < 0.9, "target_displacement", "must be within (0, 0.9)");
-  need(c.time_step_fraction > 0 && c.time_step_fraction <= 0.5, "time_step_fraction", "must be within (0, 0.5]");
-  need(c.size_cut > 0, "size_cut", "must be > 0 [m]");
-  need(c.record_every >= 1, "record_every", "must be >= 1");
-  need(c.contact.law.area_stiffness > 0, "contact.area_stiffness", "must be > 0 [N/m^4]");
+// The most sides or vertices of the crushed grain (its S-element has one node per vertex).
+inline constexpr std::size_t max_crush_sides = 256;
+
+// The directory is the program's --out, not a parameter of the file.
+template <class V>
+void describe(V& v, crush_params& p) {
+  v.field("sides", p.sides, {"", interval::closed(3, double(max_crush_sides)), "the grain: a regular polygon with this many sides ..."});
+  v.field("diameter", p.diameter, {"m", interval::open_closed(0, 1e3), "... inscribed in a circle of this diameter"});
+  v.field("vertices", p.vertices, {"m", interval::any(), "or these vertices [[x, y], ...] (a convex polygon) when not empty", 0, max_crush_sides});
+  v.field("density", p.density, {"kg/m^3", interval::open_closed(0, 1e5), "grain density"});
+  v.object("contact", p.contact);
+  v.field("platen_speed", p.platen_speed, {"m/s", interval::open_closed(0, 1e3), "speed of the top platen"});
+  v.field("target_displacement", p.target_displacement, {"-", interval::open(0, 0.9), "stop at this platen travel / grain height"});
+  v.field("time_step_fraction", p.time_step_fraction, {"-", interval::open_closed(0, 0.5), "time step / critical time step"});
+  v.field("size_cut", p.size_cut, {"m", interval::positive(), "comminution limit: fragments below it never split"});
+  v.field("record_every", p.record_every, {"", interval::closed(1, 1e9), "steps between rows of the force-displacement curve"});
+  v.field("vtk_frames", p.vtk_frames, {"", interval::closed(0, 10000), "VTK frames over the run"});
+  v.field("plots", p.plots, {"", interval::any(), "PNG plots through gnuplot"});
+}
+
+// Refuses parameters that cannot make a test, naming the dotted field (`path` prefixes them).
+inline void validate(const crush_params& c, const std::string& path = "crush") {
+  check_fields(c, path);
+  validate_contact(c.contact, path + ".contact");
+  if (!c.vertices.empty() && c.vertices.size() < 3)
+    throw invalid_parameter(path + ".vertices: needs at least 3 vertices, got " + std::to_string(c.vertices.size()));
+  const double size = c.vertices.empty() ? c.diameter : 0.0;
+  const double inertia = c.density * size * size * size * size / 10;
+  if (c.vertices.empty() && !(inertia > 1e-290))
+    throw invalid_parameter(path + ".density: with a grain of " + interval::number(size) + " m the rotational inertia density d^4 / 10 = " +
+                            interval::number(inertia) + " underflows (must be > 1e-290)");
 }
 
 }  // namespace sbfdem::experiments

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -26,6 +27,12 @@ struct grading {
   std::vector<double> sizes;
   std::vector<double> passing;
 };
+
+template <class V>
+void describe(V& v, grading& g) {
+  v.field("sizes", g.sizes, {"m", interval::positive(), "sizes of the grading points, ascending", 2, 64});
+  v.field("passing", g.passing, {"-", interval::closed(0, 1), "area fraction passing at each size, from 0 to 1", 2, 64});
+}
 
 // Checks a grading (ascending positive sizes, non-decreasing passing within [0, 1]); `label` names
 // it in the message.

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
@@ -57,6 +58,23 @@ struct specimen_params {
   double max_rotation_deg = 180;
   experiments::tessellation tessellation = experiments::tessellation::laguerre;
 };
+
+template <class V>
+void describe(V& v, specimen_params& p) {
+  v.field("width", p.width, {"m", interval::open_closed(0, 1e3), "box width"});
+  v.field("height", p.height, {"m", interval::open_closed(0, 1e3), "box height"});
+  v.object("target", p.target);
+  v.field("gap", p.gap, {"m", interval::closed_open(0, 1e3), "distance left between neighbouring grains, below d_min/4"});
+  v.field("seed_fill", p.seed_fill, {"-", interval::open(0, 0.6), "area fraction of the seed discs placed by sequential addition"});
+  v.field("seed", p.seed, {"", interval::any(), "random seed: the same seed gives the same specimen, bitwise"});
+  v.field("max_passes", p.max_passes, {"", interval::closed(0, 1000), "merge/split passes to bring every cell within the grading"});
+  v.field("initial_porosity", p.initial_porosity,
+          {"-", interval::closed_open(0, 0.6), "porosity of the generated specimen (0: the tessellation, porosity from the gap)"});
+  v.field("max_rotation_deg", p.max_rotation_deg, {"deg", interval::closed(0, 180), "grains turn by a random angle within +-this when spread"});
+  v.choice("tessellation", p.tessellation,
+           choice_list<experiments::tessellation>{{"laguerre", tessellation::laguerre}, {"voronoi", tessellation::voronoi}},
+           "laguerre: cell sizes follow the seed discs; voronoi: plain Voronoi cells");
+}
 
 // A generated specimen and what it measures.
 struct specimen {
