@@ -108,25 +108,25 @@ TEST_CASE("sbfdem element: stresses from displacements (patch test) and from for
 
 TEST_CASE("sbfdem element: each class of bad input is refused with a one-line message") {
   const std::string sq(square);
-  refused("{\"polygon\": [[0,0],[1,0]", "malformed JSON");
-  refused("[1, 2]", "input: expected an object");
+  refused("{\"polygon\": [[0,0],[1,0]", "standard input: not valid JSON at byte");
+  refused("[1, 2]", "input: must be an object");
   refused(R"({"material": {"E": 1, "nu": 0, "density": 1}})", "polygon: missing");
   refused(R"({"polygon": [[0,0],[1,0],[1,1]]})", "material: missing");
-  refused("{" + sq + R"(, "colour": "red"})", "input.colour: unknown field");
+  refused("{" + sq + R"(, "colour": "red"})", "colour: unknown field (known: polygon, material,");
   refused(R"({"polygon": [[0,0],[2,0],[1,0.2],[2,2],[0,2]], "material": {"E": 1, "nu": 0, "density": 1}})",
           "not convex");
-  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0.5, "density": 1}})", "poisson_ratio");
-  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": -1, "nu": 0, "density": 1}})", "youngs_modulus");
+  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0.5, "density": 1}})", "material.nu: must be in (-1, 0.5), got 0.5");
+  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": -1, "nu": 0, "density": 1}})", "material.E: must be in [1e-06, 1e+15] [Pa], got -1");
   refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0, "density": 1, "plane": "shell"}})",
           "material.plane");
   refused(R"({"polygon": [[0,0],[1,0],["a",1]], "material": {"E": 1, "nu": 0, "density": 1}})",
-          "polygon[2][0]: expected a number");
+          "polygon[2][0]: must be a number, got a string");
   refused("{" + sq + R"(, "strategy": "qz"})", "strategy");
-  refused("{" + sq + R"(, "order": 11})", "element order");
-  refused("{" + sq + R"(, "elements_per_edge": 0})", "elements_per_edge");
+  refused("{" + sq + R"(, "order": 11})", "order: must be an integer in [1, 10], got 11");
+  refused("{" + sq + R"(, "elements_per_edge": 0})", "elements_per_edge: must be an integer in [1, 64], got 0");
   refused("{" + sq + R"(, "scaling_centre": [5, 5]})", "does not see edge");
   refused("{" + sq + R"(, "displacements": [1, 2, 3]})", "displacements: expected 8 values");
   refused("{" + sq + R"(, "forces": [1, 0, 0, 0, 0, 0, 0, 0]})", "not self-equilibrated");
   refused("{" + sq + R"(, "points": [[0, 0]]})", "stresses need displacements or forces");
-  refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})", "outside the element");
+  refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})", "points[0]: S-element: the point (5, 0) lies outside the element");
 }

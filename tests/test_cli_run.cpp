@@ -342,13 +342,13 @@ TEST_CASE("malformed breakage blocks are refused with a message naming the field
                         with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
                 "breakage.guards.min_area_fraction: must be in [0, 0.5)");
   check_refused(refused("br_interval", with({{"criterion", tensile}, {"check_interval", 0}})),
-                "breakage.check_interval: expected an integer >= 1");
+                "breakage.check_interval: must be an integer in [1, 1e+06], got 0");
   check_refused(refused("br_rule_ts", with({{"criterion", tensile}, {"time_step_rule", "shrink"}})),
                 "breakage.time_step_rule: expected \"refuse_split\"");
   check_refused(refused("br_plane", with({{"criterion", tensile}, {"material", {{"plane", "3d"}}}})),
                 "breakage.material.plane: expected \"stress\" or \"strain\"");
   check_refused(refused("br_order", with({{"criterion", tensile}, {"element_order", 11}})),
-                "breakage.element_order: expected an integer in [1, 10]");
+                "breakage.element_order: must be an integer in [1, 10], got 11");
 }
 
 TEST_CASE("invalid polygons are refused naming the grain") {
@@ -388,7 +388,7 @@ TEST_CASE("files that are not scenes are refused") {
   check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""),
                 (dir / "scene.json").string() + ": not valid JSON");
   check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""),
-                "cannot open scene file");
+                "cannot read the scene file");
   CHECK(sbfdem("run").status == 2);
   CHECK(sbfdem("run --help").status == 0);
 }

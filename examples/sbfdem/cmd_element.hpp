@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_reader.hpp"
+
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -30,66 +32,96 @@ using sbfdem::vec2;
   throw sbfdem::config_error(path + ": " + what);
 }
 
-inline double number(const json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, "expected a number");
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(path, "is not finite");
-  return v;
+enum class strategy_choice { automatic, eigen, schur };
+
+// The input (README, "sbfdem element"); every field is read through its description
+// (json_reader.hpp). polygon and material (with E, nu, density) must be given.
+struct material_input {
+  double E = 1;
+  double nu = 0;
+  double density = 1;
+  sbfdem::sbfem::plane plane = sbfdem::sbfem::plane::stress;
+};
+
+template <class V>
+void describe(V& v, material_input& m) {
+  v.field("E", m.E, {"Pa", sbfdem::interval::closed(1e-6, 1e15), "Young's modulus"});
+  v.field("nu", m.nu, {"-", sbfdem::interval::open(-1, 0.5), "Poisson's ratio"});
+  v.field("density", m.density, {"kg/m^3", sbfdem::interval::closed(0, 1e6), "mass density (0: no mass matrix)"});
+  v.choice("plane", m.plane,
+           sbfdem::choice_list<sbfdem::sbfem::plane>{{"stress", sbfdem::sbfem::plane::stress}, {"strain", sbfdem::sbfem::plane::strain}},
+           "plane stress or plane strain");
 }
 
-inline int integer(const json& j, const std::string& path) {
-  if (!j.is_number_integer()) fail(path, "expected an integer");
-  return j.get<int>();
+// The most degrees of freedom an element may have: its eigenproblem has twice as many unknowns
+// and dense matrices of that size squared.
+inline constexpr std::size_t max_degrees_of_freedom = 1024;
+
+struct element_input {
+  std::vector<vec2> polygon{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  material_input material{};
+  int elements_per_edge = 1;
+  int order = 1;
+  strategy_choice strategy = strategy_choice::automatic;
+  std::optional<vec2> scaling_centre;
+  std::vector<double> displacements;  // one pair per boundary node, in output order
+  std::vector<double> forces;         // or these nodal forces
+  std::vector<vec2> points;           // stresses at these points
+};
+
+template <class V>
+void describe(V& v, element_input& in) {
+  v.field("polygon", in.polygon, {"m", sbfdem::interval::magnitude(1e10), "vertices [[x, y], ...], counter-clockwise", 3, 256});
+  v.object("material", in.material);
+  v.field("elements_per_edge", in.elements_per_edge, {"", sbfdem::interval::closed(1, 64), "line elements on each edge"});
+  v.field("order", in.order, {"", sbfdem::interval::closed(1, 10), "order of the line elements"});
+  v.choice("strategy", in.strategy,
+           sbfdem::choice_list<strategy_choice>{{"auto", strategy_choice::automatic}, {"eigen", strategy_choice::eigen}, {"schur", strategy_choice::schur}},
+           "decomposition of the eigenproblem");
+  v.field("scaling_centre", in.scaling_centre, {"m", sbfdem::interval::magnitude(1e10), "the scaling centre (default: the centroid)"});
+  v.field("displacements", in.displacements, {"m", sbfdem::interval::magnitude(1e10), "nodal displacements, one pair per boundary node", 0, 2 * max_degrees_of_freedom});
+  v.field("forces", in.forces, {"N/m", sbfdem::interval::magnitude(1e30), "or nodal forces (solved for the displacements)", 0, 2 * max_degrees_of_freedom});
+  v.field("points", in.points, {"m", sbfdem::interval::magnitude(1e10), "stresses at these points (needs displacements or forces)", 0, 10000});
 }
 
-inline vec2 point(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 2) fail(path, "expected a point [x, y]");
-  return vec2(number(j[0], path + "[0]"), number(j[1], path + "[1]"));
+// Reads the input and refuses what the element cannot be built from, naming the field.
+inline element_input read_input(std::string_view text) {
+  const sbfdem::cli::input_json j = sbfdem::cli::parse_input(text, "standard input");
+  if (!j.is_object()) fail("input", "must be an object {...}");
+  for (const char* k : {"polygon", "material"})
+    if (!j.contains(k)) fail(k, "missing");
+  if (j["material"].is_object())
+    for (const char* k : {"E", "nu", "density"})
+      if (!j["material"].contains(k)) fail(std::string("material.") + k, "missing");
+  element_input in;
+  sbfdem::cli::reading::read_value(j, std::string(), in, sbfdem::field_info{});
+  if (!in.displacements.empty() && !in.forces.empty()) fail("forces", "give displacements or forces, not both");
+  if (!in.points.empty() && in.displacements.empty() && in.forces.empty()) fail("points", "stresses need displacements or forces");
+  double twice_area = 0;  // shoelace formula
+  for (std::size_t i = 0; i < in.polygon.size(); ++i) {
+    const vec2& a = in.polygon[i];
+    const vec2& b = in.polygon[(i + 1) % in.polygon.size()];
+    twice_area += a.x() * b.y() - a.y() * b.x();
+  }
+  const double area = std::abs(twice_area) / 2;
+  if (in.material.density > 0 && !(in.material.density * area > 1e-200))
+    fail("material.density", "the mass density x area = " + sbfdem::interval::number(in.material.density * area) +
+                                 " underflows (must be 0 or > 1e-200 kg/m)");
+  const std::size_t dofs = 2 * in.polygon.size() * std::size_t(in.elements_per_edge) * std::size_t(in.order);
+  if (dofs > max_degrees_of_freedom)
+    fail("elements_per_edge", "the element would have " + std::to_string(dofs) + " degrees of freedom (2 x " +
+                                  std::to_string(in.polygon.size()) + " edges x " + std::to_string(in.elements_per_edge) +
+                                  " elements x order " + std::to_string(in.order) + "); the bound is " +
+                                  std::to_string(max_degrees_of_freedom));
+  return in;
 }
 
-inline std::vector<vec2> points(const json& j, const std::string& path) {
-  if (!j.is_array()) fail(path, "expected an array of points [[x, y], ...]");
-  std::vector<vec2> out;
-  for (std::size_t i = 0; i < j.size(); ++i) out.push_back(point(j[i], path + "[" + std::to_string(i) + "]"));
-  return out;
-}
-
-inline Eigen::VectorXd vector_of(const json& j, const std::string& path, Eigen::Index size) {
-  if (!j.is_array()) fail(path, "expected an array of numbers");
-  if (static_cast<Eigen::Index>(j.size()) != size) {
+inline Eigen::VectorXd vector_of(const std::vector<double>& values, const std::string& path, Eigen::Index size) {
+  if (static_cast<Eigen::Index>(values.size()) != size) {
     fail(path, "expected " + std::to_string(size) + " values (one pair per boundary node), got " +
-                   std::to_string(j.size()));
+                   std::to_string(values.size()));
   }
-  Eigen::VectorXd v(size);
-  for (Eigen::Index i = 0; i < size; ++i) v(i) = number(j[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
-  return v;
-}
-
-inline void check_keys(const json& j, const std::string& path, std::initializer_list<const char*> allowed) {
-  if (!j.is_object()) fail(path, "expected an object {...}");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const char* a : allowed) known = known || it.key() == a;
-    if (!known) fail(path + "." + it.key(), "unknown field");
-  }
-}
-
-inline sbfdem::sbfem::material read_material(const json& j) {
-  check_keys(j, "material", {"E", "nu", "density", "plane"});
-  for (const char* k : {"E", "nu", "density"}) {
-    if (!j.contains(k)) fail(std::string("material.") + k, "missing");
-  }
-  sbfdem::sbfem::material m{number(j["E"], "material.E"), number(j["nu"], "material.nu"),
-                            number(j["density"], "material.density"), sbfdem::sbfem::plane::stress};
-  if (j.contains("plane")) {
-    if (j["plane"] == "strain") {
-      m.condition = sbfdem::sbfem::plane::strain;
-    } else if (j["plane"] != "stress") {
-      fail("material.plane", "expected \"stress\" or \"strain\"");
-    }
-  }
-  sbfdem::sbfem::validate(m, "material");
-  return m;
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), size);
 }
 
 // Finite numbers only: a NaN or infinity in a result is a failure, never output.
@@ -115,36 +147,33 @@ inline json vector_json(const Eigen::VectorXd& v, const char* what) {
 }
 
 template <class Strategy>
-sbfdem::sbfem::s_element build(const json& in, const Strategy& s) {
-  const sbfdem::geometry::polygon poly(points(in["polygon"], "polygon"), "polygon");
-  const sbfdem::sbfem::material mat = read_material(in.at("material"));
-  const sbfdem::sbfem::runtime_edges disc{in.contains("order") ? integer(in["order"], "order") : 1,
-                                          in.contains("elements_per_edge")
-                                              ? integer(in["elements_per_edge"], "elements_per_edge")
-                                              : 1};
-  std::optional<vec2> centre;
-  if (in.contains("scaling_centre")) centre = point(in["scaling_centre"], "scaling_centre");
-  return sbfdem::sbfem::make_element(poly, mat, disc, s, centre);
+sbfdem::sbfem::s_element build(const element_input& in, const Strategy& s) {
+  const sbfdem::geometry::polygon poly(in.polygon, "polygon");
+  const sbfdem::sbfem::material mat{in.material.E, in.material.nu, in.material.density, in.material.plane};
+  sbfdem::sbfem::validate(mat, "material");
+  return sbfdem::sbfem::make_element(poly, mat, sbfdem::sbfem::runtime_edges{in.order, in.elements_per_edge}, s,
+                                     in.scaling_centre);
 }
 
-inline sbfdem::sbfem::s_element build_any(const json& in) {
-  std::string s = "auto";
-  if (in.contains("strategy")) {
-    if (!in["strategy"].is_string()) fail("strategy", "expected a string");
-    s = in["strategy"].get<std::string>();
+inline sbfdem::sbfem::s_element build_any(const element_input& in) {
+  switch (in.strategy) {
+    case strategy_choice::eigen: return build(in, sbfdem::sbfem::eigen_decomposition{});
+    case strategy_choice::schur: return build(in, sbfdem::sbfem::schur_decomposition{});
+    case strategy_choice::automatic: break;
   }
-  if (s == "eigen") return build(in, sbfdem::sbfem::eigen_decomposition{});
-  if (s == "schur") return build(in, sbfdem::sbfem::schur_decomposition{});
-  if (s != "auto") fail("strategy", "expected \"eigen\", \"schur\" or \"auto\"");
   return build(in, sbfdem::sbfem::automatic_decomposition{});
 }
 
-inline json run(const json& in) {
-  check_keys(in, "input", {"polygon", "material", "elements_per_edge", "order", "strategy", "scaling_centre",
-                           "displacements", "forces", "points"});
-  if (!in.contains("polygon")) fail("polygon", "missing");
-  if (!in.contains("material")) fail("material", "missing");
-  if (in.contains("displacements") && in.contains("forces")) fail("forces", "give displacements or forces, not both");
+// The stress at points[i], the point named when it lies outside the element.
+inline json stress_at_point(const sbfdem::sbfem::s_element& el, const Eigen::VectorXd& u, const vec2& p, std::size_t i) {
+  try {
+    return vector_json(sbfdem::sbfem::stress_at(el, u, p), "stress_at_points");
+  } catch (const sbfdem::error& e) {
+    fail("points[" + std::to_string(i) + "]", e.what());
+  }
+}
+
+inline json run(const element_input& in) {
   using namespace sbfdem::sbfem;
   const s_element el = build_any(in);
   json out;
@@ -159,46 +188,42 @@ inline json run(const json& in) {
   out["strategy"] = to_string(el.strategy_used());
   out["conditioning"] = finite(el.conditioning(), "conditioning");
   std::optional<Eigen::VectorXd> u;
-  if (in.contains("displacements")) u = vector_of(in["displacements"], "displacements", el.dof_count());
-  if (in.contains("forces")) {
+  if (!in.displacements.empty()) u = vector_of(in.displacements, "displacements", el.dof_count());
+  if (!in.forces.empty()) {
     const quasi_static_result r =
-        quasi_static_solve(el, vector_of(in["forces"], "forces", el.dof_count()), {}, true);
+        quasi_static_solve(el, vector_of(in.forces, "forces", el.dof_count()), {}, true);
     u = r.displacements;
     out["displacements"] = vector_json(*u, "displacements");
   }
   if (u) {
     out["stress_at_centre"] = vector_json(stress_at_centre(el, *u), "stress_at_centre");
     out["average_stress"] = vector_json(average_stress(el, *u), "average_stress");
-    if (in.contains("points")) {
+    if (!in.points.empty()) {
       json s = json::array();
-      for (const vec2& p : points(in["points"], "points")) s.push_back(vector_json(stress_at(el, *u, p), "stress_at_points"));
+      for (std::size_t i = 0; i < in.points.size(); ++i) s.push_back(stress_at_point(el, *u, in.points[i], i));
       out["stress_at_points"] = s;
     }
-  } else if (in.contains("points")) {
-    fail("points", "stresses need displacements or forces");
   }
   return out;
 }
 
 // The element's output for JSON input text.
-inline json run_text(std::string_view text) {
-  json in;
-  try {
-    in = json::parse(text);
-  } catch (const json::exception& e) {
-    throw sbfdem::config_error(std::string("malformed JSON on standard input (") + e.what() + ")");
-  }
-  try {
-    return run(in);
-  } catch (const json::exception& e) {
-    throw sbfdem::config_error(std::string("invalid input (") + e.what() + ")");
-  }
-}
+inline json run_text(std::string_view text) { return run(read_input(text)); }
 
 inline int command(int argc, char** argv) {
-  const bool check = argc == 2 && std::string(argv[1]) == "--check";  // print "ok" instead of the output
-  if (argc > 1 && !check)
-    throw sbfdem::config_error("sbfdem element takes no arguments but --check: it reads JSON on standard input");
+  const std::string option = argc == 2 ? argv[1] : "";
+  if (option == "--print-default-config") {
+    std::cout << sbfdem::cli::to_json_described(element_input{}).dump(2) << "\n";
+    return 0;
+  }
+  if (option == "--print-fields") {
+    std::cout << sbfdem::cli::field_table<element_input>();
+    return 0;
+  }
+  const bool check = option == "--check";  // print "ok" instead of the output
+  if (argc > 2 || (argc == 2 && !check))
+    throw sbfdem::config_error(
+        "usage: sbfdem element [--check | --print-default-config | --print-fields] < INPUT.json (JSON on standard input)");
   const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
   const json out = run_text(text);
   std::cout << (check ? std::string("ok") : out.dump()) << "\n";

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "hash_text.hpp"
+#include "json_reader.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
@@ -43,6 +44,7 @@
 namespace sbfdem_cli::run {
 
 using json = nlohmann::ordered_json;  // keeps the summary in the order written
+using in_json = sbfdem::cli::input_json;  // the scene as read
 using sbfdem::vec2;
 
 // ---- reading JSON with the field named in every message ---------------------------------------
@@ -59,7 +61,7 @@ inline std::string item(const std::string& path, std::size_t i) {
 }
 
 // An object whose keys are all in `allowed`.
-inline void check_object(const json& j, const std::string& path, const std::vector<std::string>& allowed) {
+inline void check_object(const in_json& j, const std::string& path, const std::vector<std::string>& allowed) {
   if (!j.is_object()) fail(path.empty() ? "scene" : path, "expected an object {...}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool known = false;
@@ -72,12 +74,12 @@ inline void check_object(const json& j, const std::string& path, const std::vect
   }
 }
 
-inline const json* find(const json& obj, const char* key) {
+inline const in_json* find(const in_json& obj, const char* key) {
   const auto it = obj.find(key);
   return it == obj.end() ? nullptr : &*it;
 }
 
-inline double number(const json& j, const std::string& path) {
+inline double number(const in_json& j, const std::string& path) {
   if (!j.is_number()) fail(path, "expected a number");
   const double x = j.get<double>();
   if (!std::isfinite(x)) fail(path, "expected a finite number");
@@ -85,24 +87,33 @@ inline double number(const json& j, const std::string& path) {
 }
 
 // A number in [lo, hi] (`what` describes the range in the message).
-inline double number_in(const json& j, const std::string& path, double lo, double hi,
+inline double number_in(const in_json& j, const std::string& path, double lo, double hi,
                         const char* what) {
   const double x = number(j, path);
   if (!(x >= lo && x <= hi)) fail(path, std::string("must be ") + what + ", got " + j.dump());
   return x;
 }
-inline double positive(const json& j, const std::string& path) {
+inline double positive(const in_json& j, const std::string& path) {
   const double x = number(j, path);
   if (!(x > 0)) fail(path, "must be > 0, got " + j.dump());
   return x;
 }
 
-inline std::uint64_t count(const json& j, const std::string& path) {
-  if (!j.is_number_integer() || j.get<std::int64_t>() < 1) fail(path, "expected an integer >= 1");
-  return j.get<std::uint64_t>();
+// A count in [1, 1e9] (steps, rows): no wrap-around, the bound in the message.
+inline std::uint64_t count(const in_json& j, const std::string& path) {
+  return sbfdem::cli::reading::read_integer<std::uint64_t>(j, path, {"", sbfdem::interval::closed(1, 1e9)});
 }
 
-inline vec2 point(const json& j, const std::string& path) {
+// A number of magnitude at most `bound` (beyond it the first step overflows).
+inline double bounded(const in_json& j, const std::string& path, double bound) {
+  const double x = number(j, path);
+  if (!(std::abs(x) <= bound))
+    fail(path, "must be of magnitude <= " + sbfdem::interval::number(bound) + " (the first step would overflow), got " + j.dump());
+  return x;
+}
+
+
+inline vec2 point(const in_json& j, const std::string& path) {
   if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
     fail(path, "expected [x, y]");
   const vec2 p(j[0].get<double>(), j[1].get<double>());
@@ -110,9 +121,10 @@ inline vec2 point(const json& j, const std::string& path) {
   return p;
 }
 
-inline vec2 point_or(const json& obj, const char* key, const std::string& path, vec2 fallback) {
-  const json* j = find(obj, key);
-  return j ? point(*j, field(path, key)) : fallback;
+inline vec2 bounded_point(const in_json& j, const std::string& path, double bound) {
+  const vec2 p = point(j, path);
+  for (int k = 0; k < 2; ++k) bounded(j[std::size_t(k)], path + "[" + std::to_string(k) + "]", bound);
+  return p;
 }
 
 // ---- the scene ---------------------------------------------------------------------------------
@@ -178,50 +190,69 @@ struct scene {
   std::optional<breakage_spec> breakage;  // absent: rigid grains, no S-element is ever built
 };
 
-inline grain_spec parse_grain(const json& j, const std::string& path) {
+// The largest speeds a scene may start with: a grain's kinetic energy and first displacement stay
+// far from overflow.
+inline constexpr double max_speed = 1e6;          // [m/s]
+inline constexpr double max_angular_speed = 1e8;  // [rad/s]
+inline constexpr double max_stiffness = 1e20;     // any contact stiffness or penalty
+
+// Refuses a grain whose mass or rotational inertia underflows (density x size too small).
+inline void check_grain_scale(const grain_spec& g, const std::string& path) {
+  const double area = sbfdem::geometry::area(g.shape);
+  double r2 = 0;
+  const vec2 c = sbfdem::geometry::centroid(g.shape);
+  for (const vec2& p : g.shape.vertices()) r2 = std::max(r2, (p - c).squaredNorm());
+  const double inertia = g.density * area * r2;
+  if (!(g.density * area > 1e-290 && inertia > 1e-290))
+    fail(field(path, "density"), "with this grain's area the mass " + sbfdem::interval::number(g.density * area) +
+                                     " kg/m or its rotational inertia " + sbfdem::interval::number(inertia) +
+                                     " underflows (density x area x radius^2 must be > 1e-290)");
+}
+
+inline grain_spec parse_grain(const in_json& j, const std::string& path) {
   check_object(j, path, {"vertices", "density", "material", "velocity", "angular_velocity"});
   grain_spec g;
-  const json* v = find(j, "vertices");
+  const in_json* v = find(j, "vertices");
   if (!v) fail(field(path, "vertices"), "missing (a list of [x, y], at least 3)");
-  if (!v->is_array() || v->size() < 3)
-    fail(field(path, "vertices"), "expected a list of at least 3 points [x, y]");
+  if (!v->is_array() || v->size() < 3 || v->size() > 1024)
+    fail(field(path, "vertices"), "expected a list of 3 to 1024 points [x, y]");
   std::vector<vec2> ring;
   for (std::size_t k = 0; k < v->size(); ++k)
     ring.push_back(point((*v)[k], item(field(path, "vertices"), k)));
   g.shape = sbfdem::geometry::polygon(std::move(ring), path);  // names the grain when invalid
-  const json* d = find(j, "density");
+  const in_json* d = find(j, "density");
   if (!d) fail(field(path, "density"), "missing (kg/m^3)");
   g.density = positive(*d, field(path, "density"));
-  if (const json* m = find(j, "material")) {
-    if (!m->is_number_integer()) fail(field(path, "material"), "expected an integer");
-    g.material = m->get<int>();
+  if (const in_json* m = find(j, "material")) {
+    g.material = sbfdem::cli::reading::read_integer<int>(*m, field(path, "material"), {"", sbfdem::interval::closed(0, 1e6)});
   }
-  g.velocity = point_or(j, "velocity", path, vec2::Zero());
-  if (const json* w = find(j, "angular_velocity"))
-    g.angular_velocity = number(*w, field(path, "angular_velocity"));
+  if (const in_json* v = find(j, "velocity")) g.velocity = bounded_point(*v, field(path, "velocity"), max_speed);
+  if (const in_json* w = find(j, "angular_velocity"))
+    g.angular_velocity = bounded(*w, field(path, "angular_velocity"), max_angular_speed);
+  check_grain_scale(g, path);
   return g;
 }
 
-inline sbfdem::dem::servo_params<double> parse_servo(const json& j, const std::string& path) {
+inline sbfdem::dem::servo_params<double> parse_servo(const in_json& j, const std::string& path) {
   check_object(j, path, {"target_stress", "gain", "max_speed", "length"});
   sbfdem::dem::servo_params<double> s;
-  const auto need = [&](const char* key) -> const json& {
-    const json* x = find(j, key);
+  const auto need = [&](const char* key) -> const in_json& {
+    const in_json* x = find(j, key);
     if (!x) fail(field(path, key), "missing");
     return *x;
   };
-  s.target_stress = number(need("target_stress"), field(path, "target_stress"));
+  s.target_stress = bounded(need("target_stress"), field(path, "target_stress"), 1e12);
   s.gain = number_in(need("gain"), field(path, "gain"), 0, HUGE_VAL, ">= 0 [m/(s Pa)]");
-  if (const json* m = find(j, "max_speed"))
+  if (const in_json* m = find(j, "max_speed"))
     s.max_speed = number_in(*m, field(path, "max_speed"), 0, HUGE_VAL, ">= 0 [m/s]");
   s.stress_length = positive(need("length"), field(path, "length"));
   return s;
 }
 
-inline wall_spec parse_wall(const json& j, const std::string& path) {
+inline wall_spec parse_wall(const in_json& j, const std::string& path) {
   check_object(j, path, {"type", "a", "b", "velocity", "servo", "friction"});
   wall_spec w;
-  const json* t = find(j, "type");
+  const in_json* t = find(j, "type");
   if (!t || !t->is_string() || (*t != "half_plane" && *t != "segment"))
     fail(field(path, "type"), "expected \"half_plane\" or \"segment\"");
   w.segment = *t == "segment";
@@ -231,13 +262,13 @@ inline wall_spec parse_wall(const json& j, const std::string& path) {
   w.a = point(j["a"], field(path, "a"));
   w.b = point(j["b"], field(path, "b"));
   if (!((w.b - w.a).norm() > 0)) fail(field(path, "b"), "must differ from a");
-  w.velocity = point_or(j, "velocity", path, vec2::Zero());
-  if (const json* s = find(j, "servo")) {
+  if (const in_json* v = find(j, "velocity")) w.velocity = bounded_point(*v, field(path, "velocity"), max_speed);
+  if (const in_json* s = find(j, "servo")) {
     if (find(j, "velocity"))
       fail(field(path, "servo"), "a wall has either velocity or servo, not both");
     w.servo = parse_servo(*s, field(path, "servo"));
   }
-  if (const json* f = find(j, "friction"))
+  if (const in_json* f = find(j, "friction"))
     w.friction = number_in(*f, field(path, "friction"), 0, HUGE_VAL, ">= 0");
   return w;
 }
@@ -247,24 +278,26 @@ inline wall_spec parse_wall(const json& j, const std::string& path) {
 // collects the fields' names (the keys the block may hold for this law).
 class contact_law_reader {
  public:
-  contact_law_reader(const json& block, std::vector<std::string>& names) : block_(block), names_(names) {}
+  contact_law_reader(const in_json& block, std::vector<std::string>& names) : block_(block), names_(names) {}
 
   template <class T>
   void field(const char* name, T& value, const sbfdem::field_info& info) {
     static_assert(std::is_same_v<T, double>, "contact law parameters are numbers");
     names_.push_back(name);
-    const json* x = find(block_, name);
+    const in_json* x = find(block_, name);
     if (!x) return;
     const std::string path = field_path(name);
     const double v = number(*x, path);
     const std::string unit = *info.unit && std::string(info.unit) != "-" ? std::string(" [") + info.unit + "]" : "";
     if (!info.range.contains(v)) fail(path, "must be " + info.range.text() + unit + ", got " + x->dump());
+    if (!(v <= max_stiffness))
+      fail(path, "must be <= " + sbfdem::interval::number(max_stiffness) + unit + " (the first step's forces would overflow), got " + x->dump());
     value = v;
   }
   template <class E>
   void choice(const char* name, E& value, const sbfdem::choice_list<E>& choices, const char*) {
     names_.push_back(name);
-    const json* x = find(block_, name);
+    const in_json* x = find(block_, name);
     if (!x) return;
     std::string list;
     for (const auto& [n, e] : choices) {
@@ -283,11 +316,11 @@ class contact_law_reader {
 
  private:
   static std::string field_path(const char* name) { return std::string("contact.") + name; }
-  const json& block_;
+  const in_json& block_;
   std::vector<std::string>& names_;
 };
 
-inline void parse_contact(const json& j, scene& s) {
+inline void parse_contact(const in_json& j, scene& s) {
   if (!j.is_object()) fail("contact", "expected an object {...}");
   auto& c = s.params.contact;
   std::vector<std::string> allowed;
@@ -295,21 +328,23 @@ inline void parse_contact(const json& j, scene& s) {
   describe(reader, c.law);
   for (const char* key : {"tangential_stiffness", "friction", "skin"}) allowed.emplace_back(key);
   check_object(j, "contact", allowed);
-  if (const json* k = find(j, "tangential_stiffness"))
+  if (const in_json* k = find(j, "tangential_stiffness"))
     c.friction.tangential_stiffness = positive(*k, "contact.tangential_stiffness");
-  if (const json* f = find(j, "friction"))
+  if (!(c.friction.tangential_stiffness <= max_stiffness))
+    fail("contact.tangential_stiffness", "must be <= " + sbfdem::interval::number(max_stiffness) + " (the first step's forces would overflow)");
+  if (const in_json* f = find(j, "friction"))
     c.friction.friction_coefficient = number_in(*f, "contact.friction", 0, HUGE_VAL, ">= 0");
-  if (const json* k = find(j, "skin")) s.params.skin = positive(*k, "contact.skin");
+  if (const in_json* k = find(j, "skin")) s.params.skin = positive(*k, "contact.skin");
 }
 
-inline void parse_damping(const json& j, scene& s) {
+inline void parse_damping(const in_json& j, scene& s) {
   check_object(j, "damping", {"model", "restitution", "coefficient"});
-  const json* m = find(j, "model");
+  const in_json* m = find(j, "model");
   if (!m || !m->is_string() || (*m != "none" && *m != "viscous" && *m != "local"))
     fail("damping.model", "expected \"none\", \"viscous\" or \"local\"");
   const bool viscous = *m == "viscous", local = *m == "local";
-  const json* e = find(j, "restitution");
-  const json* a = find(j, "coefficient");
+  const in_json* e = find(j, "restitution");
+  const in_json* a = find(j, "coefficient");
   if (e && !viscous) fail("damping.restitution", "only used by model \"viscous\"");
   if (a && !local) fail("damping.coefficient", "only used by model \"local\"");
   if (viscous) {
@@ -325,15 +360,15 @@ inline void parse_damping(const json& j, scene& s) {
   }
 }
 
-inline void parse_output(const json& j, scene& s) {
+inline void parse_output(const in_json& j, scene& s) {
   check_object(j, "output", {"every", "interval", "states"});
-  if (const json* e = find(j, "every")) s.output.every = count(*e, "output.every");
-  if (const json* i = find(j, "interval")) {
+  if (const in_json* e = find(j, "every")) s.output.every = count(*e, "output.every");
+  if (const in_json* i = find(j, "interval")) {
     if (s.output.every)
       fail("output.interval", "give either every (steps) or interval (s), not both");
     s.output.interval = positive(*i, "output.interval");
   }
-  if (const json* st = find(j, "states")) {
+  if (const in_json* st = find(j, "states")) {
     if (!st->is_boolean()) fail("output.states", "expected true or false");
     s.output.states = st->get<bool>();
   }
@@ -343,45 +378,43 @@ inline void parse_output(const json& j, scene& s) {
 
 inline constexpr double degree = 3.14159265358979323846 / 180;
 
-inline const json& need(const json& obj, const char* key, const std::string& path,
+inline const in_json& need(const in_json& obj, const char* key, const std::string& path,
                         const char* what) {
-  const json* x = find(obj, key);
+  const in_json* x = find(obj, key);
   if (!x) fail(field(path, key), std::string("missing (") + what + ")");
   return *x;
 }
 
-inline br::weibull_strength<double> parse_weibull(const json& j, const std::string& path) {
+inline br::weibull_strength<double> parse_weibull(const in_json& j, const std::string& path) {
   check_object(j, path, {"reference_size", "modulus", "random", "seed"});
   br::weibull_strength<double> w;
-  if (const json* d = find(j, "reference_size"))
+  if (const in_json* d = find(j, "reference_size"))
     w.reference_size = number_in(*d, field(path, "reference_size"), 0, HUGE_VAL, ">= 0 [m]");
-  if (const json* r = find(j, "random")) {
+  if (const in_json* r = find(j, "random")) {
     if (!r->is_boolean()) fail(field(path, "random"), "expected true or false");
     w.random = r->get<bool>();
   }
-  if (const json* sd = find(j, "seed")) {
-    if (!sd->is_number_integer() || sd->get<std::int64_t>() < 0)
-      fail(field(path, "seed"), "expected an integer >= 0");
-    w.seed = sd->get<std::uint64_t>();
+  if (const in_json* sd = find(j, "seed")) {
+    w.seed = sbfdem::cli::reading::read_integer<std::uint64_t>(*sd, field(path, "seed"), {});
   }
   if (w.reference_size > 0 || w.random)
     w.modulus = positive(need(j, "modulus", path, "the Weibull modulus m > 0"), field(path, "modulus"));
-  else if (const json* m = find(j, "modulus"))
+  else if (const in_json* m = find(j, "modulus"))
     w.modulus = positive(*m, field(path, "modulus"));
   return w;
 }
 
 // {"type": ..., strengths in Pa, angles in degrees, "weibull": {...}}
-inline any_criterion parse_criterion(const json& j, const std::string& path) {
+inline any_criterion parse_criterion(const in_json& j, const std::string& path) {
   if (!j.is_object()) fail(path, "expected an object {\"type\": ..., ...}");
-  const json* t = find(j, "type");
+  const in_json* t = find(j, "type");
   const std::string types =
       "\"tensile\", \"tensile_sampled\", \"mohr_coulomb\", \"hoek_brown\" or "
       "\"octahedral_shear\"";
   if (!t || !t->is_string()) fail(field(path, "type"), "expected " + types);
   const std::string type = t->get<std::string>();
   const auto weibull = [&] {
-    const json* w = find(j, "weibull");
+    const in_json* w = find(j, "weibull");
     return w ? parse_weibull(*w, field(path, "weibull")) : br::weibull_strength<double>{};
   };
   const auto pos = [&](const char* key, const char* what) {
@@ -395,7 +428,7 @@ inline any_criterion parse_criterion(const json& j, const std::string& path) {
     check_object(j, path, {"type", "tensile_strength", "levels", "weibull"});
     br::tensile_sampled<> c;
     c.tensile_strength = pos("tensile_strength", "sigma_t [Pa]");
-    if (const json* l = find(j, "levels")) {
+    if (const in_json* l = find(j, "levels")) {
       if (!l->is_array() || l->empty())
         fail(field(path, "levels"), "expected a non-empty list of xi in (0, 1]");
       c.levels.clear();
@@ -421,8 +454,8 @@ inline any_criterion parse_criterion(const json& j, const std::string& path) {
     br::hoek_brown<> c;
     c.sigma_ci = pos("sigma_ci", "the uniaxial compressive strength [Pa]");
     c.m_b = pos("m_b", "the constant m_b > 0");
-    if (const json* x = find(j, "s")) c.s = number_in(*x, field(path, "s"), 1e-12, 1, "in (0, 1]");
-    if (const json* x = find(j, "a")) c.a = number_in(*x, field(path, "a"), 1e-12, 0.999999, "in (0, 1)");
+    if (const in_json* x = find(j, "s")) c.s = number_in(*x, field(path, "s"), 1e-12, 1, "in (0, 1]");
+    if (const in_json* x = find(j, "a")) c.a = number_in(*x, field(path, "a"), 1e-12, 0.999999, "in (0, 1)");
     c.weibull = weibull();
     return {c};
   }
@@ -433,7 +466,7 @@ inline any_criterion parse_criterion(const json& j, const std::string& path) {
   fail(field(path, "type"), "unknown criterion \"" + type + "\" (expected " + types + ")");
 }
 
-inline any_split_rule parse_split_rule(const json& j, const std::string& path) {
+inline any_split_rule parse_split_rule(const in_json& j, const std::string& path) {
   if (!j.is_string())
     fail(path, "expected \"major_compression\", \"shear_angle\", \"failure_mode\" or "
                "\"loaded_contacts\"");
@@ -447,35 +480,35 @@ inline any_split_rule parse_split_rule(const json& j, const std::string& path) {
                  "\"loaded_contacts\")");
 }
 
-inline void parse_guards(const json& j, br::fragment_guards<double>& g) {
+inline void parse_guards(const in_json& j, br::fragment_guards<double>& g) {
   const std::string path = "breakage.guards";
   check_object(j, path, {"min_size", "min_area_fraction", "min_angle_deg", "min_edge_length"});
-  if (const json* x = find(j, "min_size"))
+  if (const in_json* x = find(j, "min_size"))
     g.min_size = number_in(*x, field(path, "min_size"), 0, HUGE_VAL, ">= 0 [m]");
-  if (const json* x = find(j, "min_area_fraction"))
+  if (const in_json* x = find(j, "min_area_fraction"))
     g.min_area_fraction =
         number_in(*x, field(path, "min_area_fraction"), 0, 0.499999, "in [0, 0.5)");
-  if (const json* x = find(j, "min_angle_deg"))
+  if (const in_json* x = find(j, "min_angle_deg"))
     g.min_angle = degree * number_in(*x, field(path, "min_angle_deg"), 0, 59.999, "in [0, 60) [deg]");
-  if (const json* x = find(j, "min_edge_length"))
+  if (const in_json* x = find(j, "min_edge_length"))
     g.min_edge_length = number_in(*x, field(path, "min_edge_length"), 0, HUGE_VAL, ">= 0 [m]");
 }
 
-inline void parse_grain_material(const json& j, sbfdem::sbfem::material& m) {
+inline void parse_grain_material(const in_json& j, sbfdem::sbfem::material& m) {
   const std::string path = "breakage.material";
   check_object(j, path, {"youngs_modulus", "poisson_ratio", "plane"});
-  if (const json* x = find(j, "youngs_modulus"))
+  if (const in_json* x = find(j, "youngs_modulus"))
     m.youngs_modulus = positive(*x, field(path, "youngs_modulus"));
-  if (const json* x = find(j, "poisson_ratio"))
+  if (const in_json* x = find(j, "poisson_ratio"))
     m.poisson_ratio = number_in(*x, field(path, "poisson_ratio"), -0.999999, 0.499999, "in (-1, 0.5)");
-  if (const json* x = find(j, "plane")) {
+  if (const in_json* x = find(j, "plane")) {
     if (!x->is_string() || (*x != "stress" && *x != "strain"))
       fail(field(path, "plane"), "expected \"stress\" or \"strain\"");
     m.condition = *x == "strain" ? sbfdem::sbfem::plane::strain : sbfdem::sbfem::plane::stress;
   }
 }
 
-inline br::time_step_rule parse_time_step_rule(const json& j) {
+inline br::time_step_rule parse_time_step_rule(const in_json& j) {
   const char* path = "breakage.time_step_rule";
   if (j == "refuse_split") return br::time_step_rule::refuse_split;
   if (j == "mark_unbreakable") return br::time_step_rule::mark_unbreakable;
@@ -483,14 +516,12 @@ inline br::time_step_rule parse_time_step_rule(const json& j) {
   fail(path, "expected \"refuse_split\", \"mark_unbreakable\" or \"reduce_time_step\"");
 }
 
-inline int element_count(const json& j, const std::string& path, int hi) {
-  if (!j.is_number_integer() || j.get<std::int64_t>() < 1 || j.get<std::int64_t>() > hi)
-    fail(path, "expected an integer in [1, " + std::to_string(hi) + "]");
-  return j.get<int>();
+inline int element_count(const in_json& j, const std::string& path, int hi) {
+  return sbfdem::cli::reading::read_integer<int>(j, path, {"", sbfdem::interval::closed(1, hi)});
 }
 
 // The breakage model (README, "Scene runner"): absent or null means rigid grains.
-inline std::optional<breakage_spec> parse_breakage(const json& j) {
+inline std::optional<breakage_spec> parse_breakage(const in_json& j) {
   if (j.is_null()) return std::nullopt;
   const std::string path = "breakage";
   check_object(j, path,
@@ -499,26 +530,27 @@ inline std::optional<breakage_spec> parse_breakage(const json& j) {
   breakage_spec b;
   b.criterion = parse_criterion(need(j, "criterion", path, "{\"type\": ..., strengths}"),
                                 field(path, "criterion"));
-  if (const json* r = find(j, "split_rule")) b.split_rule = parse_split_rule(*r, field(path, "split_rule"));
+  if (const in_json* r = find(j, "split_rule")) b.split_rule = parse_split_rule(*r, field(path, "split_rule"));
   else b.split_rule = {br::split_by_failure_mode{}};
-  if (const json* k = find(j, "check_interval"))
-    b.params.check_interval = count(*k, field(path, "check_interval"));
-  if (const json* m = find(j, "material")) parse_grain_material(*m, b.params.material);
-  if (const json* o = find(j, "element_order"))
+  if (const in_json* k = find(j, "check_interval"))
+    b.params.check_interval = sbfdem::cli::reading::read_integer<std::size_t>(
+        *k, field(path, "check_interval"), {"", sbfdem::interval::closed(1, 1e6)});
+  if (const in_json* m = find(j, "material")) parse_grain_material(*m, b.params.material);
+  if (const in_json* o = find(j, "element_order"))
     b.params.discretisation.element_order = element_count(*o, field(path, "element_order"), 10);
-  if (const json* n = find(j, "elements_per_edge"))
+  if (const in_json* n = find(j, "elements_per_edge"))
     b.params.discretisation.elements_per_edge = element_count(*n, field(path, "elements_per_edge"), 64);
-  if (const json* g = find(j, "guards")) parse_guards(*g, b.params.guards);
-  if (const json* t = find(j, "time_step_rule")) b.params.on_unstable_fragments = parse_time_step_rule(*t);
-  if (const json* l = find(j, "log")) {
+  if (const in_json* g = find(j, "guards")) parse_guards(*g, b.params.guards);
+  if (const in_json* t = find(j, "time_step_rule")) b.params.on_unstable_fragments = parse_time_step_rule(*t);
+  if (const in_json* l = find(j, "log")) {
     if (!l->is_boolean()) fail(field(path, "log"), "expected true or false");
     b.log = l->get<bool>();
   }
   return b;
 }
 
-inline void parse_time(const json& j, scene& s) {
-  const json* dt = find(j, "time_step");
+inline void parse_time(const in_json& j, scene& s) {
+  const in_json* dt = find(j, "time_step");
   if (!dt) fail("time_step", "missing (seconds, or \"auto\")");
   if (dt->is_string()) {
     if (*dt != "auto") fail("time_step", "expected a number of seconds or \"auto\"");
@@ -526,58 +558,50 @@ inline void parse_time(const json& j, scene& s) {
   } else {
     s.params.time_step = positive(*dt, "time_step");
   }
-  if (const json* f = find(j, "time_step_safety"))
+  if (const in_json* f = find(j, "time_step_safety"))
     s.params.time_step_safety = number_in(*f, "time_step_safety", 1e-6, 1, "in (0, 1]");
-  const json* d = find(j, "duration");
-  const json* n = find(j, "steps");
+  const in_json* d = find(j, "duration");
+  const in_json* n = find(j, "steps");
   if (!d == !n) fail(d ? "steps" : "duration", "give exactly one of duration (s) and steps");
   if (d) s.duration = positive(*d, "duration");
   if (n) s.steps = count(*n, "steps");
 }
 
-inline scene parse_scene(const json& j) {
+inline scene parse_scene(const in_json& j) {
   check_object(
       j, "",
       {"description", "grains", "walls", "contact", "damping", "gravity", "time_step",
        "time_step_safety", "duration", "steps", "output", "initial_overlap_tolerance", "breakage"});
   scene s;
-  if (const json* d = find(j, "description"))
+  if (const in_json* d = find(j, "description"))
     if (!d->is_string()) fail("description", "expected a string");
-  const json* g = find(j, "grains");
+  const in_json* g = find(j, "grains");
   if (!g || !g->is_array() || g->empty()) fail("grains", "expected a non-empty list of grains");
   for (std::size_t i = 0; i < g->size(); ++i)
     s.grains.push_back(parse_grain((*g)[i], item("grains", i)));
-  if (const json* w = find(j, "walls")) {
+  if (const in_json* w = find(j, "walls")) {
     if (!w->is_array()) fail("walls", "expected a list of walls");
     for (std::size_t i = 0; i < w->size(); ++i)
       s.walls.push_back(parse_wall((*w)[i], item("walls", i)));
   }
-  if (const json* c = find(j, "contact")) parse_contact(*c, s);
-  if (const json* d = find(j, "damping")) parse_damping(*d, s);
-  s.params.gravity = point_or(j, "gravity", "", vec2::Zero());
+  if (const in_json* c = find(j, "contact")) parse_contact(*c, s);
+  if (const in_json* d = find(j, "damping")) parse_damping(*d, s);
+  if (const in_json* g = find(j, "gravity")) s.params.gravity = bounded_point(*g, "gravity", 1e6);
   parse_time(j, s);
-  if (const json* o = find(j, "output")) parse_output(*o, s);
-  if (const json* t = find(j, "initial_overlap_tolerance"))
+  if (const in_json* o = find(j, "output")) parse_output(*o, s);
+  if (const in_json* t = find(j, "initial_overlap_tolerance"))
     s.overlap_tolerance = number_in(*t, "initial_overlap_tolerance", 0, 1, "in [0, 1]");
-  if (const json* b = find(j, "breakage")) s.breakage = parse_breakage(*b);
+  if (const in_json* b = find(j, "breakage")) s.breakage = parse_breakage(*b);
   return s;
 }
 
+// Bounded, strict parsing (json_parse.hpp): size, depth, duplicate keys, finite numbers.
 inline scene parse_scene_text(std::string_view text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw sbfdem::config_error(source + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-  return parse_scene(j);
+  return parse_scene(sbfdem::cli::parse_input(text, source));
 }
 
 inline scene read_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw sbfdem::config_error("cannot open scene file '" + path + "'");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_scene_text(text, path);
+  return parse_scene_text(sbfdem::cli::read_text_file(path, "scene file"), path);
 }
 
 // ---- checks before the start ------------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -33,6 +34,11 @@ template <class T>
 struct is_vector : std::false_type {};
 template <class T, class A>
 struct is_vector<std::vector<T, A>> : std::true_type {};
+
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
 
 // A std::vector of described structs (not of numbers or points).
 template <class T>
@@ -205,7 +211,15 @@ class field_reader {
 
 template <class T>
 void read_value(const input_json& j, const std::string& where, T& value, const field_info& info) {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (is_optional<T>::value) {  // null: none
+    if (j.is_null()) {
+      value.reset();
+    } else {
+      typename T::value_type item{};
+      read_value(j, where, item, info);
+      value = std::move(item);
+    }
+  } else if constexpr (std::is_same_v<T, bool>) {
     if (!j.is_boolean()) refuse(where, "must be true or false, got " + kind(j));
     value = j.get<bool>();
   } else if constexpr (std::is_integral_v<T>) {
@@ -252,7 +266,9 @@ class field_writer {
 
   template <class T>
   static output_json write_value(T& value) {
-    if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
+    if constexpr (is_optional<T>::value) {
+      return value ? write_value(*value) : output_json(nullptr);
+    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
       return value;
     } else if constexpr (std::is_same_v<T, point2<double>>) {
       return output_json::array({value.x(), value.y()});
@@ -280,7 +296,9 @@ class field_lister {
   template <class T>
   void field(const char* name, T& value, const field_info& info) {
     std::string range;
-    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
+    if constexpr (is_optional<T>::value) {
+      range = "null or a value";
+    } else if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
       range = "";
     } else if constexpr (std::is_same_v<T, point2<double>>) {
       range = "finite [x, y]";

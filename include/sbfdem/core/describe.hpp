@@ -16,7 +16,8 @@
 //   v.field(name, T& value, const field_info& info)
 //       T: a floating-point or integral number, bool, std::string, point2<double>, or a
 //       std::vector of numbers, of point2<double> or of described structs (each item is
-//       described with the path name[i]). `info.range` applies to each number.
+//       described with the path name[i]), or a std::optional of one of these (absent: none).
+//       `info.range` applies to each number.
 //   v.choice(name, E& value, const choice_list<E>& names, const char* help)
 //       an enumeration written as one of the strings of `names`.
 //   v.object(name, Sub& sub)
@@ -27,6 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -138,7 +140,9 @@ class field_checker {
   template <class T>
   void field(const char* name, T& value, const field_info& info) {
     const std::string where = detail::dotted(path_, name);
-    if constexpr (detail::is_number_v<T>) {
+    if constexpr (is_optional<T>::value) {
+      if (value) field(name, *value, info);
+    } else if constexpr (detail::is_number_v<T>) {
       check_number(where, static_cast<double>(value), info);
     } else if constexpr (std::is_same_v<T, point2<double>>) {
       check_point(where, value);
@@ -168,6 +172,10 @@ class field_checker {
   }
 
  private:
+  template <class T>
+  struct is_optional : std::false_type {};
+  template <class T>
+  struct is_optional<std::optional<T>> : std::true_type {};
   template <class T>
   struct is_vector : std::false_type {};
   template <class T, class A>
