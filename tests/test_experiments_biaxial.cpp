@@ -110,13 +110,13 @@ TEST_CASE("lineage: a split's children know their parent; a plain removal and ad
 TEST_CASE("bad biaxial parameters are refused with the field's name") {
   ex::biaxial_params p = small_test();
   p.strain_rate = 0;
-  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be > 0 [1/s]", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be in (0, 1000] [1/s], got 0", sbfdem::invalid_parameter);
   p = small_test();
   p.size_cut = 0.02;
   CHECK_THROWS_AS(ex::validate(p), sbfdem::invalid_parameter);
   ex::breakage_settings b;
   b.cohesion = -1;
-  CHECK_THROWS_WITH_AS(ex::make_breakage_model(b, 0.002), "breakage.cohesion: must be > 0 [Pa]",
+  CHECK_THROWS_WITH_AS(ex::make_breakage_model(b, 0.002), "breakage.cohesion: must be in (0, 1e+12] [Pa], got -1",
                        sbfdem::invalid_parameter);
 }
 

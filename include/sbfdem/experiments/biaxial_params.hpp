@@ -133,7 +133,7 @@ inline void validate_contact(const experiment_contact& c, const std::string& pat
 inline void validate(const biaxial_params& b, const std::string& path = "biaxial") {
   check_fields(b, path);
   validate_contact(b.contact, path + ".contact");
-  validate(b.specimen);
+  validate(b.specimen, path + ".specimen");
   const auto need = [&](bool ok, const char* field, const std::string& what) {
     if (!ok) throw invalid_parameter(path + "." + field + ": " + what);
   };

@@ -243,23 +243,18 @@ inline geometry::polygon offset_inward(const geometry::polygon& p, double distan
   return q.empty() ? q : geometry::cleaned(q, geometry::cleanup_tolerances<double>{1e-3, 1e-9});
 }
 
-// Refuses parameters that cannot make a specimen, naming the field.
-inline void validate(const specimen_params& sp) {
-  validate_grading(sp.target, "specimen.target");
+// Refuses parameters that cannot make a specimen, naming the dotted field (`path` prefixes them).
+inline void validate(const specimen_params& sp, const std::string& path = "specimen") {
+  check_fields(sp, path);
+  validate_grading(sp.target, path + ".target");
   const double d_min = sp.target.sizes.front(), d_max = sp.target.sizes.back();
-  if (!(sp.width > 0 && sp.height > 0)) throw invalid_parameter("specimen: width and height must be > 0 [m]");
-  if (!(sp.target.passing.front() == 0 && sp.target.passing.back() == 1)) {
-    throw invalid_parameter("specimen.target: passing must go from 0 at d_min to 1 at d_max");
-  }
-  if (d_max < 1.5 * d_min) throw invalid_parameter("specimen.target: d_max must be >= 1.5 d_min");
-  if (!(d_max < std::min(sp.width, sp.height))) throw invalid_parameter("specimen.target: d_max must be smaller than the box");
-  if (!(sp.gap >= 0 && sp.gap < 0.25 * d_min)) throw invalid_parameter("specimen.gap: must be within [0, d_min/4) [m]");
-  if (!(sp.seed_fill > 0 && sp.seed_fill < 0.6)) throw invalid_parameter("specimen.seed_fill: must be within (0, 0.6)");
-  if (sp.max_passes < 0) throw invalid_parameter("specimen.max_passes: must be >= 0");
-  if (!(sp.initial_porosity >= 0 && sp.initial_porosity < 0.6))
-    throw invalid_parameter("specimen.initial_porosity: must be within [0, 0.6) (0: the tessellation)");
-  if (!(sp.max_rotation_deg >= 0 && sp.max_rotation_deg <= 180))
-    throw invalid_parameter("specimen.max_rotation_deg: must be within [0, 180] [deg]");
+  const auto need = [&](bool ok, const char* field, const char* what) {
+    if (!ok) throw invalid_parameter(path + "." + field + ": " + what);
+  };
+  need(sp.target.passing.front() == 0 && sp.target.passing.back() == 1, "target", "passing must go from 0 at d_min to 1 at d_max");
+  need(d_max >= 1.5 * d_min, "target", "d_max must be >= 1.5 d_min");
+  need(d_max < std::min(sp.width, sp.height), "target", "d_max must be smaller than the box");
+  need(sp.gap < 0.25 * d_min, "gap", "must be below d_min/4 [m]");
 }
 
 namespace detail {
