@@ -171,9 +171,9 @@ TEST_CASE("magnitudes that overflow in a check or the first step are refused wit
   for (int i = 1; i < 6; ++i) forces += ", 0";
   refused("element", "{" + triangle + ", " + material + ", " + forces + "]}", "forces[0]: must be in [-1e+30, 1e+30] [N/m], got 1e+308");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][1]["angular_velocity"] = 1e308; }),
-          "grains[1].angular_velocity: must be of magnitude <= 1e+08 (the first step would overflow), got 1e+308");
+          "grains[1].angular_velocity: must be in [-1e+08, 1e+08] [rad/s], got 1e+308");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["velocity"] = {1e308, 0}; }),
-          "grains[0].velocity[0]: must be of magnitude <= 1e+06");
+          "grains[0].velocity[0]: must be in [-1e+06, 1e+06] [m/s], got 1e+308");
   refused("crush", R"({"crush": {"contact": {"law": {"area_stiffness": 1e308}}}})",
           "crush.contact.law.area_stiffness: must be <= 1e+20 [N/m^4] (the first step's forces would overflow), got 1e+308");
   refused("element", "{" + triangle + R"(, "material": {"E": 1e400, "nu": 0, "density": 1}})",

@@ -253,7 +253,7 @@ void check_refused(const cli_result& r, const std::string& message) {
 
 TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("vertex", [](json& s) { s["grains"][1]["vertices"][2] = {1.0}; }),
-                "grains[1].vertices[2]: expected [x, y]");
+                "grains[1].vertices[2]: must be a point [x, y], got an array");
   check_refused(refused("unknown_top",
                         [](json& s) {
                           s["gravty"] = {0, -9.81};
@@ -266,12 +266,12 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("bad_density", [](json& s) { s["grains"][1]["density"] = -1; }),
                 "grains[1].density: must be > 0");
   check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
-                "grains[0].velocity: expected [x, y]");
+                "grains[0].velocity: must be a point [x, y], got a string");
   check_refused(refused("wall_type",
                         [](json& s) {
                           s["walls"] = {{{"type", "circle"}, {"a", {0, 0}}, {"b", {1, 0}}}};
                         }),
-                "walls[0].type: expected \"half_plane\" or \"segment\"");
+                "walls[0].type: must be one of \"half_plane\", \"segment\", got \"circle\"");
   check_refused(refused("wall_points",
                         [](json& s) {
                           s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {0, -3}}}};

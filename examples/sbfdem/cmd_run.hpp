@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <initializer_list>
 #include <iterator>
 #include <type_traits>
 #include <utility>
@@ -209,67 +210,96 @@ inline void check_grain_scale(const grain_spec& g, const std::string& path) {
                                      " underflows (density x area x radius^2 must be > 1e-290)");
 }
 
+// ---- grains, walls and output: described structs read by json_reader.hpp -----------------------
+
+using sbfdem::field_info;
+using sbfdem::interval;
+
+// Refuses an object (at `path`) without one of `keys`, which have no default.
+inline void require(const in_json& j, const std::string& path, std::initializer_list<const char*> keys) {
+  if (!j.is_object()) return;  // the reader refuses it, naming the type
+  for (const char* k : keys)
+    if (!j.contains(k)) fail(field(path, k), "missing (no default)");
+}
+
+struct grain_input {
+  std::vector<vec2> vertices;
+  double density = 0;
+  int material = 0;
+  vec2 velocity = vec2::Zero();
+  double angular_velocity = 0;
+};
+
+template <class V>
+void describe(V& v, grain_input& g) {
+  v.field("vertices", g.vertices, {"m", interval::any(), "the convex polygon [[x, y], ...] (required)", 3, 1024});
+  v.field("density", g.density, {"kg/m^3", interval::positive(), "grain density (required)"});
+  v.field("material", g.material, {"", interval::closed(0, 1e6), "material id, written to states.csv"});
+  v.field("velocity", g.velocity, {"m/s", interval::magnitude(max_speed), "initial velocity of the centroid"});
+  v.field("angular_velocity", g.angular_velocity, {"rad/s", interval::magnitude(max_angular_speed), "initial angular velocity"});
+}
+
 inline grain_spec parse_grain(const in_json& j, const std::string& path) {
-  check_object(j, path, {"vertices", "density", "material", "velocity", "angular_velocity"});
+  require(j, path, {"vertices", "density"});
+  grain_input in;
+  sbfdem::cli::reading::read_value(j, path, in, field_info{});
   grain_spec g;
-  const in_json* v = find(j, "vertices");
-  if (!v) fail(field(path, "vertices"), "missing (a list of [x, y], at least 3)");
-  if (!v->is_array() || v->size() < 3 || v->size() > 1024)
-    fail(field(path, "vertices"), "expected a list of 3 to 1024 points [x, y]");
-  std::vector<vec2> ring;
-  for (std::size_t k = 0; k < v->size(); ++k)
-    ring.push_back(point((*v)[k], item(field(path, "vertices"), k)));
-  g.shape = sbfdem::geometry::polygon(std::move(ring), path);  // names the grain when invalid
-  const in_json* d = find(j, "density");
-  if (!d) fail(field(path, "density"), "missing (kg/m^3)");
-  g.density = positive(*d, field(path, "density"));
-  if (const in_json* m = find(j, "material")) {
-    g.material = sbfdem::cli::reading::read_integer<int>(*m, field(path, "material"), {"", sbfdem::interval::closed(0, 1e6)});
-  }
-  if (const in_json* v = find(j, "velocity")) g.velocity = bounded_point(*v, field(path, "velocity"), max_speed);
-  if (const in_json* w = find(j, "angular_velocity"))
-    g.angular_velocity = bounded(*w, field(path, "angular_velocity"), max_angular_speed);
+  g.shape = sbfdem::geometry::polygon(std::move(in.vertices), path);  // names the grain when invalid
+  g.density = in.density;
+  g.material = in.material;
+  g.velocity = in.velocity;
+  g.angular_velocity = in.angular_velocity;
   check_grain_scale(g, path);
   return g;
 }
 
-inline sbfdem::dem::servo_params<double> parse_servo(const in_json& j, const std::string& path) {
-  check_object(j, path, {"target_stress", "gain", "max_speed", "length"});
-  sbfdem::dem::servo_params<double> s;
-  const auto need = [&](const char* key) -> const in_json& {
-    const in_json* x = find(j, key);
-    if (!x) fail(field(path, key), "missing");
-    return *x;
-  };
-  s.target_stress = bounded(need("target_stress"), field(path, "target_stress"), 1e12);
-  s.gain = number_in(need("gain"), field(path, "gain"), 0, HUGE_VAL, ">= 0 [m/(s Pa)]");
-  if (const in_json* m = find(j, "max_speed"))
-    s.max_speed = number_in(*m, field(path, "max_speed"), 0, HUGE_VAL, ">= 0 [m/s]");
-  s.stress_length = positive(need("length"), field(path, "length"));
-  return s;
+struct servo_input {
+  double target_stress = 0, gain = 0, max_speed = 0, length = 1;
+};
+
+template <class V>
+void describe(V& v, servo_input& s) {
+  v.field("target_stress", s.target_stress, {"Pa", interval::magnitude(1e12), "wall stress the servo keeps (compression positive; required)"});
+  v.field("gain", s.gain, {"m/(s Pa)", interval::non_negative(), "wall speed per stress error (required)"});
+  v.field("max_speed", s.max_speed, {"m/s", interval::closed(0, max_speed), "speed limit (0: unlimited)"});
+  v.field("length", s.length, {"m", interval::open_closed(0, 1e10), "length over which the wall force acts (required)"});
+}
+
+enum class wall_kind { half_plane, segment };
+
+struct wall_input {
+  wall_kind type = wall_kind::half_plane;
+  vec2 a = vec2::Zero(), b = vec2::Zero(), velocity = vec2::Zero();
+  std::optional<servo_input> servo;
+  std::optional<double> friction;
+};
+
+template <class V>
+void describe(V& v, wall_input& w) {
+  v.choice("type", w.type, sbfdem::choice_list<wall_kind>{{"half_plane", wall_kind::half_plane}, {"segment", wall_kind::segment}},
+           "a half-plane (grains left of a -> b) or a segment (required)");
+  v.field("a", w.a, {"m", interval::any(), "first point (required)"});
+  v.field("b", w.b, {"m", interval::any(), "second point; grains lie left of a -> b (required)"});
+  v.field("velocity", w.velocity, {"m/s", interval::magnitude(max_speed), "prescribed velocity (or a servo)"});
+  v.field("servo", w.servo, {"", interval::any(), "stress-controlled motion instead of a velocity"});
+  v.field("friction", w.friction, {"-", interval::non_negative(), "Coulomb coefficient of the wall (default: the contact block's)"});
 }
 
 inline wall_spec parse_wall(const in_json& j, const std::string& path) {
-  check_object(j, path, {"type", "a", "b", "velocity", "servo", "friction"});
+  require(j, path, {"type", "a", "b"});
+  if (j.is_object() && j.contains("servo") && j["servo"].is_object())
+    require(j["servo"], field(path, "servo"), {"target_stress", "gain", "length"});
+  wall_input in;
+  sbfdem::cli::reading::read_value(j, path, in, field_info{});
+  if (j.contains("servo") && j.contains("velocity")) fail(field(path, "servo"), "a wall has either velocity or servo, not both");
+  if (!((in.b - in.a).norm() > 0)) fail(field(path, "b"), "must differ from a");
   wall_spec w;
-  const in_json* t = find(j, "type");
-  if (!t || !t->is_string() || (*t != "half_plane" && *t != "segment"))
-    fail(field(path, "type"), "expected \"half_plane\" or \"segment\"");
-  w.segment = *t == "segment";
-  for (const char* key : {"a", "b"})
-    if (!find(j, key))
-      fail(field(path, key), "missing (a point [x, y]; grains lie left of a -> b)");
-  w.a = point(j["a"], field(path, "a"));
-  w.b = point(j["b"], field(path, "b"));
-  if (!((w.b - w.a).norm() > 0)) fail(field(path, "b"), "must differ from a");
-  if (const in_json* v = find(j, "velocity")) w.velocity = bounded_point(*v, field(path, "velocity"), max_speed);
-  if (const in_json* s = find(j, "servo")) {
-    if (find(j, "velocity"))
-      fail(field(path, "servo"), "a wall has either velocity or servo, not both");
-    w.servo = parse_servo(*s, field(path, "servo"));
-  }
-  if (const in_json* f = find(j, "friction"))
-    w.friction = number_in(*f, field(path, "friction"), 0, HUGE_VAL, ">= 0");
+  w.segment = in.type == wall_kind::segment;
+  w.a = in.a;
+  w.b = in.b;
+  w.velocity = in.velocity;
+  if (in.servo) w.servo = sbfdem::dem::servo_params<double>{in.servo->target_stress, in.servo->length, in.servo->gain, in.servo->max_speed};
+  if (in.friction) w.friction = *in.friction;
   return w;
 }
 
@@ -360,18 +390,24 @@ inline void parse_damping(const in_json& j, scene& s) {
   }
 }
 
+struct output_input {
+  std::optional<std::uint64_t> every;
+  std::optional<double> interval;
+  bool states = true;
+};
+
+template <class V>
+void describe(V& v, output_input& o) {
+  v.field("every", o.every, {"", sbfdem::interval::closed(1, 1e9), "steps between rows"});
+  v.field("interval", o.interval, {"s", sbfdem::interval::positive(), "or seconds between rows (default: 100 rows)"});
+  v.field("states", o.states, {"", sbfdem::interval::any(), "write states.csv"});
+}
+
 inline void parse_output(const in_json& j, scene& s) {
-  check_object(j, "output", {"every", "interval", "states"});
-  if (const in_json* e = find(j, "every")) s.output.every = count(*e, "output.every");
-  if (const in_json* i = find(j, "interval")) {
-    if (s.output.every)
-      fail("output.interval", "give either every (steps) or interval (s), not both");
-    s.output.interval = positive(*i, "output.interval");
-  }
-  if (const in_json* st = find(j, "states")) {
-    if (!st->is_boolean()) fail("output.states", "expected true or false");
-    s.output.states = st->get<bool>();
-  }
+  output_input in;
+  sbfdem::cli::reading::read_value(j, "output", in, field_info{});
+  if (in.every && in.interval) fail("output.interval", "give either every (steps) or interval (s), not both");
+  s.output = {in.every, in.interval, in.states};
 }
 
 // ---- the breakage block ---------------------------------------------------------------------

@@ -151,10 +151,10 @@ inline double read_number(const input_json& j, const std::string& where, const f
   return x;
 }
 
-inline point2<double> read_point(const input_json& j, const std::string& where) {
+// A point [x, y]; `info.range` applies to each coordinate.
+inline point2<double> read_point(const input_json& j, const std::string& where, const field_info& info) {
   if (!j.is_array() || j.size() != 2) refuse(where, "must be a point [x, y], got " + kind(j));
-  const field_info finite{};
-  return {read_number(j[0], where + "[0]", finite), read_number(j[1], where + "[1]", finite)};
+  return {read_number(j[0], where + "[0]", info), read_number(j[1], where + "[1]", info)};
 }
 
 // Reads the fields of one JSON object into a described struct; finish() refuses unknown keys.
@@ -230,7 +230,7 @@ void read_value(const input_json& j, const std::string& where, T& value, const f
     if (!j.is_string()) refuse(where, "must be a string, got " + kind(j));
     value = j.get<std::string>();
   } else if constexpr (std::is_same_v<T, point2<double>>) {
-    value = read_point(j, where);
+    value = read_point(j, where, info);
   } else if constexpr (is_vector<T>::value) {
     if (!j.is_array()) refuse(where, "must be an array [...], got " + kind(j));
     check_field_length(where, j.size(), info);
@@ -301,7 +301,7 @@ class field_lister {
     } else if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
       range = "";
     } else if constexpr (std::is_same_v<T, point2<double>>) {
-      range = "finite [x, y]";
+      range = "[x, y], each " + info.range.text();
     } else if constexpr (is_vector<T>::value) {
       range = items(info);
       if constexpr (!is_struct_vector<T>::value) {

@@ -17,7 +17,7 @@
 //       T: a floating-point or integral number, bool, std::string, point2<double>, or a
 //       std::vector of numbers, of point2<double> or of described structs (each item is
 //       described with the path name[i]), or a std::optional of one of these (absent: none).
-//       `info.range` applies to each number.
+//       `info.range` applies to each number (of a point: to each coordinate).
 //   v.choice(name, E& value, const choice_list<E>& names, const char* help)
 //       an enumeration written as one of the strings of `names`.
 //   v.object(name, Sub& sub)
@@ -145,7 +145,7 @@ class field_checker {
     } else if constexpr (detail::is_number_v<T>) {
       check_number(where, static_cast<double>(value), info);
     } else if constexpr (std::is_same_v<T, point2<double>>) {
-      check_point(where, value);
+      check_point(where, value, info);
     } else if constexpr (is_vector<T>::value) {
       check_length(where, value.size(), info);
       for (std::size_t i = 0; i < value.size(); ++i) {
@@ -153,7 +153,7 @@ class field_checker {
         if constexpr (detail::is_number_v<typename T::value_type>) {
           check_number(item, static_cast<double>(value[i]), info);
         } else if constexpr (std::is_same_v<typename T::value_type, point2<double>>) {
-          check_point(item, value[i]);
+          check_point(item, value[i], info);
         } else {
           field_checker inner(item);
           describe(inner, value[i]);
@@ -184,8 +184,9 @@ class field_checker {
   static void check_number(const std::string& where, double x, const field_info& info) {
     check_field_value(where, x, info);
   }
-  static void check_point(const std::string& where, const point2<double>& p) {
-    if (!p.allFinite()) throw invalid_parameter(where + ": must be a finite point [x, y]");
+  static void check_point(const std::string& where, const point2<double>& p, const field_info& info) {
+    check_number(where + "[0]", p.x(), info);
+    check_number(where + "[1]", p.y(), info);
   }
   static void check_length(const std::string& where, std::size_t n, const field_info& info) {
     check_field_length(where, n, info);
