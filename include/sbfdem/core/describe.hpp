@@ -128,7 +128,7 @@ inline void check_field_length(const std::string& where, std::size_t n, const fi
                           (info.max_items == std::numeric_limits<std::size_t>::max()
                                ? "at least " + std::to_string(info.min_items)
                                : std::to_string(info.min_items) + " to " + std::to_string(info.max_items)) +
-                          " items, got " + std::to_string(n));
+                          " values, got " + std::to_string(n));
 }
 
 // A visitor that refuses the first number outside its range, naming the dotted field:
