@@ -258,7 +258,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                         [](json& s) {
                           s["gravty"] = {0, -9.81};
                         }),
-                "gravty: unknown field");
+                "gravty: unknown field (did you mean 'gravity'?)");
   check_refused(refused("unknown_grain", [](json& s) { s["grains"][0]["colour"] = "red"; }),
                 "grains[0].colour: unknown field");
   check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }),
@@ -295,7 +295,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }),
                 "contact.law: expected one of \"area_penalty\", \"munjiza\", got \"hertz\"");
   check_refused(refused("other_law_field", [](json& s) { s["contact"]["penalty"] = 1e6; }),
-                "contact.penalty: unknown field (allowed: law, area_stiffness, tangential_stiffness");
+                "contact.penalty: unknown field (known: law, area_stiffness, tangential_stiffness");
   check_refused(refused("munjiza_penalty",
                         [](json& s) {
                           s["contact"] = {{"law", "munjiza"}, {"penalty", -1}};

@@ -5,6 +5,7 @@
 // (per-grain states at the cadence), DIR/walls.csv, DIR/breakage.csv (one row per breakage event)
 // and DIR/summary.json, and prints the summary. The scene format is documented in README.md
 // ("Scene runner").
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -61,17 +62,12 @@ inline std::string item(const std::string& path, std::size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }
 
-// An object whose keys are all in `allowed`.
+// An object whose keys are all in `allowed` (an unknown key names the nearest allowed one).
 inline void check_object(const in_json& j, const std::string& path, const std::vector<std::string>& allowed) {
   if (!j.is_object()) fail(path.empty() ? "scene" : path, "expected an object {...}");
   for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    std::string list;
-    for (const std::string& a : allowed) {
-      known = known || it.key() == a;
-      list += list.empty() ? a : ", " + a;
-    }
-    if (!known) fail(field(path, it.key()), "unknown field (allowed: " + list + ")");
+    if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end())
+      fail(field(path, it.key()), sbfdem::cli::reading::unknown_field_message(it.key(), allowed));
   }
 }
 
