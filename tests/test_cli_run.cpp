@@ -290,12 +290,12 @@ void check_refused(const cli_result& r, const std::string& message) {
 
 TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("vertex", [](json& s) { s["grains"][1]["vertices"][2] = {1.0}; }),
-                "grains[1].vertices[2]: expected [x, y]");
+                "grains[1].vertices[2]: must be a point [x, y], got an array");
   check_refused(refused("unknown_top",
                         [](json& s) {
                           s["gravty"] = {0, -9.81};
                         }),
-                "gravty: unknown field");
+                "gravty: unknown field (did you mean 'gravity'?)");
   check_refused(refused("unknown_grain", [](json& s) { s["grains"][0]["colour"] = "red"; }),
                 "grains[0].colour: unknown field");
   check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }),
@@ -303,12 +303,12 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("bad_density", [](json& s) { s["grains"][1]["density"] = -1; }),
                 "grains[1].density: must be > 0");
   check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
-                "grains[0].velocity: expected [x, y]");
+                "grains[0].velocity: must be a point [x, y], got a string");
   check_refused(refused("wall_type",
                         [](json& s) {
                           s["walls"] = {{{"type", "circle"}, {"a", {0, 0}}, {"b", {1, 0}}}};
                         }),
-                "walls[0].type: expected \"half_plane\" or \"segment\"");
+                "walls[0].type: must be one of \"half_plane\", \"segment\", got \"circle\"");
   check_refused(refused("wall_points",
                         [](json& s) {
                           s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {0, -3}}}};
@@ -332,7 +332,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }),
                 "contact.law: expected one of \"area_penalty\", \"munjiza\", got \"hertz\"");
   check_refused(refused("other_law_field", [](json& s) { s["contact"]["penalty"] = 1e6; }),
-                "contact.penalty: unknown field (allowed: law, area_stiffness, tangential_stiffness");
+                "contact.penalty: unknown field (known: law, area_stiffness, tangential_stiffness");
   check_refused(refused("munjiza_penalty",
                         [](json& s) {
                           s["contact"] = {{"law", "munjiza"}, {"penalty", -1}};
@@ -379,13 +379,13 @@ TEST_CASE("malformed breakage blocks are refused with a message naming the field
                         with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
                 "breakage.guards.min_area_fraction: must be in [0, 0.5)");
   check_refused(refused("br_interval", with({{"criterion", tensile}, {"check_interval", 0}})),
-                "breakage.check_interval: expected an integer >= 1");
+                "breakage.check_interval: must be an integer in [1, 1e+06], got 0");
   check_refused(refused("br_rule_ts", with({{"criterion", tensile}, {"time_step_rule", "shrink"}})),
                 "breakage.time_step_rule: expected \"refuse_split\"");
   check_refused(refused("br_plane", with({{"criterion", tensile}, {"material", {{"plane", "3d"}}}})),
                 "breakage.material.plane: expected \"stress\" or \"strain\"");
   check_refused(refused("br_order", with({{"criterion", tensile}, {"element_order", 11}})),
-                "breakage.element_order: expected an integer in [1, 10]");
+                "breakage.element_order: must be an integer in [1, 10], got 11");
 }
 
 TEST_CASE("invalid polygons are refused naming the grain") {
@@ -425,7 +425,7 @@ TEST_CASE("files that are not scenes are refused") {
   check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""),
                 (dir / "scene.json").string() + ": not valid JSON");
   check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""),
-                "cannot open scene file");
+                "cannot read the scene file");
   CHECK(sbfdem("run").status == 2);
   CHECK(sbfdem("run --help").status == 0);
 }

@@ -25,6 +25,8 @@ ex::biaxial_params small_test() {
   p.specimen.width = 0.16;
   p.specimen.height = 0.16;
   p.specimen.seed = 3;
+  p.specimen.initial_porosity = 0;       // dense, with slow servo walls, as this test was tuned
+  p.consolidation.max_wall_speed = 0.05;
   p.strain_rate = 2.0;
   p.target_axial_strain = 0.06;
   p.output.record_strain = 0.002;
@@ -124,13 +126,13 @@ TEST_CASE("lineage: a split's children know their parent; a plain removal and ad
 TEST_CASE("bad biaxial parameters are refused with the field's name") {
   ex::biaxial_params p = small_test();
   p.strain_rate = 0;
-  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be > 0 [1/s]", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be in (0, 1000] [1/s], got 0", sbfdem::invalid_parameter);
   p = small_test();
   p.size_cut = 0.02;
   CHECK_THROWS_AS(ex::validate(p), sbfdem::invalid_parameter);
   ex::breakage_settings b;
   b.cohesion = -1;
-  CHECK_THROWS_WITH_AS(ex::make_breakage_model(b, 0.002), "breakage.cohesion: must be > 0 [Pa]",
+  CHECK_THROWS_WITH_AS(ex::make_breakage_model(b, 0.002), "breakage.cohesion: must be in (0, 1e+12] [Pa], got -1",
                        sbfdem::invalid_parameter);
 }
 
