@@ -613,10 +613,22 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
   CHECK(has(msg({{0, 0}, {1, 0}, {0, 1}, {0, 0}}),
             "grain 7: vertex 0 (0, 0) coincides with vertex 3"));
   CHECK(has(msg({{0, 0}, {1, 1}, {2, 2}}), "grain 7: zero area"));
-  CHECK(has(msg({{0, 0}, {1, 1}, {1, 0}, {0, 1}}),
-            "grain 7: zero area"));  // bow tie: the lobes cancel
-  // Bow tie with unequal lobes: the reflex crossing is caught.
-  CHECK(has(msg({{0, 0}, {2, 2}, {2, 0}, {0, 1}}), "grain 7: vertex"));
+  // Bow tie: the lobes cancel (zero area), yet the vertices are not collinear: the crossing is named.
+  CHECK(msg({{0, 0}, {1, 1}, {1, 0}, {0, 1}}) ==
+        "grain 7: the boundary is self-intersecting: edge from vertex 0 to 1 crosses edge from vertex 2 to 3");
+  // Bow tie with unequal lobes (clockwise overall): the crossing, not the reflex vertex it makes.
+  CHECK(msg({{0, 0}, {2, 2}, {2, 0}, {0, 1}}) ==
+        "grain 7: the boundary is self-intersecting: edge from vertex 0 to 1 crosses edge from vertex 2 to 3");
+  // Scale first: a coordinate whose square overflows, or a polygon whose size underflows, is not
+  // reported as coincident vertices.
+  CHECK(has(msg({{0, 0}, {1e308, 0}, {0, 1}}),
+            "grain 7: vertex 1 (1e+308, 0) is too far out: coordinates must lie within +-7.23701e+75"));
+  CHECK(has(msg({{0, 0}, {0, 1}, {-1, -1e300}}), "grain 7: vertex 2 (-1, -1.0000000000000001e+300) is too far out"));
+  CHECK(has(msg({{0, 0}, {1e-300, 0}, {0, 1e-300}}),
+            "grain 7: the polygon is too small: its extent 1e-300 (largest coordinate difference) is below 1.95"));
+  // A clockwise ring is numbered as given: the reflex vertex is input vertex 1.
+  CHECK(has(msg({{0, 1}, {1, 0.5}, {2, 1}, {2, 0}, {0, 0}}),
+            "grain 7: vertex 1 (1, 0.5) makes a reflex turn (counter-clockwise in a clockwise ring)"));
   // Pentagram: five left turns, but the boundary winds twice.
   ring_t star;
   for (int i = 0; i < 5; ++i)
@@ -644,6 +656,20 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
               g::split(sq, g::line<double>{vec2(0, 0), vec2(1, 0)}, 0.0, std::nan(""));
             }),
             "snap >= 0"));
+}
+
+TEST_CASE("the representable range: coordinates up to 7e75, extents down to 2e-76") {
+  // The bounds: (2 max)^4 below the largest double, (min)^4 above the smallest normal one.
+  CHECK(g::max_coordinate<double>() == doctest::Approx(7.237e75).epsilon(1e-3));
+  CHECK(g::min_polygon_extent<double>() == doctest::Approx(1.954e-76).epsilon(1e-3));
+  // Right triangles with legs s at both ends: area s^2/2 and polar moment about the centroid
+  // s^4/18 (b h (b^2 + h^2) / 36 with b = h = s), to 1e-14 relative (shoelace rounding).
+  for (const double s : {5e75, 1e-75}) {
+    const g::polygon t({{0, 0}, {s, 0}, {0, s}}, "triangle");
+    CHECK(g::area(t) == doctest::Approx(s * s / 2).epsilon(1e-14));
+    CHECK(std::isfinite(g::polar_moment(t)));
+    CHECK(g::polar_moment(t) / (s * s) / (s * s) == doctest::Approx(1.0 / 18).epsilon(1e-14));
+  }
 }
 
 TEST_CASE("clockwise input is reversed, not rejected; tolerances scale with the polygon") {
