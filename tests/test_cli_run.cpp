@@ -364,6 +364,20 @@ TEST_CASE("invalid polygons are refused naming the grain") {
   CHECK(dart.output.find("vertex") != std::string::npos);  // the validator names the vertex
 }
 
+TEST_CASE("a run whose state is not finite stops with exit status 1 naming the grain, no summary") {
+  // omega = 1e160 rad/s on grain 1 (I = 1000/6 kg m^2/m): every coordinate finite, the kinetic
+  // energy I omega^2 / 2 overflows. Refused before the run (the field named) or stopped by the
+  // state check at the first output (step and quantity named); either way exit 1, no summary.json
+  // (refused() checks it) and never a summary with null in it.
+  const cli_result r = refused("spin", [](json& s) { s["grains"][1]["angular_velocity"] = 1e160; });
+  CHECK(r.status == 1);
+  INFO("output: " << r.output);
+  const bool by_reader = r.output.find("sbfdem run: grains[1].angular_velocity") != std::string::npos;
+  const bool by_state = r.output.find("sbfdem run: step 0 (t = 0 s): grain 1: kinetic energy is not finite (inf)") !=
+                        std::string::npos;
+  CHECK((by_reader || by_state));
+}
+
 TEST_CASE("scenes that would blow up are refused before they start") {
   check_refused(refused("time_step", [](json& s) { s["time_step"] = 0.05; }),
                 "time_step: time step 0.05 s exceeds the stable limit");

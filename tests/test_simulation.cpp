@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <string>
 #include <vector>
@@ -196,6 +197,52 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   CHECK(sim.stats().time_step_adjustments == 1);
   sim.params().time_step = -1;
   CHECK_THROWS_AS(sim.step(), sbfdem::invalid_parameter);
+}
+
+TEST_CASE("a stable-step limit that is NaN or zero is refused, never passed") {
+  // A NaN stiffness makes that grain's critical step NaN: before, the minimum skipped it and the
+  // guard passed; now it names the grain. An infinite one makes the limit 0.
+  for (const double k : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    sbfdem::simulation sim(soft_params());
+    sim.add_grain(rectangle({0, 0}, 0.5, 0.5), 1000.0);
+    sim.params().contact.law.area_stiffness = k;
+    CHECK_THROWS_WITH_AS(sim.step(),
+                         doctest::Contains(std::isnan(k) ? "the stable time step limit is nan s (set by grain 0)"
+                                                         : "the stable time step limit is 0 s (set by grain 0)"),
+                         sbfdem::numerical_error);
+  }
+}
+
+TEST_CASE("a non-finite state is refused naming the step, the grain or wall, and the quantity") {
+  sbfdem::simulation sim(soft_params());
+  sim.add_grain(rectangle({0, 0}, 0.5, 0.5), 1000.0);
+  const auto fast = sim.add_grain(rectangle({3, 0}, 0.5, 0.5), 1000.0);
+  sim.add_half_plane({-5, -1}, {5, -1});
+  sim.step();
+  CHECK_NOTHROW(sbfdem::check_finite_state(sim, 1));
+  // m = 1000 kg/m, v = 1e160 m/s: every coordinate finite, m v^2 / 2 = 5e322 overflows.
+  sim.set_velocity(fast, {1e160, 0}, 0);
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(sim, 1),
+                       "step 1 (t = 0.0002 s): grain 1: kinetic energy is not finite (inf); the run is stopped",
+                       sbfdem::numerical_error);
+  // Each quantity by name, on plain grain and wall records.
+  std::vector<dem::grain<double>> grains(1);
+  grains[0].id = 5;
+  grains[0].angular_velocity = std::nan("");
+  const std::vector<dem::wall<double>> none;
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, none, 7, 0.5),
+                       "step 7 (t = 0.5 s): grain 5: angular velocity is not finite (nan); the run is stopped",
+                       sbfdem::numerical_error);
+  grains[0].angular_velocity = 0;
+  grains[0].force = vec2(1, -std::numeric_limits<double>::infinity());
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, none, 7, 0.5), doctest::Contains("grain 5: force is not finite (-inf)"),
+                       sbfdem::numerical_error);
+  grains[0].force = vec2::Zero();
+  std::vector<dem::wall<double>> walls(1);
+  walls[0].id = 2;
+  walls[0].b = vec2(std::nan(""), 0);
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, walls, 7, 0.5), doctest::Contains("wall 2: end point is not finite (nan)"),
+                       sbfdem::numerical_error);
 }
 
 TEST_CASE("walls: prescribed velocity, reported force equals the contact forces, segment ends") {

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "finite_json.hpp"
 #include "hash_text.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
@@ -789,6 +790,7 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
     }
   }
   const auto write = [&](std::uint64_t step) {
+    sbfdem::check_finite_state(sim, step);  // nothing written from a non-finite state (exit 1)
     if (states) write_states(*states, sim, step);
     write_walls(walls, sim, step);
   };
@@ -804,6 +806,7 @@ json run_scene(const scene& s, const std::filesystem::path& out_dir,
   json summary = summary_json(sim, e0);
   if constexpr (!std::is_same_v<typename Traits::breakage_model, sbfdem::no_breakage>)
     summary["breakage"] = breakage_json(sim.breakage().stats(), area0, total_area(sim), log.get());
+  sbfdem::cli::require_finite_numbers(summary, "summary");
   std::ofstream(out_dir / "summary.json") << summary.dump(2) << "\n";
   return summary;
 }

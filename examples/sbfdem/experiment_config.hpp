@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "finite_json.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/io/progress.hpp"
 
@@ -187,6 +188,7 @@ json to_json(Config c) {
 }
 
 inline void write_json(const std::string& path, const json& j) {
+  require_finite_numbers(j, path);  // a summary never holds NaN (written as null)
   std::ofstream out(path);
   if (!out) throw error("cannot open '" + path + "' for writing");
   out << j.dump(2) << "\n";

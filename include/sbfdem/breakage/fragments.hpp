@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <sstream>
 #include <string>
 
 #include "sbfdem/breakage/grain.hpp"
@@ -35,10 +36,13 @@ struct fragment_guards {
   }
 
  private:
+  // `ok` is written so that NaN fails it.
   static void check(bool ok, const char* name, Scalar v) {
     if (!ok || !std::isfinite(v)) {
-      throw invalid_parameter(std::string("fragment_guards.") + name + " is out of range: " +
-                              std::to_string(v));
+      std::ostringstream s;
+      s.precision(6);
+      s << "fragment_guards." << name << " is out of range: " << v;
+      throw invalid_parameter(s.str());
     }
   }
 };

@@ -97,7 +97,7 @@ class stress_breakage {
       : criterion_(std::move(c)), split_rule_(std::move(r)), params_(std::move(p)) {
     if (params_.check_interval == 0) throw invalid_parameter("breakage check_interval must be >= 1");
     params_.guards.validate();
-    sbfem::validate(params_.material, "breakage material");
+    sbfem::validate(params_.material, "breakage.material");
   }
 
   const Criterion& criterion() const noexcept { return criterion_; }

@@ -59,6 +59,13 @@ struct weibull_strength {
       const Scalar u = static_cast<Scalar>(uniform_open01(seed, static_cast<std::uint64_t>(id)));
       f *= std::pow(-std::log(u), Scalar(1) / modulus);
     }
+    // A tiny modulus overflows the size effect or the draw (an infinite or zero factor, or their
+    // product NaN): refused, never a strength that no comparison can use.
+    if (!(f > 0) || !std::isfinite(f)) {
+      throw numerical_error("weibull_strength: grain " + std::to_string(id) + " of size " + std::to_string(size) +
+                            " m gets a strength factor that is not a positive finite number (modulus " +
+                            std::to_string(modulus) + " is too small for this size range)");
+    }
     return f;
   }
 };

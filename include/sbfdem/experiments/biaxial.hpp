@@ -273,6 +273,7 @@ class biaxial_test {
       cell_.servo({c::bottom, c::right, c::top, c::left}, cp.max_wall_speed);
       sim.step();
       if (n % cp.check_every) continue;
+      check_finite_state(sim, sim.stats().steps);  // a NaN stress error would never converge
       const double err = cell_.stress_error({c::bottom, c::right, c::top, c::left});
       const double ke = cell_.kinetic_ratio();
       if (progress_) {
@@ -308,6 +309,8 @@ class biaxial_test {
     std::size_t next_psd = 0;
     const double frame_strain = bp_.target_axial_strain / double(std::max<std::size_t>(1, bp_.output.vtk_frames));
     for (;;) {
+      // A non-finite state stops the run: its strain would never reach the target (a hang).
+      if (result_.shearing_steps % 20 == 0) check_finite_state(sim, sim.stats().steps);
       const double eps = axial_strain(h0_, cell_.height());
       const bool last = eps >= bp_.target_axial_strain;
       if (eps >= next_record || last) {

@@ -107,6 +107,8 @@ crush_result run_crush(const crush_params& c, typename Traits::breakage_model mo
       r.displacement_at_break = disp;
     }
     if (r.steps % c.record_every == 0 || last) {
+      // A non-finite state stops the run: its displacement would never reach the target (a hang).
+      check_finite_state(sim, sim.stats().steps);
       r.records.push_back(rec);
       if (csv) csv->row(rec.row());
     }

@@ -21,28 +21,31 @@ struct material {
 };
 
 namespace detail {
+// "material.youngs_modulus: must be finite and > 0, got -1" (the dotted name of the field checks
+// of core/describe.hpp).
 [[noreturn]] inline void bad_material(std::string_view label, std::string_view field, double value,
                                       std::string_view rule) {
   std::ostringstream s;
   s.precision(17);
-  s << label << ": material " << field << " = " << value << " is invalid (" << rule << ")";
+  s << label << "." << field << ": must be " << rule << ", got " << value;
   throw invalid_parameter(s.str());
 }
 }  // namespace detail
 
-// Throws invalid_parameter naming `label` and the offending field.
+// Throws invalid_parameter naming `label` and the offending field. Every comparison is written so
+// that NaN fails it.
 inline void validate(const material& m, std::string_view label = "material") {
   if (!std::isfinite(m.youngs_modulus) || !(m.youngs_modulus > 0.0)) {
-    detail::bad_material(label, "youngs_modulus", m.youngs_modulus, "must be finite and > 0");
+    detail::bad_material(label, "youngs_modulus", m.youngs_modulus, "finite and > 0 [Pa]");
   }
-  if (!std::isfinite(m.poisson_ratio) || !(m.poisson_ratio > -1.0) || !(m.poisson_ratio < 0.5)) {
-    detail::bad_material(label, "poisson_ratio", m.poisson_ratio, "must satisfy -1 < nu < 0.5");
+  if (!(m.poisson_ratio > -1.0) || !(m.poisson_ratio < 0.5)) {
+    detail::bad_material(label, "poisson_ratio", m.poisson_ratio, "in (-1, 0.5)");
   }
   if (!std::isfinite(m.density) || !(m.density >= 0.0)) {
-    detail::bad_material(label, "density", m.density, "must be finite and >= 0");
+    detail::bad_material(label, "density", m.density, "finite and >= 0 [kg/m^3]");
   }
   if (m.condition != plane::stress && m.condition != plane::strain) {
-    throw invalid_parameter(std::string(label) + ": material condition is neither plane stress nor strain");
+    throw invalid_parameter(std::string(label) + ".condition: neither plane stress nor plane strain");
   }
 }
 

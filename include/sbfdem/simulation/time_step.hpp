@@ -36,6 +36,10 @@ class time_step_guard {
     std::pair<S, dem::grain_id> best{std::numeric_limits<S>::infinity(), 0};
     for (const dem::grain<S>& g : grains) {
       const S t = critical_step(g, c);
+      if (std::isnan(t)) {  // kept, so that check() refuses it naming the grain
+        best = {t, g.id};
+        break;
+      }
       if (t < best.first) best = {t, g.id};
     }
     critical_ = best;
@@ -57,7 +61,12 @@ class time_step_guard {
       throw invalid_parameter("time_step_safety must be positive and finite, got " + num(p.time_step_safety));
     const auto [crit, who] = critical(grains, p.contact);
     const S limit = p.time_step_safety * crit;
-    if (!(p.time_step > limit)) return false;
+    // Written so that a NaN limit (a mass or stiffness that over- or underflowed) refuses.
+    if (p.time_step <= limit) return false;
+    if (!(limit > 0)) {
+      throw numerical_error("the stable time step limit is " + num(limit) + " s (set by grain " + std::to_string(who) +
+                            "): its mass or the contact stiffness is out of the representable range");
+    }
     if (p.auto_time_step) {
       p.time_step = limit;
       return true;
