@@ -11,6 +11,7 @@ option(SBFDEM_BUILD_BENCHMARKS "Build the sbfdem benchmarks (needs Google Benchm
 option(SBFDEM_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(SBFDEM_HEADER_CHECKS "With the tests: compile every public header alone, and a link test" ${PROJECT_IS_TOP_LEVEL})
 option(SBFDEM_PACKAGE_TESTS "With the tests: build consumer projects against an installed copy and with add_subdirectory" ${PROJECT_IS_TOP_LEVEL})
+option(SBFDEM_FUZZ "With the tests and examples: the libFuzzer targets of the readers (clang++ only; tests/fuzz/README.md)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -35,4 +35,7 @@ foreach(slow IN ITEMS sbfem experiments_biaxial breakage_model)
   endif()
 endforeach()
 
+# The readers' fuzz targets and the replay of their seed corpus (tests/fuzz/README.md).
+add_subdirectory(fuzz)
+
 include(package_tests.cmake OPTIONAL)

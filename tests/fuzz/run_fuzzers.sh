@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Bounded fuzzing of the readers: runs each libFuzzer target (built with SBFDEM_FUZZ=ON, see
+# README.md here) for SECONDS, one after the other, from the seed corpus, and fails on the first
+# crash, hang (an input slower than 10 s), leak, sanitizer report, or an allocation above 2 GB.
+#
+#   tests/fuzz/run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]
+#
+# New corpus entries and crash inputs go to WORK_DIR (default BUILD_DIR/fuzz-work, never the
+# source tree); each target's executions and coverage are printed at the end.
+set -euo pipefail
+build=${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
+seconds=${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
+work=${3:-$build/fuzz-work}
+shift $(( $# < 3 ? $# : 3 ))
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(run element biaxial crush)
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+summary=()
+for t in "${targets[@]}"; do
+  mkdir -p "$work/$t"
+  # The seeds, without the findings the readers do not meet yet ("pending" in expected.tsv: an
+  # unbounded allocation there would stop the run before it starts).
+  rm -rf "$work/seeds-$t" && mkdir -p "$work/seeds-$t"
+  cp "$here/corpus/$t"/* "$work/seeds-$t/"
+  awk -F'\t' -v t="$t/" '$4 == "pending" && index($1, t) == 1 {print substr($1, length(t) + 1)}' \
+    "$here/corpus/expected.tsv" | while read -r f; do rm -f "$work/seeds-$t/$f"; done
+  log="$work/$t.log"
+  echo "=== fuzz_$t for $seconds s (log: $log)"
+  status=0
+  "$build/tests/fuzz/fuzz_$t" "$work/$t" "$work/seeds-$t" -dict="$here/json.dict" \
+    -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$work/$t-" >"$log" 2>&1 || status=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 || true)
+  summary+=("$(printf '%-8s %12s executions  %-10s exit %d' "$t" "${execs:-?}" "$cov" "$status")")
+  if [ "$status" -ne 0 ]; then
+    tail -n 60 "$log" >&2
+    echo "fuzz_$t failed (exit $status); the input is in $work/$t-*" >&2
+    printf '%s\n' "${summary[@]}"
+    exit 1
+  fi
+done
+printf '%s\n' "${summary[@]}"
