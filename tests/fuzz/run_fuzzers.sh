@@ -6,7 +6,9 @@
 #   tests/fuzz/run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]
 #
 # New corpus entries and crash inputs go to WORK_DIR (default BUILD_DIR/fuzz-work, never the
-# source tree); each target's executions and coverage are printed at the end.
+# source tree); each target's executions and coverage are printed at the end. With
+# FUZZ_KEEP_GOING=1 a target runs on after a crash, hang or out-of-memory (libFuzzer's fork mode,
+# one worker), collecting every crash input, for long campaigns; it still exits 1 if any was found.
 set -euo pipefail
 build=${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
 seconds=${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
@@ -27,10 +29,17 @@ for t in "${targets[@]}"; do
   log="$work/$t.log"
   echo "=== fuzz_$t for $seconds s (log: $log)"
   status=0
-  "$build/tests/fuzz/fuzz_$t" "$work/$t" "$work/seeds-$t" -dict="$here/json.dict" \
+  keep_going=()
+  [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && keep_going=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
+  "$build/tests/fuzz/fuzz_$t" "$work/$t" "$work/seeds-$t" -dict="$here/json.dict" "${keep_going[@]}" \
     -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$work/$t-" >"$log" 2>&1 || status=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  if [ ${#keep_going[@]} -gt 0 ]; then  # fork mode: "#<executions>: cov: ... crash: a/b/c ..."
+    execs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -n 1)
+    found=$(find "$work" -maxdepth 1 -name "$t-*" -type f | wc -l)
+    [ "$found" -eq 0 ] || status=1
+  fi
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 || true)
   summary+=("$(printf '%-8s %12s executions  %-10s exit %d' "$t" "${execs:-?}" "$cov" "$status")")
   if [ "$status" -ne 0 ]; then
