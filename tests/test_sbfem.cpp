@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <complex>
 #include <random>
 #include <vector>
@@ -184,8 +185,9 @@ TEST_CASE("material: elasticity matrices and validation naming the field") {
   CHECK(dn(1, 0) == doctest::Approx(0.25 * cn).epsilon(1e-15));
   CHECK(dn(2, 2) == doctest::Approx(0.25 * cn).epsilon(1e-15));
   CHECK_THROWS_WITH_AS(validate({0.0, 0.2, 1.0, plane::stress}, "grain 7"),
-                       doctest::Contains("grain 7: material youngs_modulus"), invalid_parameter);
-  CHECK_THROWS_WITH_AS(validate({1.0, 0.5, 1.0, plane::stress}), doctest::Contains("poisson_ratio"), invalid_parameter);
+                       "grain 7: material youngs_modulus must be finite and > 0 [Pa], got 0", invalid_parameter);
+  CHECK_THROWS_WITH_AS(validate({1.0, 0.5, 1.0, plane::stress}), "material.poisson_ratio: must be in (-1, 0.5), got 0.5",
+                       invalid_parameter);
   CHECK_THROWS_WITH_AS(validate({1.0, -1.0, 1.0, plane::stress}), doctest::Contains("poisson_ratio"), invalid_parameter);
   CHECK_THROWS_WITH_AS(validate({1.0, 0.2, -1.0, plane::stress}), doctest::Contains("density"), invalid_parameter);
   CHECK_THROWS_WITH_AS(validate({std::nan(""), 0.2, 1.0, plane::stress}), doctest::Contains("youngs_modulus"),
@@ -483,6 +485,20 @@ TEST_CASE("quasi-static solve: equilibrated loads, d'Alembert loads, residual re
   CHECK(el.body_load(vec2(0, -9.81)).sum() == doctest::Approx(-9.81 * mass).epsilon(1e-12));
   CHECK_THROWS_WITH_AS(quasi_static_solve(el, VectorXd::Zero(3)), doctest::Contains("expected 32 values"),
                        invalid_parameter);
+  // Loads near the largest double: the residual is formed in units of the largest load, so an
+  // unbalanced one is refused (its norms overflowed to inf / inf = NaN, which passed), a balanced
+  // one keeps its relative residual, and a solution that overflows (E = 1 Pa) is refused.
+  const VectorXd huge_g = 1e300 * g;  // its squared norms overflow, the solution does not
+  CHECK(quasi_static_solve(el, huge_g).relative_residual == doctest::Approx(rg.relative_residual).epsilon(1e-14));
+  CHECK_THROWS_WITH_AS(quasi_static_solve(el, huge_g, {}, true), doctest::Contains("not self-equilibrated"),
+                       invalid_parameter);
+  const VectorXd huge_f = 1e308 * f;
+  CHECK_THROWS_WITH_AS(quasi_static_solve(el, huge_f, {}, true), doctest::Contains("the displacements or stresses overflow"),
+                       sbfdem::numerical_error);
+  rigid_acceleration push;
+  push.linear = vec2(-1e300, 0);  // its d'Alembert load, added to the largest double, overflows
+  CHECK_THROWS_WITH_AS(quasi_static_solve(el, std::numeric_limits<double>::max() * VectorXd::Ones(el.dof_count()), push),
+                       "quasi_static_solve: the nodal forces plus the d'Alembert load overflow", invalid_parameter);
 }
 
 TEST_CASE("higher-order nodal loads of a point force use the shape functions") {

@@ -21,13 +21,18 @@ struct material {
 };
 
 namespace detail {
-// "material.youngs_modulus: must be finite and > 0, got -1" (the dotted name of the field checks
-// of core/describe.hpp).
+// A label that is a dotted path names the field as core/describe.hpp does
+// ("breakage.material.youngs_modulus: must be finite and > 0 [Pa], got -1"); any other label
+// ("grain 7") is followed by the field ("grain 7: material youngs_modulus must be ...").
 [[noreturn]] inline void bad_material(std::string_view label, std::string_view field, double value,
                                       std::string_view rule) {
   std::ostringstream s;
   s.precision(17);
-  s << label << "." << field << ": must be " << rule << ", got " << value;
+  if (label.find(' ') == std::string_view::npos)
+    s << label << "." << field << ": must be ";
+  else
+    s << label << ": material " << field << " must be ";
+  s << rule << ", got " << value;
   throw invalid_parameter(s.str());
 }
 }  // namespace detail

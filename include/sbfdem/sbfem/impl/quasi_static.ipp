@@ -81,13 +81,23 @@ SBFDEM_KERNEL_DEF quasi_static_result quasi_static_solve(const s_element& el, co
                                               double tolerance) {
   detail::check_displacements(el, forces, "quasi_static_solve: nodal forces");
   const Eigen::VectorXd f = forces + inertia_load(el, acc);
+  if (!f.allFinite()) {
+    throw invalid_parameter("quasi_static_solve: the nodal forces plus the d'Alembert load overflow");
+  }
+  // The residual in units of the largest load component, a power of two (an exact scaling), so
+  // that neither the norms nor the net moment overflow: the relative residual is scale-free.
+  const double largest = f.size() > 0 ? f.cwiseAbs().maxCoeff() : 0.0;
+  const double unit = largest > 0.0 ? std::ldexp(1.0, std::ilogb(largest)) : 1.0;
+  const Eigen::VectorXd g = f / unit;
+  const Eigen::Vector3d net = net_load(el, g);
   quasi_static_result r;
-  r.residual = net_load(el, f);
+  r.residual = net * unit;
   double scale = 0.0;
-  for (Eigen::Index i = 0; i < f.size() / 2; ++i) scale += f.segment<2>(2 * i).norm();
-  const Eigen::Vector3d res(r.residual(0), r.residual(1), r.residual(2) / (0.5 * el.size()));
+  for (Eigen::Index i = 0; i < g.size() / 2; ++i) scale += g.segment<2>(2 * i).norm();
+  const Eigen::Vector3d res(net(0), net(1), net(2) / (0.5 * el.size()));
   r.relative_residual = scale > 0.0 ? res.norm() / scale : 0.0;
-  if (strict && r.relative_residual > tolerance) {
+  // Written so that a NaN residual refuses.
+  if (strict && !(r.relative_residual <= tolerance)) {
     std::ostringstream s;
     s << "quasi_static_solve: the load is not self-equilibrated: net force (" << r.residual(0) << ", "
       << r.residual(1) << "), net moment " << r.residual(2) << " (relative residual " << r.relative_residual
@@ -96,6 +106,12 @@ SBFDEM_KERNEL_DEF quasi_static_result quasi_static_solve(const s_element& el, co
   }
   r.displacements = el.flexibility() * f;
   r.centre_stress = el.centre_stress_per_force() * f;
+  if (!r.displacements.allFinite() || !r.centre_stress.allFinite()) {
+    std::ostringstream s;
+    s << "quasi_static_solve: the displacements or stresses overflow (largest load component " << largest
+      << " on an element of size " << el.size() << ")";
+    throw numerical_error(s.str());
+  }
   r.average_stress = average_stress(el, r.displacements);
   return r;
 }
