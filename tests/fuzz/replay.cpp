@@ -8,7 +8,8 @@
 //
 // expected.tsv: one line per file, "<command>/<file>\taccepted" or
 // "<command>/<file>\trefused\t<text the message must contain>", optionally followed by
-// "\tpending" for a finding the readers do not meet yet (reported, not failed); '#' starts a
+// "\tpending" for an outcome the readers do not give yet (reported, not failed; an accepted line
+// then reads "accepted\t-\tpending"); '#' starts a
 // comment. Every finding-* file needs a line. Fails (exit 1) when a reader lets a foreign exception
 // escape (bad input must be refused with a library error), when an outcome differs from its line,
 // or when a line names no file. A crash or a hang fails the test by itself; the address space is

@@ -20,11 +20,11 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 summary=()
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
-  # The seeds, without the findings the readers do not meet yet ("pending" in expected.tsv: an
-  # unbounded allocation there would stop the run before it starts).
+  # The seeds, without the findings the readers do not meet yet ("pending" finding-* lines of
+  # expected.tsv: an unbounded allocation there would stop the run before it starts).
   rm -rf "$work/seeds-$t" && mkdir -p "$work/seeds-$t"
   cp "$here/corpus/$t"/* "$work/seeds-$t/"
-  awk -F'\t' -v t="$t/" '$4 == "pending" && index($1, t) == 1 {print substr($1, length(t) + 1)}' \
+  awk -F'\t' -v t="$t/" '$4 == "pending" && index($1, t "finding-") == 1 {print substr($1, length(t) + 1)}' \
     "$here/corpus/expected.tsv" | while read -r f; do rm -f "$work/seeds-$t/$f"; done
   log="$work/$t.log"
   echo "=== fuzz_$t for $seconds s (log: $log)"
