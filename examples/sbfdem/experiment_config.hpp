@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "finite_json.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/io/progress.hpp"
 
@@ -88,6 +89,7 @@ void write_config(const std::string& path, const Config& c) {
 }
 
 inline void write_json(const std::string& path, const json& j) {
+  require_finite_numbers(j, path);  // a summary never holds NaN (written as null)
   std::ofstream out(path);
   if (!out) throw error("cannot open '" + path + "' for writing");
   out << j.dump(2) << "\n";

@@ -144,6 +144,8 @@ class biaxial_test {
     cadence rows(bp_.output.record_strain), frames(target / double(std::max<std::size_t>(1, bp_.output.vtk_frames)));
     std::size_t next_psd = 0;
     for (;;) {
+      // A non-finite state stops the run: its strain would never reach the target (a hang).
+      if (result_.shearing_steps % 20 == 0) check_finite_state(sim, sim.stats().steps);
       const double eps = cell_.axial_strain();
       const bool last = eps >= target;
       if (rows.due(eps, last)) out_.timed([&] { record(eps); });

@@ -112,6 +112,8 @@ class crush_test {
         r_.displacement_at_break = disp;
       }
       if (rows.due(double(r_.steps), last)) {
+        // A non-finite state stops the run: its displacement would never reach the target (a hang).
+        check_finite_state(sim_, sim_.stats().steps);
         r_.records.push_back(rec);
         out_.row(rec.row());
       }

@@ -139,6 +139,7 @@ class rectangular_cell {
       servo(sides, target, sp.max_speed);
       sim_.step();
       if (n % sp.check_every) continue;
+      check_finite_state(sim_, sim_.stats().steps);  // a NaN stress error would never settle (a hang)
       const double err = stress_error(sides, target);
       const double ke = kinetic_ratio();
       on_check(err, ke);

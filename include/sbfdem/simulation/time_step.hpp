@@ -39,6 +39,10 @@ class time_step_guard {
     std::pair<S, dem::grain_id> best{std::numeric_limits<S>::infinity(), 0};
     for (const dem::grain<S>& g : grains) {
       const S t = critical_step(g, c);
+      if (std::isnan(t)) {  // kept, so that limit() refuses it naming the grain
+        best = {t, g.id};
+        break;
+      }
       if (t < best.first) best = {t, g.id};
     }
     critical_ = best;
@@ -50,11 +54,18 @@ class time_step_guard {
   // Grains were added or removed.
   void invalidate() noexcept { valid_ = false; }
 
-  // time_step_safety x the critical step (infinite without grains).
+  // time_step_safety x the critical step (infinite without grains). A limit that is NaN or zero (a
+  // mass or stiffness that over- or underflowed) is refused naming the grain, never passed.
   template <class Params>
   S limit(const Params& p, const std::vector<dem::grain<S>>& grains) const {
     check_safety(p);
-    return S(p.time_step_safety) * critical(grains, p.contact).first;
+    const auto [crit, who] = critical(grains, p.contact);
+    const S lim = S(p.time_step_safety) * crit;
+    if (!(lim > 0)) {
+      throw numerical_error("the stable time step limit is " + num(lim) + " s (set by grain " + std::to_string(who) +
+                            "): its mass or the contact stiffness is out of the representable range");
+    }
+    return lim;
   }
 
   // Before a step. The stable step (auto_time_step): Δt becomes the limit. A fixed Δt above the
