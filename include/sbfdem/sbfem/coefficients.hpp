@@ -13,6 +13,7 @@
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
+#include "sbfdem/sbfem/edge_divisions.hpp"
 #include "sbfdem/sbfem/line_element.hpp"
 
 namespace sbfdem::sbfem {
@@ -74,22 +75,29 @@ inline void check_scaling_centre(const geometry::polygon& poly, const vec2& cent
 
 }  // namespace detail
 
-// Nodes counter-clockwise: for each polygon edge, `per_edge` elements of order `order`.
-inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec2& centre,
-                                        int order, int per_edge) {
-  boundary_mesh mesh{{}, {}, line_shape(order)};
+// Nodes counter-clockwise: for each polygon edge, the elements of `layout` between its breakpoints,
+// with the interior nodes of each at its Gauss-Lobatto points.
+inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec2& centre, const edge_layout& layout) {
+  boundary_mesh mesh{{}, {}, line_shape(layout.order)};
   const Eigen::VectorXd& eta = mesh.shape.nodes();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const vec2 a = poly.vertex(i) - centre, b = poly.vertex(i + 1) - centre;
-    for (int s = 0; s < per_edge; ++s) {
-      for (int j = 0; j < order; ++j) {
-        const double t = (s + 0.5 * (1.0 + eta(j))) / per_edge;
-        mesh.nodes.push_back(a + t * (b - a));
+    const std::vector<double>& t = layout.breaks[i];
+    for (std::size_t s = 0; s + 1 < t.size(); ++s) {
+      for (int j = 0; j < layout.order; ++j) {
+        const double u = t[s] + 0.5 * (1.0 + eta(j)) * (t[s + 1] - t[s]);
+        mesh.nodes.push_back(a + u * (b - a));
       }
       mesh.element_edge.push_back(static_cast<int>(i));
     }
   }
   return mesh;
+}
+
+// For each polygon edge, `per_edge` equal elements of order `order`.
+inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec2& centre,
+                                        int order, int per_edge) {
+  return make_boundary_mesh(poly, centre, edge_layout{order, std::vector<std::vector<double>>(poly.size(), uniform_breaks(per_edge))});
 }
 
 // Strain-displacement matrices of one element at eta: B1 = b1 N, B2 = b2 N_eta, with |J|

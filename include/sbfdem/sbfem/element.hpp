@@ -21,6 +21,7 @@
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/coefficients.hpp"
 #include "sbfdem/sbfem/decomposition.hpp"
+#include "sbfdem/sbfem/edge_divisions.hpp"
 #include "sbfdem/sbfem/line_element.hpp"
 #include "sbfdem/sbfem/material.hpp"
 
@@ -46,13 +47,14 @@ class s_element;
 
 namespace detail {
 // The body of make_element (impl/element.ipp), for a validated discretisation.
-SBFDEM_KERNEL s_element build_element(const geometry::polygon& poly, const material& mat, int order,
-                                    int elements_per_edge, requested_strategy requested,
+SBFDEM_KERNEL s_element build_element(const geometry::polygon& poly, const material& mat,
+                                    const edge_layout& layout, requested_strategy requested,
                                     double max_condition, const std::optional<vec2>& centre,
                                     const element_options& opt);
 }  // namespace detail
 
-// Builds the S-element of a convex polygon. The scaling centre is the centroid unless given.
+// Builds the S-element of a convex polygon with any division policy (line_element.hpp,
+// edge_divisions.hpp). The scaling centre is the centroid unless given.
 // Throws invalid_parameter (material, discretisation), invalid_polygon (an edge that does not see
 // the centre) or numerical_error (an untrustworthy decomposition).
 template <class Discretisation = linear_edges, class Strategy = automatic_decomposition>
@@ -126,7 +128,7 @@ class s_element {
   SBFDEM_KERNEL Eigen::VectorXd body_load(const vec2& g) const;
 
  private:
-  SBFDEM_KERNEL_FRIEND s_element detail::build_element(const geometry::polygon&, const material&, int, int,
+  SBFDEM_KERNEL_FRIEND s_element detail::build_element(const geometry::polygon&, const material&, const edge_layout&,
                                          detail::requested_strategy, double,
                                          const std::optional<vec2>&, const element_options&);
 
@@ -166,15 +168,15 @@ s_element make_element(const geometry::polygon& poly, const material& mat, const
                     std::is_same_v<Strategy, automatic_decomposition>,
                 "make_element: the strategy must be eigen_decomposition, schur_decomposition or "
                 "automatic_decomposition");
-  validate_discretisation(disc);
+  if (poly.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
+  const edge_layout layout = layout_of(disc, poly);
   if constexpr (std::is_same_v<Strategy, automatic_decomposition>) {
-    return detail::build_element(poly, mat, disc.order(), disc.elements_per_edge,
-                                 detail::requested_strategy::automatic, strat.max_condition, centre, opt);
+    return detail::build_element(poly, mat, layout, detail::requested_strategy::automatic, strat.max_condition, centre, opt);
   } else {
     const detail::requested_strategy r = std::is_same_v<Strategy, eigen_decomposition>
                                              ? detail::requested_strategy::eigen
                                              : detail::requested_strategy::schur;
-    return detail::build_element(poly, mat, disc.order(), disc.elements_per_edge, r, 0.0, centre, opt);
+    return detail::build_element(poly, mat, layout, r, 0.0, centre, opt);
   }
 }
 

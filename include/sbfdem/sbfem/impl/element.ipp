@@ -135,8 +135,8 @@ SBFDEM_KERNEL double basis_condition(const Eigen::MatrixXd& wu, const Eigen::Mat
 }
 
 
-SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const material& mat, int order,
-                                    int elements_per_edge, requested_strategy requested,
+SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const material& mat,
+                                    const edge_layout& layout, requested_strategy requested,
                                     double max_condition, const std::optional<vec2>& centre,
                                     const element_options& opt) {
   validate(mat, opt.label);
@@ -147,7 +147,7 @@ SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const m
     throw invalid_parameter(std::string(opt.label) + ": the scaling centre is not finite");
   }
   check_scaling_centre(poly, el.centre_, opt.min_centre_distance, opt.label);
-  el.mesh_ = make_boundary_mesh(poly, el.centre_, order, elements_per_edge);
+  el.mesh_ = make_boundary_mesh(poly, el.centre_, layout);
   el.material_ = mat;
   el.d_ = elasticity_matrix(mat);
   el.area_ = geometry::area(poly);
