@@ -1,10 +1,12 @@
 // Breakage costs (benchmarks/RESULTS.md, section "Breakage"):
-//  - BM_step/<k>: one DEM step of a packed box of 400 heptagons, without breakage (k = 0) and with
-//    stress checks every k steps (strength too high to break, so the scenes stay identical);
+//  - BM_step/<k>/<d>: one DEM step of a packed box of 400 heptagons, without breakage (k = 0) and
+//    with stress checks every k steps (strength too high to break, so the scenes stay identical),
+//    with the default S-elements (d = 0: corner-graded cubic, issue 11) or the old default (d = 1:
+//    one linear element per edge);
 //  - BM_breakage_event: one split (fragments + replace_grain with contact hand-over) plus the two
 //    children's S-elements;
 //  - after the benchmarks, a crushing run (the test's 10 x 10 box, >= 1000 events) timed by stage,
-//    printed as a table and as CSV.
+//    printed as a table and as CSV (skipped with --no-crushing).
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "sbfdem/breakage/criteria.hpp"
@@ -87,6 +90,7 @@ void BM_step(benchmark::State& state) {
   const auto k = static_cast<std::size_t>(state.range(0));
   b::model_params mp = b::default_model_params();
   mp.check_interval = k == 0 ? 1 : k;
+  if (state.range(1) == 1) mp.discretisation = {b::grain_discretisation::rule::uniform, 1, 1};
   if (k == 0) {
     sbfdem::basic_simulation<rigid_traits> sim(box_params());
     packed_box(sim);
@@ -99,15 +103,25 @@ void BM_step(benchmark::State& state) {
     packed_box(sim);
     const auto before = sim.breakage().stats().stress_evaluations;
     for (auto _ : state) sim.step();
+    state.counters["elements"] = double(sim.breakage().stats().elements_built);
     state.counters["stresses/step"] =
         double(sim.breakage().stats().stress_evaluations - before) / double(state.iterations());
     state.counters["contacts"] = double(sim.contacts().size());
   }
 }
-BENCHMARK(BM_step)->Arg(0)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_step)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({10, 0})
+    ->Args({100, 0})
+    ->Args({1, 1})
+    ->Args({10, 1})
+    ->Args({100, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // One breakage event in the packed box: fragments along a line through the centroid, the split
-// with contact hand-over (replace_grain), and the S-elements of both children.
+// with contact hand-over (replace_grain), and the S-elements of both children (the breakage
+// model's default discretisation; 60 iterations since issue 11, 300 before).
 void BM_breakage_event(benchmark::State& state) {
   sbfdem::basic_simulation<rigid_traits> sim(box_params());
   packed_box(sim);
@@ -125,13 +139,14 @@ void BM_breakage_event(benchmark::State& state) {
     if (!f) continue;
     const auto children = sim.replace_grain(id, {f.children[0], f.children[1]});
     for (const auto c : children) {
-      benchmark::DoNotOptimize(b::make_stress_element(sbfdem::sbfem::make_element(sim.grain(c).body_shape, mat)));
+      benchmark::DoNotOptimize(
+          b::make_stress_element(b::make_grain_element(sim.grain(c).body_shape, mat, b::grain_discretisation{})));
     }
     ++splits;
   }
   state.counters["splits"] = double(splits);
 }
-BENCHMARK(BM_breakage_event)->Iterations(300)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_breakage_event)->Iterations(60)->Unit(benchmark::kMicrosecond);
 
 // The crushing run of tests/test_breakage_model.cpp, timed by stage.
 void crushing_by_stage() {
@@ -168,10 +183,19 @@ void crushing_by_stage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool crushing = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--no-crushing") {
+      crushing = false;
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      break;
+    }
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  crushing_by_stage();
+  if (crushing) crushing_by_stage();
   return 0;
 }

@@ -35,10 +35,11 @@ struct breakage_traits : sbfdem::default_traits<> {
 };
 
 // sigma_xx at the centre per unit load pair +-F along y at the two given boundary points, from the
-// polygon's own S-element (the "centre-stress factor" the prediction uses).
+// polygon's own S-element with the breakage model's default discretisation (the "centre-stress factor"
+// the prediction uses).
 sbfdem::voigt3<double> centre_stress_per_unit_load(const g::polygon& p, const vec2& top, const vec2& bottom) {
-  const b::stress_element e = b::make_stress_element(
-      sbfdem::sbfem::make_element(p, sbfdem::sbfem::material{70e9, 0.25, 2650, sbfdem::sbfem::plane::stress}));
+  const b::stress_element e = b::make_stress_element(b::make_grain_element(
+      p, sbfdem::sbfem::material{70e9, 0.25, 2650, sbfdem::sbfem::plane::stress}, b::default_model_params().discretisation));
   const vec2 c = g::centroid(p);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
   b::add_point_load(e.element.mesh(), top - c, vec2(0, -1), f, 0);

@@ -1,5 +1,5 @@
-// Grain stress from contact forces through an S-element: consistent nodal loads, d'Alembert load,
-// centre stress from the precomputed map against the element's own displacement solution, and the
+// Grain stress from contact forces through an S-element: the default discretisation's centre stress
+// against independent FEM values (docs/reference-values.md R1, R2), d'Alembert load, and the
 // average stress against the Love formula of the contact forces.
 #include <doctest/doctest.h>
 
@@ -41,22 +41,54 @@ voigt3<double> centre_stress_by_displacements(const b::stress_element& e, const 
   const Eigen::VectorXd u = e.element.flexibility() * f;
   return e.element.elasticity() * (e.element.centre_strain_map() * u);
 }
+
+// Centre stress of a diametral pair of unit forces through the breakage model's default S-element
+// and load mapping (make_grain_element, add_point_load), for the polygon scaled by `scale` and
+// moved by `shift`; the loads are given for the unscaled polygon.
+voigt3<double> default_centre_stress(const sbfdem::geometry::polygon& unit, double scale, const vec2& shift,
+                                     const vec2& a, const vec2& fa) {
+  std::vector<vec2> v;
+  for (const vec2& x : unit) v.push_back(scale * x + shift);
+  const sbfdem::geometry::polygon poly(v);
+  const b::stress_element e = b::make_stress_element(
+      b::make_grain_element(poly, s::material{1.0, 0.25, 1.0, s::plane::stress}, b::grain_discretisation{}));
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
+  const vec2 c = e.element.scaling_centre();
+  b::add_point_load(e.element.mesh(), scale * a + shift - c, fa, f, 0);
+  b::add_point_load(e.element.mesh(), -scale * a + shift - c, -fa, f, 0);
+  b::add_dalembert_load(e, 0.0, f);
+  return b::stress_from_loads(e, f).centre;
+}
+
+double relative_error(const voigt3<double>& s, const voigt3<double>& ref) { return (s - ref).norm() / ref.norm(); }
 }  // namespace
 
-TEST_CASE("Brazilian 16-gon: centre stress from two contact forces matches the reference within 5 %") {
-  const auto poly = sbfdem::testing::regular_polygon<double>(16, 1.0, pi / 2);
-  const b::stress_element e = element_of(poly);
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
-  b::add_point_load(e.element.mesh(), vec2(0, 1), vec2(0, -1), f, 0);
-  b::add_point_load(e.element.mesh(), vec2(0, -1), vec2(0, 1), f, 0);
-  const b::stress_pair st = b::stress_from_loads(e, f);
-  // FreeFem++ converged values (shared/reference/brazilian-ngon.md); one linear element per edge
-  // is a discretisation with an error of a few per cent at N = 16.
-  CHECK(st.centre[0] == doctest::Approx(0.3191625).epsilon(0.05));
-  CHECK(st.centre[1] == doctest::Approx(-0.9579551).epsilon(0.05));
-  CHECK(std::abs(st.centre[2]) < 1e-12);
-  const voigt3<double> by_u = centre_stress_by_displacements(e, f);
-  for (int k = 0; k < 3; ++k) CHECK(st.centre[k] == doctest::Approx(by_u[k]).epsilon(1e-9).scale(1.0));
+// docs/reference-values.md R1 and R2 (FreeFem++, converged): the default discretisation of the
+// breakage model against an independent solve, also scaled by 0.01 (stress x 100) and far from the
+// origin (the stress of a traction problem depends on neither place nor, per unit force, E).
+TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon vertex, R1 16-gon, within 1 %") {
+  const sbfdem::geometry::polygon square({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
+  const auto hexagon = sbfdem::testing::regular_polygon<double>(6, 1.0, pi / 2);
+  const auto sixteen = sbfdem::testing::regular_polygon<double>(16, 1.0, pi / 2);
+  const voigt3<double> r2_square(0.3151628, -0.9625046, 0), r2_hexagon(0.3282614, -1.0052688, 0),
+      r1_sixteen(0.3191625, -0.9579551, 0);
+  for (const double scale : {1.0, 0.01}) {
+    for (const vec2& shift : {vec2(0, 0), vec2(3.7e4, -1.2e4)}) {
+      CAPTURE(scale);
+      CAPTURE(shift.x());
+      // Measured errors (benchmarks/RESULTS.md, load mapping): 2.8e-4, 1.9e-4 (of 1e-2 allowed).
+      CHECK(relative_error(default_centre_stress(square, scale, shift, vec2(0, -1), vec2(0, 1)) * scale, r2_square) < 0.01);
+      CHECK(relative_error(default_centre_stress(hexagon, scale, shift, vec2(0, 1), vec2(0, -1)) * scale, r2_hexagon) < 0.01);
+    }
+  }
+  CHECK(relative_error(default_centre_stress(sixteen, 1.0, vec2(0, 0), vec2(0, 1), vec2(0, -1)), r1_sixteen) < 0.01);
+  // The pre-issue-11 default (one linear element per edge) misses the square's splitting tension
+  // entirely: sxx = 0 exactly (the forces land on the corners).
+  const b::stress_element lin = element_of(square, 1.0);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(lin.element.dof_count());
+  b::add_point_load(lin.element.mesh(), vec2(0, -1), vec2(0, 1), f, 0);
+  b::add_point_load(lin.element.mesh(), vec2(0, 1), vec2(0, -1), f, 0);
+  CHECK(std::abs(b::stress_from_loads(lin, f).centre[0]) < 1e-12);
 }
 
 TEST_CASE("average stress of contact loads on the boundary equals the Love formula of the contacts") {

@@ -130,3 +130,57 @@ TEST_CASE("sbfdem element: each class of bad input is refused with a one-line me
   refused("{" + sq + R"(, "points": [[0, 0]]})", "stresses need displacements or forces");
   refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})", "outside the element");
 }
+
+// docs/reference-values.md R2: the square of side 2 pressed at the midpoints of two opposite edges.
+const char* r2_square = R"("polygon": [[-1,-1],[1,-1],[1,1],[-1,1]],
+  "material": {"E": 1, "nu": 0.25, "density": 1, "plane": "stress"})";
+
+TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 square, mid-edge loads)") {
+  const std::string loads = R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 1], "force": [0, -1]}])";
+  const json reference = {0.3151628, -0.9625046, 0.0};
+  const auto error = [&](const json& s) {
+    double d = 0, n = 0;
+    for (int i = 0; i < 3; ++i) {
+      d += std::pow(s[i].get<double>() - reference[i].get<double>(), 2);
+      n += std::pow(reference[i].get<double>(), 2);
+    }
+    return std::sqrt(d / n);
+  };
+  // The breakage model's default: measured error 2.8e-4 (benchmarks/RESULTS.md, load mapping);
+  // the issue's target, 1 %, is the tolerance.
+  const result b = element(std::string("{") + r2_square + loads + R"(, "discretisation": "breakage"})");
+  REQUIRE(b.status == 0);
+  const json ob = json::parse(b.out);
+  CHECK(ob["discretisation"] == "breakage");
+  CHECK(ob["order"] == 3);
+  CHECK(ob["elements_per_edge"] == 4);
+  CHECK(error(ob["stress_at_centre"]) < 0.01);
+  // "book" (the default) with one linear element per edge: the forces land on the corners, so
+  // sxx = 0 exactly (docs/reference-values.md R2) and the error is about 0.5 (measured 0.55).
+  const result k = element(std::string("{") + r2_square + loads + "}");
+  REQUIRE(k.status == 0);
+  const json ok = json::parse(k.out);
+  CHECK(ok["discretisation"] == "book");
+  CHECK(ok["order"] == 1);
+  CHECK(ok["elements_per_edge"] == 1);
+  CHECK(std::abs(ok["stress_at_centre"][0].get<double>()) < 1e-12);
+  CHECK(error(ok["stress_at_centre"]) > 0.3);
+  // "book" at order 2: the mid-edge node carries the force; measured error 0.12.
+  const result k2 = element(std::string("{") + r2_square + loads + R"(, "order": 2})");
+  REQUIRE(k2.status == 0);
+  CHECK(json::parse(k2.out)["order"] == 2);
+  CHECK(error(json::parse(k2.out)["stress_at_centre"]) < 0.25);
+}
+
+TEST_CASE("sbfdem element: point loads off the boundary or out of equilibrium are refused") {
+  const std::string sq(r2_square);
+  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 0.9], "force": [0, -1]}]})",
+          "point_loads[1].point");
+  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 1], "force": [0, -2]}]})",
+          "net force (0, -1)");
+  refused("{" + sq + R"(, "point_loads": [{"point": [-1, -1], "force": [0, 1]}, {"point": [1, 1], "force": [0, -1]}]})",
+          "net moment -2");
+  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1]}]})", "point_loads[0]: needs");
+  refused("{" + sq + R"(, "point_loads": [], "discretisation": "fine"})", "discretisation: expected");
+  refused("{" + sq + R"(, "point_loads": [], "discretisation": "breakage", "order": 2})", "order: is set by");
+}

@@ -654,3 +654,83 @@ TEST_CASE("invalid input is refused with a clear error") {
   CHECK(el.strategy_used() == strategy::eigen);
   CHECK(el.conditioning() < 1e3);
 }
+
+TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) and the rest of the spectrum is Z's") {
+  // Z is built here from the coefficient matrices (checked against Song 2018 above), not taken
+  // from the element; the modes come from the node coordinates: translations (lambda = 0, q = 0),
+  // unit eps_x, eps_y, gamma_xy and the rotation (lambda = 1, q = (E0 + E1') u; Song 2018, ch. 2).
+  const material mat{2.0, 0.3, 1.0, plane::stress};
+  const geometry::polygon pent = poly({vec2(0, 0), vec2(2, -0.3), vec2(2.6, 1.1), vec2(1.1, 2.1), vec2(-0.4, 1.2)});
+  double worst_residual = 0, worst_eigenvalue = 0;
+  const auto check = [&](const s_element& el) {
+    const coefficient_matrices c = coefficients(el.mesh(), el.elasticity(), el.material_data().density);
+    const Eigen::Index n = c.e0.rows();
+    const VectorXd p = c.e0.diagonal().cwiseSqrt().cwiseInverse();
+    const MatrixXd e0 = p.asDiagonal() * c.e0 * p.asDiagonal(), e1 = p.asDiagonal() * c.e1 * p.asDiagonal(),
+                   e2 = p.asDiagonal() * c.e2 * p.asDiagonal();
+    const MatrixXd e0i = e0.inverse();
+    MatrixXd z(2 * n, 2 * n);
+    z << -e0i * e1.transpose(), e0i, -e1 * e0i * e1.transpose() + e2, e1 * e0i;
+    for (int mode = 0; mode < 6; ++mode) {
+      VectorXd u(n);
+      for (Eigen::Index i = 0; i < n / 2; ++i) {
+        const vec2 x = el.relative_nodes()[static_cast<std::size_t>(i)];
+        const vec2 v = mode == 0 ? vec2(1, 0) : mode == 1 ? vec2(0, 1) : mode == 2 ? vec2(x.x(), 0)
+                     : mode == 3 ? vec2(0, x.y()) : mode == 4 ? vec2(0.5 * x.y(), 0.5 * x.x()) : vec2(-x.y(), x.x());
+        u.segment<2>(2 * i) = v;
+      }
+      const double lambda = mode < 2 ? 0.0 : 1.0;
+      VectorXd phi(2 * n);
+      phi.head(n) = p.cwiseInverse().asDiagonal() * u;  // scaled variables: E_s = P E P
+      phi.tail(n) = (lambda * e0 + e1.transpose()) * phi.head(n);
+      const double residual = (z * phi - lambda * phi).norm() / (z.norm() * phi.norm());
+      CAPTURE(mode);
+      CAPTURE(el.dof_count());
+      worst_residual = std::max(worst_residual, residual);
+      CHECK(residual < 1e-13);
+    }
+    // The element's other eigenvalues are those of Z with real part > 1 (an independent EigenSolver).
+    const Eigen::EigenSolver<MatrixXd> es(z, false);
+    std::vector<double> re;
+    int at_one = 0;
+    for (Eigen::Index i = 0; i < 2 * n; ++i) {
+      if (std::abs(es.eigenvalues()(i) - 1.0) < 1e-6) ++at_one;
+      else if (es.eigenvalues()(i).real() > 1.0) re.push_back(es.eigenvalues()(i).real());
+    }
+    CHECK(at_one == 4);
+    std::sort(re.rbegin(), re.rend());
+    REQUIRE(re.size() == static_cast<std::size_t>(n - 6));
+    for (std::size_t i = 0; i < re.size(); ++i) {
+      const double d = std::abs(el.eigenvalues()(static_cast<Eigen::Index>(i)).real() - re[i]) / re[i];
+      worst_eigenvalue = std::max(worst_eigenvalue, d);
+      CHECK(d < 1e-8);
+    }
+  };
+  check(make_element(pent, mat, linear_edges{}));
+  check(make_element(pent, mat, runtime_edges{2, 1}));
+  check(make_element(pent, mat, corner_graded_edges{3, 1, 0.2}));
+  check(make_element(poly({vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, 1)}), mat, runtime_edges{3, 1}));
+  MESSAGE("known modes: worst relative residual " << worst_residual << ", worst eigenvalue difference " << worst_eigenvalue);
+}
+
+TEST_CASE("division policies: corner grading, element ends at load points, bad breakpoints refused") {
+  const material mat{1.0, 0.25, 1.0, plane::stress};
+  const geometry::polygon sq = poly({vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, 1)});
+  const s_element g = make_element(sq, mat, corner_graded_edges{2, 1, 0.2});
+  CHECK(g.mesh().element_count() == 16);
+  CHECK(g.dof_count() == 2 * 32);
+  CHECK((g.boundary_nodes()[2] - vec2(-0.8, -1)).norm() < 1e-14);  // the first element end at 0.1 of edge 0
+  // An element end at each load point: (0.3 of edge 0) and its mirror image on edge 2.
+  const point_refined_edges at_loads{1, 1, {vec2(-0.4, -1), vec2(0.4, 1)}, 0, 0.1, 0.3, 1e-9};
+  const s_element e = make_element(sq, mat, at_loads);
+  CHECK(e.mesh().element_count() == 6);
+  const std::vector<vec2> nodes = e.boundary_nodes();
+  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(-0.4, -1)).norm() < 1e-14; }) == 1);
+  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(0.4, 1)).norm() < 1e-14; }) == 1);
+  // A point within 1e-3 of a corner merges with the corner (no sliver element).
+  CHECK(make_element(sq, mat, point_refined_edges{1, 1, {vec2(-1 + 1e-4, -1)}, 0, 0.1, 0.3, 1e-9}).mesh().element_count() == 4);
+  CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{2, 1, 1.5}), doctest::Contains("edge 0: the element ends"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{0, 1, 0.2}), doctest::Contains("element order"),
+                       invalid_parameter);
+}

@@ -492,7 +492,7 @@ inline std::optional<breakage_spec> parse_breakage(const json& j) {
   if (j.is_null()) return std::nullopt;
   const std::string path = "breakage";
   check_object(j, path,
-               {"criterion", "split_rule", "check_interval", "material", "element_order",
+               {"criterion", "split_rule", "check_interval", "material", "discretisation", "element_order",
                 "elements_per_edge", "guards", "time_step_rule", "log"});
   breakage_spec b;
   b.criterion = parse_criterion(need(j, "criterion", path, "{\"type\": ..., strengths}"),
@@ -502,10 +502,17 @@ inline std::optional<breakage_spec> parse_breakage(const json& j) {
   if (const json* k = find(j, "check_interval"))
     b.params.check_interval = count(*k, field(path, "check_interval"));
   if (const json* m = find(j, "material")) parse_grain_material(*m, b.params.material);
-  if (const json* o = find(j, "element_order"))
-    b.params.discretisation.element_order = element_count(*o, field(path, "element_order"), 10);
-  if (const json* n = find(j, "elements_per_edge"))
-    b.params.discretisation.elements_per_edge = element_count(*n, field(path, "elements_per_edge"), 64);
+  // S-elements (breakage/grain_stress.hpp): "corner_graded" (default) or "uniform"; an order or an
+  // element count given without "discretisation" means "uniform" (the meaning before issue 11).
+  br::grain_discretisation& d = b.params.discretisation;
+  const json* rule = find(j, "discretisation");
+  if (rule && *rule != "corner_graded" && *rule != "uniform")
+    fail(field(path, "discretisation"), "expected \"corner_graded\" or \"uniform\"");
+  const json* o = find(j, "element_order");
+  const json* n = find(j, "elements_per_edge");
+  if (rule ? *rule == "uniform" : (o || n)) d = {br::grain_discretisation::rule::uniform, 1, 1};
+  if (o) d.element_order = element_count(*o, field(path, "element_order"), 10);
+  if (n) d.elements_per_edge = element_count(*n, field(path, "elements_per_edge"), 64);
   if (const json* g = find(j, "guards")) parse_guards(*g, b.params.guards);
   if (const json* t = find(j, "time_step_rule")) b.params.on_unstable_fragments = parse_time_step_rule(*t);
   if (const json* l = find(j, "log")) {

@@ -14,10 +14,50 @@
 #include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/geometry/polygon.hpp"
+#include "sbfdem/sbfem/edge_divisions.hpp"
 #include "sbfdem/sbfem/element.hpp"
+#include "sbfdem/sbfem/line_element.hpp"
+#include "sbfdem/sbfem/material.hpp"
 #include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
+
+// How a grain's S-element is discretised for its stress checks (docs/method.md §1.8, load mapping;
+// the choice is measured in benchmarks/RESULTS.md, "Load mapping (issue 11)"). The contact forces
+// are mapped as consistent nodal loads N_i(s) F at their exact place along the edge (add_point_load).
+//  - corner_graded (default): order `element_order` (3) elements, graded toward both corners of
+//    every edge (ends at ratio^k / 2 of the edge, k = 1..layers; layers 1, ratio 0.2): 4 elements
+//    per edge. Centre-stress error <= 1 % for point loads anywhere on regular 4..16-gons and
+//    Voronoi cells (1.7 % on the equilateral triangle), at about 150 us x (nodes / 20)^3 per build.
+//  - uniform: `elements_per_edge` equal elements of order `element_order` (order 1, 1 element per
+//    edge was the default before issue 11: a mid-face force then reaches only the two corners).
+struct grain_discretisation {
+  enum class rule { corner_graded, uniform };
+  rule choice = rule::corner_graded;
+  int element_order = 3;
+  int elements_per_edge = 1;  // uniform only
+  int layers = 1;             // corner_graded only
+  double ratio = 0.2;         // corner_graded only
+};
+
+// "corner_graded" / "uniform".
+inline const char* to_string(grain_discretisation::rule r) {
+  return r == grain_discretisation::rule::corner_graded ? "corner_graded" : "uniform";
+}
+
+// Elements per polygon edge of the discretisation (the same on every edge).
+inline int elements_per_edge(const grain_discretisation& d) {
+  return d.choice == grain_discretisation::rule::corner_graded ? 2 * (d.layers + 1) : d.elements_per_edge;
+}
+
+// Throws invalid_parameter naming the field (prefix "breakage.discretisation").
+SBFDEM_KERNEL void validate(const grain_discretisation& d);
+
+// The S-element of a grain shape with discretisation `d` (centre: the centroid).
+SBFDEM_KERNEL sbfem::s_element make_grain_element(const geometry::polygon& shape, const sbfem::material& mat,
+                                                 const grain_discretisation& d,
+                                                 const sbfem::element_options& opt = {});
 
 // An S-element with what a stress check needs from its mass matrix: the inertia loads of the four
 // rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r].

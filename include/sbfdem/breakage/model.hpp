@@ -65,7 +65,9 @@ struct model_params {
   std::size_t check_interval = 1;  // k: stresses are checked every k steps
   // Elastic constants of every grain's S-element (the density comes from the grain).
   sbfem::material material{70e9, 0.25, 0.0, sbfem::plane::stress};
-  sbfem::runtime_edges discretisation{1, 1};  // element order and elements per polygon edge
+  // Each grain's S-element and load mapping (grain_stress.hpp): corner-graded cubic elements by
+  // default; rule::uniform with element_order 1, elements_per_edge 1 is the pre-issue-11 choice.
+  grain_discretisation discretisation{};
   fragment_guards<double> guards{};
   time_step_rule on_unstable_fragments = time_step_rule::refuse_split;
 };
@@ -98,6 +100,7 @@ class stress_breakage {
     if (params_.check_interval == 0) throw invalid_parameter("breakage check_interval must be >= 1");
     params_.guards.validate();
     sbfem::validate(params_.material, "breakage material");
+    validate(params_.discretisation);
   }
 
   const Criterion& criterion() const noexcept { return criterion_; }
@@ -201,9 +204,7 @@ class stress_breakage {
     sbfem::element_options opt;
     opt.label = label;
     try {
-      stress_element e = make_stress_element(
-          sbfem::make_element(g.body_shape, m, params_.discretisation, sbfem::automatic_decomposition{},
-                              std::nullopt, opt));
+      stress_element e = make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
       ++stats_.elements_built;
       return &elements_.emplace(g.id, std::move(e)).first->second;
     } catch (const numerical_error&) {

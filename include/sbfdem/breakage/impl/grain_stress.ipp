@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 #include "sbfdem/breakage/grain_stress.hpp"
@@ -13,6 +14,35 @@
 #include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
+
+SBFDEM_KERNEL_DEF void validate(const grain_discretisation& d) {
+  const std::string at = "breakage.discretisation.";
+  if (d.element_order < 1 || d.element_order > sbfem::max_element_order) {
+    throw invalid_parameter(at + "element_order = " + std::to_string(d.element_order) + " is invalid (must be 1.." +
+                            std::to_string(sbfem::max_element_order) + ")");
+  }
+  if (d.choice == grain_discretisation::rule::uniform && (d.elements_per_edge < 1 || d.elements_per_edge > 64)) {
+    throw invalid_parameter(at + "elements_per_edge = " + std::to_string(d.elements_per_edge) +
+                            " is invalid (must be 1..64)");
+  }
+  if (d.choice == grain_discretisation::rule::corner_graded &&
+      (d.layers < 0 || d.layers > 8 || !(d.ratio > 0.0 && d.ratio < 1.0))) {
+    throw invalid_parameter(at + "layers must be 0..8 and ratio in (0, 1) (got " + std::to_string(d.layers) +
+                            ", " + std::to_string(d.ratio) + ")");
+  }
+}
+
+SBFDEM_KERNEL_DEF sbfem::s_element make_grain_element(const geometry::polygon& shape, const sbfem::material& mat,
+                                                     const grain_discretisation& d,
+                                                     const sbfem::element_options& opt) {
+  validate(d);
+  if (d.choice == grain_discretisation::rule::corner_graded) {
+    return sbfem::make_element(shape, mat, sbfem::corner_graded_edges{d.element_order, d.layers, d.ratio},
+                               sbfem::automatic_decomposition{}, std::nullopt, opt);
+  }
+  return sbfem::make_element(shape, mat, sbfem::runtime_edges{d.element_order, d.elements_per_edge},
+                             sbfem::automatic_decomposition{}, std::nullopt, opt);
+}
 
 SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
   const Eigen::Index n = element.dof_count();
