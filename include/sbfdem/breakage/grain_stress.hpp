@@ -29,7 +29,8 @@ namespace sbfdem::breakage {
 //  - corner_graded (default): order `element_order` (3) elements, graded toward both corners of
 //    every edge (ends at ratio^k / 2 of the edge, k = 1..layers; layers 1, ratio 0.2): 4 elements
 //    per edge. Centre-stress error <= 1 % for point loads anywhere on regular 4..16-gons and
-//    Voronoi cells (1.7 % on the equilateral triangle), at about 150 us x (nodes / 20)^3 per build.
+//    Voronoi cells (1.4 % on the equilateral triangle), at about 1 ms x (nodes / 16)^3 per build
+//    (12 nodes per edge: a hexagon has 72, about 0.1 s; a 32-gon 384, seconds).
 //  - uniform: `elements_per_edge` equal elements of order `element_order` (order 1, 1 element per
 //    edge was the default before issue 11: a mid-face force then reaches only the two corners).
 struct grain_discretisation {
