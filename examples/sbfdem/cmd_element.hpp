@@ -3,13 +3,18 @@
 // output, so the element can be cross-checked against other codes and scripts. Input fields:
 // polygon, material {E, nu, density, plane}, elements_per_edge, order, strategy
 // ("eigen" | "schur" | "auto"), scaling_centre, displacements or forces (one pair per boundary node,
-// in output order), points. Bad input: a one-line message on standard error and exit code 1.
+// in output order), or point_loads [{point, force}, ...] (on the boundary, self-equilibrated),
+// discretisation ("book": order and elements_per_edge as given; "breakage": the breakage model's
+// default S-element and load mapping for this polygon), points. Bad input: a one-line message on standard error and exit code 1.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <initializer_list>
 #include <iostream>
 #include <iterator>
+#include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +23,8 @@
 
 #include "json_reader.hpp"
 
+#include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/breakage/model.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
@@ -33,6 +40,7 @@ using sbfdem::vec2;
 }
 
 enum class strategy_choice { automatic, eigen, schur };
+enum class discretisation_choice { book, breakage };
 
 // The input (README, "sbfdem element"); every field is read through its description
 // (json_reader.hpp). polygon and material (with E, nu, density) must be given.
@@ -57,6 +65,18 @@ void describe(V& v, material_input& m) {
 // and dense matrices of that size squared.
 inline constexpr std::size_t max_degrees_of_freedom = 1024;
 
+// A concentrated force at a point of the boundary (issue 11).
+struct point_load_input {
+  vec2 point{0, 0};
+  vec2 force{0, 0};
+};
+
+template <class V>
+void describe(V& v, point_load_input& l) {
+  v.field("point", l.point, {"m", sbfdem::interval::magnitude(1e10), "a point on the polygon boundary [x, y]"});
+  v.field("force", l.force, {"N/m", sbfdem::interval::magnitude(1e30), "the force there [fx, fy]"});
+}
+
 struct element_input {
   std::vector<vec2> polygon{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   material_input material{};
@@ -66,6 +86,8 @@ struct element_input {
   std::optional<vec2> scaling_centre;
   std::vector<double> displacements;  // one pair per boundary node, in output order
   std::vector<double> forces;         // or these nodal forces
+  std::vector<point_load_input> point_loads;  // or these point forces on the boundary
+  discretisation_choice discretisation = discretisation_choice::book;
   std::vector<vec2> points;           // stresses at these points
 };
 
@@ -81,7 +103,44 @@ void describe(V& v, element_input& in) {
   v.field("scaling_centre", in.scaling_centre, {"m", sbfdem::interval::magnitude(1e10), "the scaling centre (default: the centroid)"});
   v.field("displacements", in.displacements, {"m", sbfdem::interval::magnitude(1e10), "nodal displacements, one pair per boundary node", 0, 2 * max_degrees_of_freedom});
   v.field("forces", in.forces, {"N/m", sbfdem::interval::magnitude(1e30), "or nodal forces (solved for the displacements)", 0, 2 * max_degrees_of_freedom});
+  v.field("point_loads", in.point_loads, {"", sbfdem::interval::any(), "or point forces on the boundary, self-equilibrated (solved for the displacements)", 0, 10000});
+  v.choice("discretisation", in.discretisation,
+           sbfdem::choice_list<discretisation_choice>{{"book", discretisation_choice::book}, {"breakage", discretisation_choice::breakage}},
+           "book: order and elements_per_edge as given; breakage: the breakage model's default S-element and load mapping");
   v.field("points", in.points, {"m", sbfdem::interval::magnitude(1e10), "stresses at these points (needs displacements or forces)", 0, 10000});
+}
+
+// Refuses point loads off the boundary (naming the load) or not self-equilibrated (with the
+// residual; NaN-safe: a residual that overflows refuses).
+inline void check_point_loads(const element_input& in) {
+  const sbfdem::geometry::polygon poly(in.polygon, "polygon");
+  const vec2 c = sbfdem::geometry::centroid(poly);
+  double size = 0, scale = 0;
+  for (const vec2& v : poly) size = std::max(size, 2 * (v - c).norm());
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < in.point_loads.size(); ++i) {
+    const point_load_input& l = in.point_loads[i];
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < poly.size(); ++e) {
+      const vec2 a = poly.vertex(e), ab = poly.vertex(e + 1) - a;
+      d = std::min(d, (a + std::clamp((l.point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) * ab - l.point).norm());
+    }
+    if (!(d <= 1e-6 * size)) {
+      fail("point_loads[" + std::to_string(i) + "].point",
+           "(" + sbfdem::interval::number(l.point.x()) + ", " + sbfdem::interval::number(l.point.y()) +
+               ") is not on the polygon boundary (distance " + sbfdem::interval::number(d) +
+               ", tolerance 1e-6 of the polygon size)");
+    }
+    net += Eigen::Vector3d(l.force.x(), l.force.y(), sbfdem::cross<double>(l.point - c, l.force));
+    scale += l.force.norm();
+  }
+  const double residual = Eigen::Vector3d(net(0), net(1), net(2) / (0.5 * size)).norm();
+  if (!(residual <= 1e-9 * scale)) {
+    std::ostringstream m;
+    m << "the loads are not self-equilibrated: net force (" << net(0) << ", " << net(1) << "), net moment "
+      << net(2) << " about the centroid (relative residual " << (scale > 0 ? residual / scale : residual) << " > 1e-9)";
+    fail("point_loads", m.str());
+  }
 }
 
 // Reads the input and refuses what the element cannot be built from, naming the field.
@@ -95,8 +154,13 @@ inline element_input read_input(std::string_view text) {
       if (!j["material"].contains(k)) fail(std::string("material.") + k, "missing");
   element_input in;
   sbfdem::cli::reading::read_value(j, std::string(), in, sbfdem::field_info{});
-  if (!in.displacements.empty() && !in.forces.empty()) fail("forces", "give displacements or forces, not both");
-  if (!in.points.empty() && in.displacements.empty() && in.forces.empty()) fail("points", "stresses need displacements or forces");
+  if (int(!in.displacements.empty()) + int(!in.forces.empty()) + int(!in.point_loads.empty()) > 1)
+    fail("forces", "give one of displacements, forces or point_loads");
+  if (!in.points.empty() && in.displacements.empty() && in.forces.empty() && in.point_loads.empty())
+    fail("points", "stresses need displacements, forces or point_loads");
+  if (in.discretisation == discretisation_choice::breakage &&
+      (in.order != 1 || in.elements_per_edge != 1 || in.strategy != strategy_choice::automatic || in.scaling_centre))
+    fail("discretisation", "\"breakage\" sets order, elements_per_edge, strategy and scaling_centre; leave them out");
   double twice_area = 0;  // shoelace formula
   for (std::size_t i = 0; i < in.polygon.size(); ++i) {
     const vec2& a = in.polygon[i];
@@ -113,6 +177,7 @@ inline element_input read_input(std::string_view text) {
                                   std::to_string(in.polygon.size()) + " edges x " + std::to_string(in.elements_per_edge) +
                                   " elements x order " + std::to_string(in.order) + "); the bound is " +
                                   std::to_string(max_degrees_of_freedom));
+  if (!in.point_loads.empty()) check_point_loads(in);
   return in;
 }
 
@@ -164,6 +229,38 @@ inline sbfdem::sbfem::s_element build_any(const element_input& in) {
   return build(in, sbfdem::sbfem::automatic_decomposition{});
 }
 
+// The element for the input, reporting the discretisation it used: "book" as asked, "breakage"
+// through the breakage model's own default (breakage::make_grain_element).
+inline sbfdem::sbfem::s_element build_for_input(const element_input& in, json& out) {
+  if (in.discretisation == discretisation_choice::book) {
+    out["discretisation"] = "book";
+    out["order"] = in.order;
+    out["elements_per_edge"] = in.elements_per_edge;
+    return build_any(in);
+  }
+  const sbfdem::breakage::grain_discretisation d = sbfdem::breakage::default_model_params().discretisation;
+  out["discretisation"] = "breakage";
+  out["edge_division"] = sbfdem::breakage::to_string(d.choice);
+  out["order"] = d.element_order;
+  out["elements_per_edge"] = sbfdem::breakage::elements_per_edge(d);
+  const sbfdem::sbfem::material mat{in.material.E, in.material.nu, in.material.density, in.material.plane};
+  sbfdem::sbfem::validate(mat, "material");
+  return sbfdem::breakage::make_grain_element(sbfdem::geometry::polygon(in.polygon, "polygon"), mat, d);
+}
+
+// The nodal loads of the point loads: the breakage model's mapping (breakage::add_point_load) for
+// "breakage", sbfem::add_point_force on the element as asked for "book".
+inline Eigen::VectorXd nodal_loads(const sbfdem::sbfem::s_element& el, const element_input& in) {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(el.dof_count());
+  for (const point_load_input& l : in.point_loads) {
+    if (in.discretisation == discretisation_choice::breakage)
+      sbfdem::breakage::add_point_load(el.mesh(), l.point - el.scaling_centre(), l.force, f, 0);
+    else
+      sbfdem::sbfem::add_point_force(el, l.point, l.force, f, 1e-6);
+  }
+  return f;
+}
+
 // The stress at points[i], the point named when it lies outside the element.
 inline json stress_at_point(const sbfdem::sbfem::s_element& el, const Eigen::VectorXd& u, const vec2& p, std::size_t i) {
   try {
@@ -175,8 +272,8 @@ inline json stress_at_point(const sbfdem::sbfem::s_element& el, const Eigen::Vec
 
 inline json run(const element_input& in) {
   using namespace sbfdem::sbfem;
-  const s_element el = build_any(in);
   json out;
+  const s_element el = build_for_input(in, out);
   json nodes = json::array();
   for (const vec2& p : el.boundary_nodes()) nodes.push_back({finite(p.x(), "boundary_nodes"), finite(p.y(), "boundary_nodes")});
   out["boundary_nodes"] = nodes;
@@ -189,9 +286,9 @@ inline json run(const element_input& in) {
   out["conditioning"] = finite(el.conditioning(), "conditioning");
   std::optional<Eigen::VectorXd> u;
   if (!in.displacements.empty()) u = vector_of(in.displacements, "displacements", el.dof_count());
-  if (!in.forces.empty()) {
-    const quasi_static_result r =
-        quasi_static_solve(el, vector_of(in.forces, "forces", el.dof_count()), {}, true);
+  if (!in.forces.empty() || !in.point_loads.empty()) {
+    const quasi_static_result r = quasi_static_solve(
+        el, in.point_loads.empty() ? vector_of(in.forces, "forces", el.dof_count()) : nodal_loads(el, in), {}, true);
     u = r.displacements;
     out["displacements"] = vector_json(*u, "displacements");
   }
