@@ -258,7 +258,7 @@ TEST_CASE(
   CHECK(e[14] == rel(1e6, 1e-3));       // sigma_1 = sigma_t
   CHECK(e[15] / e[14] == rel(-3.0, 0.05));  // Hondros: sigma_y / sigma_x = -3 at a disc's centre
   CHECK(e[17] == 1);                    // tensile
-  CHECK(std::abs(e[20]) < std::sin(sbfdem::pi / 180));  // the cut is the loaded diameter
+  CHECK(std::abs(e[20]) < std::sin(std::acos(-1.0) / 180));  // the cut is the loaded diameter (within 1 deg)
   CHECK(e[9] == rel(e[10], 1e-9));      // mirror halves
   CHECK(e[9] + e[10] == rel(e[8], 1e-12));
 }
