@@ -687,7 +687,7 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
       CAPTURE(mode);
       CAPTURE(el.dof_count());
       worst_residual = std::max(worst_residual, residual);
-      CHECK(residual < 1e-13);
+      CHECK(residual < 4e-16);  // measured <= 1.1e-16 (GCC 12, Release) over the four elements
     }
     // The element's other eigenvalues are those of Z with real part > 1 (an independent EigenSolver).
     const Eigen::EigenSolver<MatrixXd> es(z, false);
@@ -703,7 +703,7 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
     for (std::size_t i = 0; i < re.size(); ++i) {
       const double d = std::abs(el.eigenvalues()(static_cast<Eigen::Index>(i)).real() - re[i]) / re[i];
       worst_eigenvalue = std::max(worst_eigenvalue, d);
-      CHECK(d < 1e-8);
+      CHECK(d < 3e-12);  // measured <= 1.1e-12
     }
   };
   check(make_element(pent, mat, linear_edges{}));
