@@ -291,7 +291,9 @@ TEST_CASE("a criterion that asks for samples gets the centre and the sector mid-
   sim.add_half_plane(vec2(1, 0.2 + r - 1e-5), vec2(-1, 0.2 + r - 1e-5));
   sim.run(10);
   const b::loaded_grain<double> lg = sim.breakage().load(sim, id);
-  REQUIRE(lg.samples.size() == 1 + 16 * 2);
+  // The centre, then two levels on each boundary element's mid-line (16 edges x the default's
+  // elements per edge).
+  REQUIRE(lg.samples.size() == std::size_t(1 + 16 * b::elements_per_edge(b::default_model_params().discretisation) * 2));
   CHECK((lg.samples[0].point - lg.centre).norm() < 1e-12);
   CHECK((lg.samples[0].stress - lg.centre_stress).norm() <= 1e-9 * lg.centre_stress.norm());
   CHECK(lg.centre_stress[1] < 0);  // loaded across the vertical diameter
