@@ -95,6 +95,7 @@ void BM_step(benchmark::State& state) {
     sbfdem::basic_simulation<rigid_traits> sim(box_params());
     packed_box(sim);
     for (auto _ : state) sim.step();
+    state.counters["elements"] = 0;  // every run reports the same counters (the CSV reporter needs them)
     state.counters["stresses/step"] = 0;
     state.counters["contacts"] = double(sim.contacts().size());
   } else {
