@@ -42,7 +42,7 @@ voigt3<double> centre_stress_by_displacements(const b::stress_element& e, const 
   return e.element.elasticity() * (e.element.centre_strain_map() * u);
 }
 
-// Centre stress of a diametral pair of unit forces through the breakage model's default S-element
+// Centre stress of a diametral pair of unit forces through the breakage model's corner-graded S-element
 // and load mapping (make_grain_element, add_point_load), for the polygon scaled by `scale` and
 // moved by `shift`; the loads are given for the unscaled polygon.
 voigt3<double> default_centre_stress(const sbfdem::geometry::polygon& unit, double scale, const vec2& shift,
@@ -51,7 +51,7 @@ voigt3<double> default_centre_stress(const sbfdem::geometry::polygon& unit, doub
   for (const vec2& x : unit) v.push_back(scale * x + shift);
   const sbfdem::geometry::polygon poly(v);
   const b::stress_element e = b::make_stress_element(
-      b::make_grain_element(poly, s::material{1.0, 0.25, 1.0, s::plane::stress}, b::grain_discretisation{}));
+      b::make_grain_element(poly, s::material{1.0, 0.25, 1.0, s::plane::stress}, b::grain_discretisation::corner_graded()));
   Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
   const vec2 c = e.element.scaling_centre();
   b::add_point_load(e.element.mesh(), scale * a + shift - c, fa, f, 0);

@@ -127,7 +127,7 @@ TEST_CASE("sbfdem element: each class of bad input is refused with a one-line me
   refused("{" + sq + R"(, "scaling_centre": [5, 5]})", "does not see edge");
   refused("{" + sq + R"(, "displacements": [1, 2, 3]})", "displacements: expected 8 values");
   refused("{" + sq + R"(, "forces": [1, 0, 0, 0, 0, 0, 0, 0]})", "not self-equilibrated");
-  refused("{" + sq + R"(, "points": [[0, 0]]})", "stresses need displacements or forces");
+  refused("{" + sq + R"(, "points": [[0, 0]]})", "stresses need displacements, forces or point_loads");
   refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})", "points[0]: S-element: the point (5, 0) lies outside the element");
 }
 
@@ -146,15 +146,18 @@ TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 sq
     }
     return std::sqrt(d / n);
   };
-  // The breakage model's default: measured error 2.8e-4 (benchmarks/RESULTS.md, load mapping);
-  // the issue's target, 1 %, is the tolerance.
+  // "breakage": exactly the breakage model's default S-element and load mapping, today one linear
+  // element per edge (the accurate corner-graded element is an option, not yet the default: it is
+  // ~100x the build-time target; its 1 % accuracy is tested in test_breakage_stress). The mid-edge
+  // forces then land on the corners: sxx = 0 exactly, syy = -1/2 (docs/reference-values.md R2).
   const result b = element(std::string("{") + r2_square + loads + R"(, "discretisation": "breakage"})");
   REQUIRE(b.status == 0);
   const json ob = json::parse(b.out);
   CHECK(ob["discretisation"] == "breakage");
-  CHECK(ob["order"] == 3);
-  CHECK(ob["elements_per_edge"] == 4);
-  CHECK(error(ob["stress_at_centre"]) < 0.01);
+  CHECK(ob["order"] == 1);
+  CHECK(ob["elements_per_edge"] == 1);
+  CHECK(std::abs(ob["stress_at_centre"][0].get<double>()) < 1e-12);
+  CHECK(ob["stress_at_centre"][1].get<double>() == doctest::Approx(-0.5).epsilon(1e-9));
   // "book" (the default) with one linear element per edge: the forces land on the corners, so
   // sxx = 0 exactly (docs/reference-values.md R2) and the error is about 0.5 (measured 0.55).
   const result k = element(std::string("{") + r2_square + loads + "}");
@@ -180,7 +183,7 @@ TEST_CASE("sbfdem element: point loads off the boundary or out of equilibrium ar
           "net force (0, -1)");
   refused("{" + sq + R"(, "point_loads": [{"point": [-1, -1], "force": [0, 1]}, {"point": [1, 1], "force": [0, -1]}]})",
           "net moment -2");
-  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1]}]})", "point_loads[0]: needs");
-  refused("{" + sq + R"(, "point_loads": [], "discretisation": "fine"})", "discretisation: expected");
-  refused("{" + sq + R"(, "point_loads": [], "discretisation": "breakage", "order": 2})", "order: is set by");
+  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1]}]})", "point_loads[0]: needs \"point\" and \"force\"");
+  refused("{" + sq + R"(, "point_loads": [], "discretisation": "fine"})", "discretisation:");
+  refused("{" + sq + R"(, "point_loads": [], "discretisation": "breakage", "order": 2})", "discretisation: \"breakage\" sets order");
 }

@@ -135,6 +135,7 @@ TEST_CASE("inside the simulation: every broad phase gives one state") {
   p.contact.law.area_stiffness = 1e9;
   p.contact.friction.tangential_stiffness = 1e5;
   p.time_step = 4e-4;
+  p.time_step_safety = 0.5;  // the step this comparison was recorded at (the default is 0.2)
   sbfdem::basic_simulation<traits_with<dem::brute_force>> a(p);
   sbfdem::basic_simulation<traits_with<dem::cell_grid>> b(p);
   sbfdem::basic_simulation<traits_with<dem::sort_and_sweep>> c(p);

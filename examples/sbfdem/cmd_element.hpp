@@ -152,6 +152,10 @@ inline element_input read_input(std::string_view text) {
   if (j["material"].is_object())
     for (const char* k : {"E", "nu", "density"})
       if (!j["material"].contains(k)) fail(std::string("material.") + k, "missing");
+  if (j.contains("point_loads") && j["point_loads"].is_array())
+    for (std::size_t i = 0; i < j["point_loads"].size(); ++i)
+      if (!j["point_loads"][i].is_object() || !j["point_loads"][i].contains("point") || !j["point_loads"][i].contains("force"))
+        fail("point_loads[" + std::to_string(i) + "]", "needs \"point\" and \"force\"");
   element_input in;
   sbfdem::cli::reading::read_value(j, std::string(), in, sbfdem::field_info{});
   if (int(!in.displacements.empty()) + int(!in.forces.empty()) + int(!in.point_loads.empty()) > 1)

@@ -72,6 +72,7 @@
 #include "sbfdem/io/vtk.hpp"
 #include "sbfdem/sbfem/coefficients.hpp"
 #include "sbfdem/sbfem/decomposition.hpp"
+#include "sbfdem/sbfem/edge_divisions.hpp"
 #include "sbfdem/sbfem/element.hpp"
 #include "sbfdem/sbfem/line_element.hpp"
 #include "sbfdem/sbfem/material.hpp"

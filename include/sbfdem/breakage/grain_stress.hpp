@@ -26,20 +26,26 @@ namespace sbfdem::breakage {
 // How a grain's S-element is discretised for its stress checks (docs/method.md §1.8, load mapping;
 // the choice is measured in benchmarks/RESULTS.md, "Load mapping (issue 11)"). The contact forces
 // are mapped as consistent nodal loads N_i(s) F at their exact place along the edge (add_point_load).
-//  - corner_graded (default): order `element_order` (3) elements, graded toward both corners of
+//  - corner_graded (grain_discretisation::corner_graded()): order `element_order` (3) elements, graded toward both corners of
 //    every edge (ends at ratio^k / 2 of the edge, k = 1..layers; layers 1, ratio 0.2): 4 elements
 //    per edge. Centre-stress error <= 1 % for point loads anywhere on regular 4..16-gons and
 //    Voronoi cells (1.4 % on the equilateral triangle), at about 1 ms x (nodes / 16)^3 per build
 //    (12 nodes per edge: a hexagon has 72, about 0.1 s; a 32-gon 384, seconds).
-//  - uniform: `elements_per_edge` equal elements of order `element_order` (order 1, 1 element per
-//    edge was the default before issue 11: a mid-face force then reaches only the two corners).
+//  - uniform (the default): `elements_per_edge` equal elements of order `element_order` (1 and 1:
+//    a mid-face force then reaches only the two corners, so a tensile criterion at the centre misses
+//    the splitting tension; see docs/method.md §1.8). The accurate corner_graded element is not yet
+//    the default because it costs about 100x the 1 ms build target per grain and makes the default
+//    biaxial test about 46x slower (benchmarks/RESULTS.md, "Load mapping (issue 11)").
 struct grain_discretisation {
   enum class rule { corner_graded, uniform };
-  rule choice = rule::corner_graded;
-  int element_order = 3;
+  rule choice = rule::uniform;
+  int element_order = 1;
   int elements_per_edge = 1;  // uniform only
   int layers = 1;             // corner_graded only
   double ratio = 0.2;         // corner_graded only
+
+  // The measured accurate choice: cubic elements graded toward the corners (1 layer, ratio 0.2).
+  static grain_discretisation corner_graded() { return {rule::corner_graded, 3, 1, 1, 0.2}; }
 };
 
 // "corner_graded" / "uniform".
