@@ -181,7 +181,7 @@ class biaxial_test {
   // tests at 0.5 /s: P control with the speed limit 2.5 eps_rate H0 (before 2026-12-19) 13.5 %;
   // limit 25 eps_rate H0: 2.2 %; and PI with kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
   static constexpr double side_speed_factor = 25;    // speed limit / (eps_rate H0) [-]
-  static constexpr double side_integral_gain = 0.02;  // kappa of the PI servo [-]
+  static constexpr double side_integral_gain = 0.05;  // kappa of the PI servo [-]
 
   static typename cell_type::params_type checked_host_params(const biaxial_params& bp) {
     static_assert(std::is_same_v<typename cell_type::simulation_type::contact_model_type, experiment_contact>,
