@@ -17,7 +17,6 @@
 // the machine. Under ASan (which reserves far more address space) no limit is possible, and the
 // pending findings are skipped: some of them allocate without bound.
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <cstddef>
 #include <filesystem>
@@ -109,10 +108,8 @@ bool replay_one(sbfdem_fuzz::reader r, const fs::path& file, const std::string& 
     std::cout << key << ": pending, skipped under ASan" << std::endl;
     return true;
   }
-  const auto t0 = std::chrono::steady_clock::now();
   const outcome o = sbfdem_fuzz::check(r, read_file(file));
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << key << " (" << ms << " ms): " << name_of(o.what) << (o.message.empty() ? "" : ": ")
+  std::cout << key << ": " << name_of(o.what) << (o.message.empty() ? "" : ": ")
             << shown(o.message) << std::endl;
   if (e) e->seen = true;
   if (meets(o, e)) {
