@@ -103,16 +103,33 @@ void patch_test(const s_element& el, double tol, std::size_t points = 1000) {
 
 // The book's route (Song 2018 ch. 3, docs/method.md §1 steps 1-6): EigenSolver on the full Z,
 // the 2n largest real parts, zero modes replaced by translations, modal mass formula.
+// Z assembled here from the element's coefficient matrices, preconditioned with P = diag(E0)^-1/2
+// (E_s = P E P; docs/method.md §1, steps 1-2), independently of the element's own Z.
+struct independent_z {
+  coefficient_matrices c;
+  VectorXd p;
+  MatrixXd e0, e1, z;
+};
+
+independent_z assemble_z(const s_element& el) {
+  independent_z r{coefficients(el.mesh(), el.elasticity(), el.material_data().density), {}, {}, {}, {}};
+  const Eigen::Index n = r.c.e0.rows();
+  r.p = r.c.e0.diagonal().cwiseSqrt().cwiseInverse();
+  r.e0 = r.p.asDiagonal() * r.c.e0 * r.p.asDiagonal();
+  r.e1 = r.p.asDiagonal() * r.c.e1 * r.p.asDiagonal();
+  const MatrixXd e2 = r.p.asDiagonal() * r.c.e2 * r.p.asDiagonal();
+  const MatrixXd e0i = r.e0.inverse();
+  r.z.resize(2 * n, 2 * n);
+  r.z << -e0i * r.e1.transpose(), e0i, -r.e1 * e0i * r.e1.transpose() + e2, r.e1 * e0i;
+  return r;
+}
+
 void plain_route(const s_element& el, MatrixXd& k, MatrixXd& m, Eigen::VectorXcd& lam) {
-  const coefficient_matrices c = coefficients(el.mesh(), el.elasticity(), el.material_data().density);
+  const independent_z iz = assemble_z(el);
+  const coefficient_matrices& c = iz.c;
+  const VectorXd& p = iz.p;
   const Eigen::Index n = c.e0.rows();
-  const VectorXd p = c.e0.diagonal().cwiseSqrt().cwiseInverse();
-  const MatrixXd e0 = p.asDiagonal() * c.e0 * p.asDiagonal(), e1 = p.asDiagonal() * c.e1 * p.asDiagonal(),
-                 e2 = p.asDiagonal() * c.e2 * p.asDiagonal();
-  const MatrixXd e0i = e0.inverse();
-  MatrixXd z(2 * n, 2 * n);
-  z << -e0i * e1.transpose(), e0i, -e1 * e0i * e1.transpose() + e2, e1 * e0i;
-  const Eigen::EigenSolver<MatrixXd> es(z);
+  const Eigen::EigenSolver<MatrixXd> es(iz.z);
   std::vector<Eigen::Index> idx(2 * n);
   for (Eigen::Index i = 0; i < 2 * n; ++i) idx[i] = i;
   std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) {
@@ -679,14 +696,12 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
   const geometry::polygon pent = poly({vec2(0, 0), vec2(2, -0.3), vec2(2.6, 1.1), vec2(1.1, 2.1), vec2(-0.4, 1.2)});
   double worst_residual = 0, worst_eigenvalue = 0;
   const auto check = [&](const s_element& el) {
-    const coefficient_matrices c = coefficients(el.mesh(), el.elasticity(), el.material_data().density);
-    const Eigen::Index n = c.e0.rows();
-    const VectorXd p = c.e0.diagonal().cwiseSqrt().cwiseInverse();
-    const MatrixXd e0 = p.asDiagonal() * c.e0 * p.asDiagonal(), e1 = p.asDiagonal() * c.e1 * p.asDiagonal(),
-                   e2 = p.asDiagonal() * c.e2 * p.asDiagonal();
-    const MatrixXd e0i = e0.inverse();
-    MatrixXd z(2 * n, 2 * n);
-    z << -e0i * e1.transpose(), e0i, -e1 * e0i * e1.transpose() + e2, e1 * e0i;
+    const independent_z iz = assemble_z(el);
+    const VectorXd& p = iz.p;
+    const MatrixXd& e0 = iz.e0;
+    const MatrixXd& e1 = iz.e1;
+    const MatrixXd& z = iz.z;
+    const Eigen::Index n = iz.c.e0.rows();
     for (int mode = 0; mode < 6; ++mode) {
       VectorXd u(n);
       for (Eigen::Index i = 0; i < n / 2; ++i) {
