@@ -37,6 +37,18 @@ fs::path out_dir(const std::string& name) {
   return d;
 }
 
+// Writes `scene` to <out_dir(name)>/scene.json, runs it into <out_dir(name)>/out (status 0
+// required) and returns that output directory.
+fs::path run_scene(const json& scene, const std::string& name) {
+  const fs::path dir = out_dir(name);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << scene.dump(1);
+  const cli_result r = sbfdem("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  return dir / "out";
+}
+
 // The rows of a CSV file after its header, as numbers.
 std::vector<std::vector<double>> csv_rows(const fs::path& csv, std::string& header) {
   std::ifstream in(csv);
@@ -180,15 +192,10 @@ TEST_CASE("\"law\": \"munjiza\": a block resting on the floor sinks to the depth
       {"gravity", {0, -g}},
       {"time_step", "auto"},
       {"duration", 1.0}};
-  const fs::path dir = out_dir("munjiza_block");
-  fs::create_directories(dir);
-  std::ofstream(dir / "scene.json") << scene.dump(1);
-  const cli_result r = sbfdem("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  const json s = read_json(dir / "out" / "summary.json");
+  const fs::path out = run_scene(scene, "munjiza_block");
+  const json s = read_json(out / "summary.json");
   CHECK(s["walls"][0]["normal_force"].get<double>() == rel(weight, 1e-13));  // measured 2.3e-14
-  const std::vector<std::vector<double>> last = last_states(dir / "out" / "states.csv");
+  const std::vector<std::vector<double>> last = last_states(out / "states.csv");
   REQUIRE(last.size() == 1);
   MESSAGE("depth " << h - last[0][4] << " (relative error " << (h - last[0][4]) / depth - 1 << "), linear W/(4p) "
                     << weight / (4 * p));
@@ -200,13 +207,8 @@ TEST_CASE("a split the guards refuse is counted by reason and warned about in th
   // (the rule's and its fallbacks) is refused, the disc stays whole.
   json scene = read_json(scenes() / "brazilian_disc.json");
   scene["breakage"]["guards"] = {{"min_edge_length", 10.0}};
-  const fs::path dir = out_dir("refused_split");
-  fs::create_directories(dir);
-  std::ofstream(dir / "scene.json") << scene.dump(1);
-  const cli_result r = sbfdem("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  const json s = read_json(dir / "out" / "summary.json");
+  const fs::path out = run_scene(scene, "refused_split");
+  const json s = read_json(out / "summary.json");
   const json& b = s["breakage"];
   CHECK(s["grains"] == 1);
   CHECK(b["events"] == 0);
