@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/fallback_cuts.hpp"
 #include "sbfdem/breakage/grain_stress.hpp"
@@ -222,10 +223,13 @@ crushing_result crush(int cols, int steps, double min_size, std::uint64_t seed) 
 
 TEST_CASE("crushing run with >= 1000 breakage events keeps area and momentum, guards and convexity") {
   const double min_size = 0.002;
-  const crushing_result r = crush(10, 4800, min_size, 7);
+  // Under the sanitizers 6 x 6 grains (>= 300 events) instead of 10 x 10 (tests/sanitizer.hpp).
+  const int cols = sbfdem_test::sanitized ? 6 : 10;
+  const std::size_t wanted_events = sbfdem_test::sanitized ? 300 : 1000;
+  const crushing_result r = crush(cols, 4800, min_size, 7);
   MESSAGE("events " << r.events.size() << ", S-elements " << r.stats.elements_built << ", stresses "
                     << r.stats.stress_evaluations << ", refused (sharp angle) " << r.stats.refused[4]);
-  REQUIRE(r.events.size() >= 1000);
+  REQUIRE(r.events.size() >= wanted_events);
   CHECK(std::abs(r.area_after - r.area_before) <= 1e-12 * r.area_before);
   CHECK(r.worst_momentum <= 1e-12);
   CHECK(r.worst_angular <= 1e-12);

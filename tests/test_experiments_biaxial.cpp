@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
@@ -57,6 +58,10 @@ TEST_CASE("servo walls hold sigma3 within 1 % at the end of a small consolidatio
 TEST_CASE("the side-wall servo holds sigma3 within 1 % on every recorded row of the shearing") {
   ex::biaxial_params p = small_test();
   p.strain_rate = 0.5;  // the default rate
+  if (sbfdem_test::sanitized) {  // to 1.5 % with a row every 0.05 %: a quarter of the steps
+    p.target_axial_strain = 0.015;
+    p.output.record_strain = 0.0005;
+  }
   const ex::biaxial_result r = ex::run_biaxial<ex::biaxial_traits>(p);
   REQUIRE(r.consolidated);
   REQUIRE(r.records.size() >= 25);
@@ -69,13 +74,19 @@ TEST_CASE("the side-wall servo holds sigma3 within 1 % on every recorded row of 
 }
 
 TEST_CASE("small biaxial test with and without breakage") {
-  const ex::biaxial_result rigid = ex::run_biaxial<ex::biaxial_traits>(small_test());
+  // Under the sanitizers the breakable run only (the servo test above runs the rigid path), and so
+  // none of the comparisons with the rigid run (tests/sanitizer.hpp).
   const ex::biaxial_result broken = ex::run_biaxial<ex::breakable_biaxial_traits>(
       small_test(), ex::make_breakage_model(weak_grains(), small_test().size_cut));
-  MESSAGE("grains " << rigid.initial_grains << "; peak phi rigid " << peak_phi(rigid) << ", breakable "
-                    << peak_phi(broken) << "; events " << broken.breakage_events << ", B_r " << broken.hardin_br);
-  REQUIRE(rigid.initial_grains >= 60);
-  for (const ex::biaxial_result* r : {&rigid, &broken}) {
+  const ex::biaxial_result rigid =
+      sbfdem_test::sanitized ? ex::biaxial_result{} : ex::run_biaxial<ex::biaxial_traits>(small_test());
+  MESSAGE("grains " << broken.initial_grains << "; peak phi rigid " << peak_phi(rigid) << ", breakable "
+                    << peak_phi(broken) << " at " << 100 * rigid.peak_axial_strain << " and "
+                    << 100 * broken.peak_axial_strain << " %; events " << broken.breakage_events << ", B_r " << broken.hardin_br);
+  REQUIRE(broken.initial_grains >= 60);
+  std::vector<const ex::biaxial_result*> runs{&broken};
+  if (!sbfdem_test::sanitized) runs.push_back(&rigid);
+  for (const ex::biaxial_result* r : runs) {
     // q rises from the isotropic state, and the peak lies above both the start and the end.
     CHECK(std::abs(r->records.front().q) < 0.05 * 500e3);
     CHECK(r->peak_q > 2 * 500e3);
@@ -87,8 +98,11 @@ TEST_CASE("small biaxial test with and without breakage") {
     MESSAGE("largest sigma3 error " << 100 * worst << " %");
     CHECK(worst <= 0.01);
   }
-  CHECK(rigid.breakage_events == 0);
-  CHECK(rigid.hardin_br == 0.0);
+  if (!sbfdem_test::sanitized) {
+    CHECK(rigid.breakage_events == 0);
+    CHECK(rigid.hardin_br == 0.0);
+    CHECK(peak_phi(broken) < peak_phi(rigid));
+  }
   CHECK(broken.breakage_events > 0);
   CHECK(broken.final_grains == broken.initial_grains + broken.breakage_events);
   double br = 0, grains = 0;
@@ -100,7 +114,6 @@ TEST_CASE("small biaxial test with and without breakage") {
   }
   CHECK(broken.hardin_br > 0.0);
   CHECK(broken.einav_b > 0.0);
-  CHECK(peak_phi(broken) < peak_phi(rigid));
   CHECK(std::abs(broken.area_final - broken.area_initial) <= 1e-12 * broken.area_initial);
 }
 

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/sbfem/sbfem.hpp"
 
 using namespace sbfdem;
@@ -648,10 +649,11 @@ TEST_CASE("hard cases: identities and patch test, or a clear error") {
     check_identities(p, el, 1e-10);
     patch_test(el, 1e-9);
   }
-  SUBCASE("256 boundary nodes") {
+  SUBCASE("256 boundary nodes (128 under the sanitizers: tests/sanitizer.hpp)") {
     const geometry::polygon p = regular(64, 1.0);
-    const s_element el = make_element(p, mat, linear_edges{4}, schur_decomposition{});
-    CHECK(el.dof_count() == 512);
+    const int per_edge = sbfdem_test::sanitized ? 2 : 4;
+    const s_element el = make_element(p, mat, linear_edges{per_edge}, schur_decomposition{});
+    CHECK(el.dof_count() == 2 * 64 * per_edge);
     check_identities(p, el, 1e-10);
     patch_test(el, 1e-9, 0);  // centre and average (a point costs an expm of the 506 x 506 block)
   }

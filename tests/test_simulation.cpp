@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 #include "sbfdem/testing/dense_packing.hpp"
@@ -435,20 +436,9 @@ TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
 // benchmark) blows up. The other packings are stable well above 1.5x (the estimate is conservative
 // for them: benchmarks/RESULTS.md), so only this one can show the blow-up.
 namespace {
-#if defined(__SANITIZE_ADDRESS__)
-#define SBFDEM_TEST_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SBFDEM_TEST_SANITIZED 1
-#endif
-#endif
-#ifdef SBFDEM_TEST_SANITIZED
 // ASan + UBSan at -O1 ran 1e4 steps of the three packings in 54 s of CPU (about 50x Release per
 // step): 3000 there (the hexagons at 1.5x blow up within 2000 steps), 1e5 in Release.
-constexpr std::size_t stability_steps = 3000;
-#else
-constexpr std::size_t stability_steps = 100000;
-#endif
+constexpr std::size_t stability_steps = sbfdem_test::sanitized ? 3000 : 100000;
 
 struct stability_traits : sbfdem::default_traits<> {
   using damping = dem::viscous_and_local_damping;
