@@ -9,6 +9,13 @@ sbfdem_project_options(sbfdem_cli)
 
 # A custom experiment (own loading path and breakage criterion) in under 50 lines; CI runs it with
 # a tiny step count.
+# The two example programs; the sanitizer job of .ci/run skips them: the oedometer protocol runs
+# there inside test_experiments_biaxial, a user's own criterion inside test_breakage (tresca).
+option(SBFDEM_EXAMPLE_PROGRAMS "With the examples: custom_experiment and oedometer, and their tests" ON)
+if(NOT SBFDEM_EXAMPLE_PROGRAMS)
+  return()
+endif()
+
 add_executable(custom_experiment custom_experiment.cpp)
 target_link_libraries(custom_experiment PRIVATE sbfdem_compiled)
 sbfdem_project_options(custom_experiment)

@@ -10,23 +10,31 @@ endif()
 find_package(nlohmann_json 3 REQUIRED)
 set(SBFDEM_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
-add_executable(sbfdem_fuzz_replay replay.cpp checks.cpp)
+set(SBFDEM_FUZZ_CHECKS checks.cpp read_run.cpp read_element.cpp read_biaxial.cpp read_crush.cpp)
+# The sanitizer job of .ci/run turns the replay off: its fuzzing step runs the same corpus first,
+# under ASan and UBSan too.
+option(SBFDEM_FUZZ_REPLAY "With the tests and examples: the corpus replay test fuzz_replay" ON)
+if(SBFDEM_FUZZ_REPLAY)
+add_executable(sbfdem_fuzz_replay replay.cpp ${SBFDEM_FUZZ_CHECKS})
 target_link_libraries(sbfdem_fuzz_replay PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
 target_include_directories(sbfdem_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/examples/sbfdem)
 sbfdem_project_options(sbfdem_fuzz_replay)
 add_test(NAME fuzz_replay COMMAND sbfdem_fuzz_replay ${SBFDEM_FUZZ_CORPUS})
 set_tests_properties(fuzz_replay PROPERTIES TIMEOUT 300)
+endif()
 
 if(SBFDEM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SBFDEM_FUZZ=ON needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # The readers and the library header-only (no sbfdem_compiled: every kernel instrumented too),
-  # compiled once; assertions stay on (no NDEBUG), so a failed Eigen or libstdc++ check is a crash.
+  # The readers and the library's kernels (sbfdem_src.cpp, in the separate-compilation mode so that
+  # the reader translation units do not compile them again), all instrumented and compiled once, in
+  # parallel; assertions stay on (no NDEBUG), so a failed Eigen or libstdc++ check is a crash.
   set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                  -D_GLIBCXX_ASSERTIONS -O1 -gline-tables-only)
-  add_library(sbfdem_fuzz_checks OBJECT checks.cpp)
+  add_library(sbfdem_fuzz_checks OBJECT ${SBFDEM_FUZZ_CHECKS} ${PROJECT_BINARY_DIR}/sbfdem_src.cpp)
   target_link_libraries(sbfdem_fuzz_checks PUBLIC sbfdem::sbfdem nlohmann_json::nlohmann_json)
+  target_compile_definitions(sbfdem_fuzz_checks PUBLIC SBFDEM_SEPARATE_COMPILATION)
   target_include_directories(sbfdem_fuzz_checks PRIVATE ${PROJECT_SOURCE_DIR}/examples/sbfdem)
   target_compile_options(sbfdem_fuzz_checks PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
   sbfdem_project_options(sbfdem_fuzz_checks)

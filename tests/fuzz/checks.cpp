@@ -3,7 +3,6 @@
 #include <exception>
 #include <stdexcept>
 
-#include "input_check.hpp"
 #include "sbfdem/core/error.hpp"
 
 namespace sbfdem_fuzz {
@@ -20,10 +19,10 @@ bool reader_of(std::string_view command, reader& r) {
 namespace {
 void call(reader r, std::string_view text) {
   switch (r) {
-    case reader::run: sbfdem_cli::check_run_input(text); return;
-    case reader::element: sbfdem_cli::check_element_input(text); return;
-    case reader::biaxial: sbfdem_cli::check_biaxial_input(text); return;
-    case reader::crush: sbfdem_cli::check_crush_input(text); return;
+    case reader::run: read_run(text); return;
+    case reader::element: read_element(text); return;
+    case reader::biaxial: read_biaxial(text); return;
+    case reader::crush: read_crush(text); return;
   }
 }
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 // The readers under fuzzing: one per subcommand of `sbfdem`, each the in-process input check of
 // examples/sbfdem/input_check.hpp (what the subcommand reads and checks before its first step).
-// Compiled once (checks.cpp), shared by the libFuzzer targets and the corpus replay.
+// Compiled once (checks.cpp, and read_<command>.cpp: one translation unit per reader, so that a
+// build compiles them in parallel), shared by the libFuzzer targets and the corpus replay.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -13,6 +14,12 @@ enum class reader { run, element, biaxial, crush };
 
 // The reader of a subcommand name ("run", "element", "biaxial", "crush"); false if none.
 bool reader_of(std::string_view command, reader& r);
+
+// The readers themselves (read_<command>.cpp): sbfdem_cli::check_<command>_input.
+void read_run(std::string_view text);
+void read_element(std::string_view text);
+void read_biaxial(std::string_view text);
+void read_crush(std::string_view text);
 
 // How a reader took one input.
 struct outcome {
