@@ -11,13 +11,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sbfdem_test_cli_biaxial_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 std::string write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return p.string();
@@ -25,14 +18,15 @@ std::string write(const fs::path& p, const std::string& text) {
 }  // namespace
 
 TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
-  const fs::path d = scratch("run");
+  const scratch_dir tmp("test_cli_biaxial_run");
+  const fs::path& d = tmp.path();
   const std::string cfg = write(d / "tiny.json", R"({
     "biaxial": {"specimen": {"width": 0.12, "height": 0.12, "seed": 2},
                 "strain_rate": 4.0, "target_axial_strain": 0.02,
                 "output": {"vtk_frames": 2, "plots": false, "psd_strains": [0.0, 0.02]}},
     "breakage": {"check_interval": 50}
   })");
-  const cli_result o = sbfdem("biaxial " + cfg + " --out " + (d / "out").string());
+  const cli_result o = cli("biaxial " + cfg + " --out " + (d / "out").string());
   INFO(o.output);
   REQUIRE(o.status == 0);
   CHECK(o.output.find("peak q = ") != std::string::npos);
@@ -55,7 +49,7 @@ TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
 }
 
 TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") {
-  const cli_result o = sbfdem("biaxial --print-default-config");
+  const cli_result o = cli("biaxial --print-default-config");
   CHECK(o.status == 0);
   CHECK(o.output.rfind("{", 0) == 0);
   for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0", "\"width\": 0.25"}) {
@@ -64,7 +58,8 @@ TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") 
 }
 
 TEST_CASE("each class of bad biaxial configuration is refused with its message") {
-  const fs::path d = scratch("bad");
+  const scratch_dir tmp("test_cli_biaxial_bad");
+  const fs::path& d = tmp.path();
   const struct {
     const char* json;
     const char* message;
@@ -81,13 +76,13 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
   int k = 0;
   for (const auto& c : cases) {
     const std::string cfg = write(d / ("bad" + std::to_string(k++) + ".json"), c.json);
-    const cli_result o = sbfdem("biaxial " + cfg + " --out " + (d / "never").string());
+    const cli_result o = cli("biaxial " + cfg + " --out " + (d / "never").string());
     INFO(c.json, " -> ", o.output);
     CHECK(o.status == 1);
     CHECK(o.output.find(c.message) != std::string::npos);
   }
-  CHECK(sbfdem("biaxial " + (d / "missing.json").string()).output.find("cannot read the configuration file") !=
+  CHECK(cli("biaxial " + (d / "missing.json").string()).output.find("cannot read the configuration file") !=
         std::string::npos);
-  CHECK(sbfdem("biaxial --bogus").status == 1);
+  CHECK(cli("biaxial --bogus").status == 1);
   CHECK_FALSE(fs::exists(d / "never"));  // nothing is written for a refused configuration
 }

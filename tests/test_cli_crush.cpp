@@ -10,11 +10,10 @@
 namespace fs = std::filesystem;
 
 TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragments") {
-  const fs::path d = fs::temp_directory_path() / "sbfdem_test_cli_crush";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const scratch_dir tmp("test_cli_crush");
+  const fs::path& d = tmp.path();
   std::ofstream(d / "c.json") << R"({"crush": {"target_displacement": 0.12, "plots": false, "vtk_frames": 2}})";
-  const cli_result o = sbfdem("crush " + (d / "c.json").string() + " --out " + (d / "out").string());
+  const cli_result o = cli("crush " + (d / "c.json").string() + " --out " + (d / "out").string());
   INFO(o.output);
   REQUIRE(o.status == 0);
   CHECK(o.output.find("breakage load = ") != std::string::npos);
@@ -33,9 +32,9 @@ TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragm
   CHECK(j.at("fragments").get<int>() == b.at("splits").get<int>() + 1);
   CHECK(o.output.find("criterion hits") != std::string::npos);
   std::ofstream(d / "bad.json") << R"({"crush": {"vertices": [[0, 0], [1]]}})";
-  const cli_result bad = sbfdem("crush " + (d / "bad.json").string() + " --out " + (d / "never").string());
+  const cli_result bad = cli("crush " + (d / "bad.json").string() + " --out " + (d / "never").string());
   CHECK(bad.status == 1);
   CHECK(bad.output.find("crush.vertices[1]: must be a point [x, y], got an array") != std::string::npos);
   std::ofstream(d / "bad2.json") << R"({"crush": {"platen_speed": 0}})";
-  CHECK(sbfdem("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be in (0, 1000] [m/s], got 0") != std::string::npos);
+  CHECK(cli("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be in (0, 1000] [m/s], got 0") != std::string::npos);
 }

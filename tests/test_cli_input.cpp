@@ -3,10 +3,6 @@
 // --check, --print-default-config read back into every field, and the README's tables of fields
 // equal to what --print-fields generates from the parameter descriptions.
 #include <doctest/doctest.h>
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +13,7 @@
 #include <type_traits>
 
 #include "../examples/sbfdem/json_reader.hpp"
+#include "cli_runner.hpp"
 #include "sbfdem/core/described_values.hpp"
 #include "sbfdem/experiments/biaxial_params.hpp"
 #include "sbfdem/experiments/crush_params.hpp"
@@ -25,27 +22,6 @@ namespace fs = std::filesystem;
 namespace ex = sbfdem::experiments;
 
 namespace {
-
-struct cli_result {
-  int status = -1;     // exit status; -1 when the program did not exit normally
-  std::string output;  // stdout (and stderr where the arguments merge it)
-};
-
-// Runs `sbfdem <arguments>` through the shell (tests/cli_runner.hpp cannot be used here: its
-// function sbfdem() clashes with the namespace of the library headers this test includes).
-cli_result run_sbfdem(const std::string& arguments) {
-  const std::string cmd = std::string("\"") + SBFDEM_CLI_PATH + "\" " + arguments;
-  cli_result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.output.append(buf.data(), n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
-
-cli_result cli(const std::string& args) { return run_sbfdem(args + " 2>&1"); }
 
 const fs::path source_root = fs::path(__FILE__).parent_path().parent_path();
 
@@ -275,7 +251,7 @@ TEST_CASE("--print-default-config prints every field: read back, it gives the li
   CHECK(p.specimen.initial_porosity == 0.3);
   CHECK(p.consolidation.max_wall_speed == 1.0);
   // And each printed default passes its own check.
-  for (const char* command : {"biaxial", "crush", "element"}) {
+  for (const char* command : {"run", "biaxial", "crush", "element"}) {
     CAPTURE(command);
     const std::string file = write(std::string(command) + "_default.json", cli(std::string(command) + " --print-default-config").output);
     const cli_result r = cli(std::string(command) == "element" ? "element --check < " + file : std::string(command) + " " + file + " --check");
@@ -284,10 +260,73 @@ TEST_CASE("--print-default-config prints every field: read back, it gives the li
 }
 
 TEST_CASE("the README's tables of fields are those --print-fields generates") {
-  for (const char* command : {"biaxial", "crush", "element"}) {
+  for (const char* command : {"run", "biaxial", "crush", "element"}) {
     CAPTURE(command);
     const cli_result r = run_sbfdem(std::string(command) + " --print-fields");
     REQUIRE(r.status == 0);
     CHECK(readme_table(command) == r.output);
+  }
+}
+
+TEST_CASE("a bad polygon is reported as the root cause, before what its size does to the mass") {
+  // A polygon of size 1e-300 with a density of 1e-300: its area underflows, and so would
+  // density x area; the polygon is the cause, so the polygon's diagnosis comes first.
+  refused("element", R"({"polygon": [[0,0],[1e-300,0],[0,1e-300]], "material": {"E": 1, "nu": 0, "density": 1e-300}})",
+          "polygon: the polygon is too small");
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["grains"][0]["vertices"] = {{0, 0}, {1e-300, 0}, {0, 1e-300}};
+            s["grains"][0]["density"] = 1e-300;
+          }),
+          "grains[0]: the polygon is too small");
+}
+
+TEST_CASE("the rules between a scene's fields are checked before anything runs") {
+  refused("run", scene_with([](nlohmann::json& s) { s["duration"] = 1e300; }),
+          "duration: 1e+300 s at the time step 2e-05 s is 5e+304 steps; the bound is 1e+09");
+  refused("run", scene_with([](nlohmann::json& s) { s["damping"]["coefficient"] = 0.5; }),
+          "damping.coefficient: only used by model \"local\"");
+  refused("run", scene_with([](nlohmann::json& s) { s["damping"] = {{"model", "local"}}; }),
+          "damping.coefficient: missing (model \"local\" needs alpha in [0, 1))");
+  refused("run", scene_with([](nlohmann::json& s) { s["output"]["interval"] = 0.01; }),
+          "output.interval: give either every (steps) or interval (s), not both");
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {1, -3}}, {"velocity", {0, 1}},
+                           {"servo", {{"target_stress", 1e5}, {"gain", 1e-7}, {"length", 1}}}}};
+          }),
+          "walls[0].servo: a wall has either velocity or servo, not both");
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["breakage"] = {{"criterion", {{"type", "tensile"}, {"tensile_strength", 1e6}}},
+                             {"discretisation", "corner_graded"},
+                             {"elements_per_edge", 4}};
+          }),
+          "breakage.elements_per_edge: only used by discretisation \"uniform\"");
+  refused("run", scene_with([](nlohmann::json& s) { s["time_step"] = "fast"; }),
+          "time_step: must be a number [s] or \"auto\", got \"fast\"");
+}
+
+TEST_CASE("a scene's magnitudes that would overflow in the first step are refused with the field") {
+  refused("run", scene_with([](nlohmann::json& s) { s["contact"]["area_stiffness"] = 1e300; }),
+          "contact.area_stiffness: must be <= 1e+20 [N/m^4] (the first step's forces would overflow), got 1e+300");
+  refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["density"] = 1e300; }),
+          "grains[0].density: must be in (0, 1e+08] [kg/m^3], got 1e+300");
+  refused("run", scene_with([](nlohmann::json& s) { s["walls"] = {{{"type", "half_plane"}, {"a", {-1e300, -3}}, {"b", {1, -3}}}}; }),
+          "walls[0].a[0]: must be in [-1e+10, 1e+10] [m], got -1e+300");
+  refused("run", scene_with([](nlohmann::json& s) { s["gravity"] = {0, -1e300}; }),
+          "gravity[1]: must be in [-1e+06, 1e+06] [m/s^2], got -1e+300");
+}
+
+TEST_CASE("a refused input leaves nothing behind: no output directory is made") {
+  for (const char* command : {"run", "biaxial", "crush"}) {
+    CAPTURE(command);
+    const std::string input = std::string(command) == "run"
+                                  ? scene_with([](nlohmann::json& s) { s["duration"] = 1e300; })
+                                  : std::string(R"({")") + command + R"(": {"density": -1}})";
+    const std::string file = write(std::string(command) + "_refused.json", input);
+    const fs::path out = scratch() / (std::string(command) + "_refused_out");
+    fs::remove_all(out);
+    const cli_result r = cli(std::string(command) + " " + file + " --out \"" + out.string() + "\"");
+    CAPTURE(r.output);
+    CHECK(r.status == 1);
+    CHECK(!fs::exists(out));
   }
 }

@@ -31,15 +31,13 @@ const json& recorded() {
 
 // Runs `sbfdem <command> <input> --out <dir>` and returns the state hash of its summary.json.
 std::string final_hash(const std::string& command, const fs::path& input, const std::string& name) {
-  const fs::path out = fs::temp_directory_path() / ("sbfdem_test_cli_regression_" + name);
-  fs::remove_all(out);
+  const scratch_dir tmp("test_cli_regression_" + name);
+  const fs::path out = tmp.path() / "out";
   const std::string quiet = command == "run" ? "" : " --quiet";
-  const cli_result r = sbfdem(command + " \"" + input.string() + "\" --out \"" + out.string() + "\"" + quiet);
+  const cli_result r = cli(command + " \"" + input.string() + "\" --out \"" + out.string() + "\"" + quiet);
   INFO(r.output);
   REQUIRE(r.status == 0);
-  const std::string h = read_json(out / "summary.json").at("state_hash").get<std::string>();
-  fs::remove_all(out);
-  return h;
+  return read_json(out / "summary.json").at("state_hash").get<std::string>();
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ fs::path run_scene(const json& scene, const std::string& name) {
   const fs::path dir = out_dir(name);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.json") << scene.dump(1);
-  const cli_result r = sbfdem("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
+  const cli_result r = cli("run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"");
   INFO(r.output);
   REQUIRE(r.status == 0);
   return dir / "out";
@@ -106,7 +106,7 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
 
 TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
   const fs::path out = out_dir("two_squares");
-  const cli_result r = sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
+  const cli_result r = cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json summary = read_json(out / "summary.json");
@@ -127,7 +127,7 @@ TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^
   CHECK(std::abs(summary["linear_momentum"][0].get<double>()) < 1e-12 * 500);
   // Determinism: the same scene gives the same state hash.
   const fs::path again = out_dir("two_squares_again");
-  REQUIRE(sbfdem("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
+  REQUIRE(cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
                  again.string() + "\"")
               .status == 0);
   CHECK(read_json(again / "summary.json")["state_hash"] == summary["state_hash"]);
@@ -141,7 +141,7 @@ TEST_CASE(
   for (const json& g : scene["grains"])
     weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
   const fs::path out = out_dir("settling_box");
-  const cli_result r = sbfdem("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
+  const cli_result r = cli("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -158,7 +158,7 @@ TEST_CASE(
     "servo_column.json: the servo lid holds its stress; the column compresses as four linear "
     "springs") {
   const fs::path out = out_dir("servo_column");
-  const cli_result r = sbfdem("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
+  const cli_result r = cli("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -224,7 +224,7 @@ TEST_CASE(
     "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
     "logged in breakage.csv") {
   const fs::path out = out_dir("brazilian_disc");
-  const cli_result r = sbfdem("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
+  const cli_result r = cli("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
                           out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
@@ -277,7 +277,7 @@ cli_result refused(const std::string& name, Edit edit) {
   fs::create_directories(dir);
   const fs::path file = dir / "scene.json";
   std::ofstream(file) << scene.dump(1);
-  const cli_result r = sbfdem("run \"" + file.string() + "\" --out \"" + (dir / "out").string() + "\"");
+  const cli_result r = cli("run \"" + file.string() + "\" --out \"" + (dir / "out").string() + "\"");
   CHECK(!fs::exists(dir / "out" / "summary.json"));
   return r;
 }
@@ -303,7 +303,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }),
                 "grains[0].density: missing");
   check_refused(refused("bad_density", [](json& s) { s["grains"][1]["density"] = -1; }),
-                "grains[1].density: must be > 0");
+                "grains[1].density: must be in (0, 1e+08] [kg/m^3], got -1");
   check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
                 "grains[0].velocity: must be a point [x, y], got a string");
   check_refused(refused("wall_type",
@@ -328,11 +328,11 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                         [](json& s) {
                           s["damping"] = {{"model", "rayleigh"}};
                         }),
-                "damping.model: expected \"none\", \"viscous\" or \"local\"");
+                "damping.model: must be one of \"none\", \"viscous\", \"local\", got \"rayleigh\"");
   check_refused(refused("restitution", [](json& s) { s["damping"]["restitution"] = 1.5; }),
                 "damping.restitution: must be in (0, 1]");
   check_refused(refused("law", [](json& s) { s["contact"]["law"] = "hertz"; }),
-                "contact.law: expected one of \"area_penalty\", \"munjiza\", got \"hertz\"");
+                "contact.law: must be one of \"area_penalty\", \"munjiza\", got \"hertz\"");
   check_refused(refused("other_law_field", [](json& s) { s["contact"]["penalty"] = 1e6; }),
                 "contact.penalty: unknown field (known: law, area_stiffness, tangential_stiffness");
   check_refused(refused("munjiza_penalty",
@@ -345,17 +345,18 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
   check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }),
                 "time_step: missing");
   check_refused(refused("no_grains", [](json& s) { s["grains"] = json::array(); }),
-                "grains: expected a non-empty list of grains");
+                "grains: must hold 1 to 1000000 values, got 0");
 }
 
 TEST_CASE("malformed breakage blocks are refused with a message naming the field") {
   const json tensile = {{"type", "tensile"}, {"tensile_strength", 1e6}};
   const auto with = [&](json b) { return [b](json& s) { s["breakage"] = b; }; };
   check_refused(refused("br_not_object", with("rankine")),
-                "breakage: expected an object");
+                "breakage: must be an object {...}, got a string");
   check_refused(refused("br_no_criterion", with(json::object())), "breakage.criterion: missing");
   check_refused(refused("br_type", with({{"criterion", {{"type", "rankine"}}}})),
-                "breakage.criterion.type: unknown criterion \"rankine\"");
+                "breakage.criterion.type: must be one of \"tensile\", \"tensile_sampled\", \"mohr_coulomb\", \"hoek_brown\", "
+                "\"octahedral_shear\", got \"rankine\"");
   check_refused(refused("br_strength", with({{"criterion", {{"type", "tensile"}}}})),
                 "breakage.criterion.tensile_strength: missing");
   check_refused(refused("br_negative",
@@ -376,16 +377,16 @@ TEST_CASE("malformed breakage blocks are refused with a message naming the field
                                {{"type", "tensile"}, {"tensile_strength", 1e6}, {"weibull", {{"random", true}}}}}})),
                 "breakage.criterion.weibull.modulus: missing");
   check_refused(refused("br_rule", with({{"criterion", tensile}, {"split_rule", "zigzag"}})),
-                "breakage.split_rule: unknown split rule \"zigzag\"");
+                "breakage.split_rule: must be one of \"failure_mode\", \"major_compression\", \"shear_angle\", \"loaded_contacts\", got \"zigzag\"");
   check_refused(refused("br_fraction",
                         with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
                 "breakage.guards.min_area_fraction: must be in [0, 0.5)");
   check_refused(refused("br_interval", with({{"criterion", tensile}, {"check_interval", 0}})),
                 "breakage.check_interval: must be an integer in [1, 1e+06], got 0");
   check_refused(refused("br_rule_ts", with({{"criterion", tensile}, {"time_step_rule", "shrink"}})),
-                "breakage.time_step_rule: expected \"refuse_split\"");
+                "breakage.time_step_rule: must be one of \"refuse_split\"");
   check_refused(refused("br_plane", with({{"criterion", tensile}, {"material", {{"plane", "3d"}}}})),
-                "breakage.material.plane: expected \"stress\" or \"strain\"");
+                "breakage.material.plane: must be one of \"stress\", \"strain\", got \"3d\"");
   check_refused(refused("br_order", with({{"criterion", tensile}, {"element_order", 11}})),
                 "breakage.element_order: must be an integer in [1, 10], got 11");
 }
@@ -438,10 +439,10 @@ TEST_CASE("files that are not scenes are refused") {
   const fs::path dir = out_dir("not_json");
   fs::create_directories(dir);
   std::ofstream(dir / "scene.json") << "{\"grains\": [";
-  check_refused(sbfdem("run \"" + (dir / "scene.json").string() + "\""),
+  check_refused(cli("run \"" + (dir / "scene.json").string() + "\""),
                 (dir / "scene.json").string() + ": not valid JSON");
-  check_refused(sbfdem("run \"" + (dir / "missing.json").string() + "\""),
+  check_refused(cli("run \"" + (dir / "missing.json").string() + "\""),
                 "cannot read the scene file");
-  CHECK(sbfdem("run").status == 2);
-  CHECK(sbfdem("run --help").status == 0);
+  CHECK(cli("run").status == 2);
+  CHECK(cli("run --help").status == 0);
 }

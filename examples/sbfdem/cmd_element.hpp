@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "field_table.hpp"
 #include "json_reader.hpp"
 
 #include "sbfdem/breakage/grain_stress.hpp"
@@ -28,6 +29,7 @@
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/geometry/polygon.hpp"
+#include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/sbfem.hpp"
 
 namespace sbfdem_cli::element {
@@ -165,13 +167,8 @@ inline element_input read_input(std::string_view text) {
   if (in.discretisation == discretisation_choice::breakage &&
       (in.order != 1 || in.elements_per_edge != 1 || in.strategy != strategy_choice::automatic || in.scaling_centre))
     fail("discretisation", "\"breakage\" sets order, elements_per_edge, strategy and scaling_centre; leave them out");
-  double twice_area = 0;  // shoelace formula
-  for (std::size_t i = 0; i < in.polygon.size(); ++i) {
-    const vec2& a = in.polygon[i];
-    const vec2& b = in.polygon[(i + 1) % in.polygon.size()];
-    twice_area += a.x() * b.y() - a.y() * b.x();
-  }
-  const double area = std::abs(twice_area) / 2;
+  // The polygon first: a bad polygon is the root cause of any odd area below.
+  const double area = sbfdem::geometry::area(sbfdem::geometry::polygon(in.polygon, "polygon"));
   if (in.material.density > 0 && !(in.material.density * area > 1e-200))
     fail("material.density", "the mass density x area = " + sbfdem::interval::number(in.material.density * area) +
                                  " underflows (must be 0 or > 1e-200 kg/m)");

@@ -2,6 +2,7 @@
 // configuration is a described struct read by json_reader.hpp, so one description serves reading,
 // --print-default-config and --print-fields.
 #pragma once
+#include "field_table.hpp"
 #include "json_reader.hpp"
 
 #include <cstdint>

@@ -3,8 +3,9 @@
 // (sbfdem/core/describe.hpp): read_described() reads any described struct from bounded, strict
 // JSON (json_parse.hpp); an absent field keeps its default, an unknown field is refused with the
 // nearest known name, a value of the wrong type or outside its range is refused with its dotted
-// name. to_json_described() writes a struct through the same description (--print-default-config)
-// and field_table() lists its fields as a Markdown table (--print-fields, the README reference).
+// name. to_json_described() writes a struct through the same description (--print-default-config);
+// field_table.hpp lists its fields (--print-fields). Beyond the kinds of core/describe.hpp they
+// understand required<T> and number_or_auto (field_kinds.hpp).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "field_kinds.hpp"
 #include "json_parse.hpp"
 #include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
@@ -65,6 +67,17 @@ inline std::string kind(const input_json& j) {
 
 [[noreturn]] inline void refuse(const std::string& where, const std::string& what) {
   throw config_error(where + ": " + what);
+}
+
+// " [unit]" of a field, empty when dimensionless or unitless.
+inline std::string unit_suffix(const field_info& info) {
+  return info.unit && *info.unit && std::string(info.unit) != "-" ? std::string(" [") + info.unit + "]" : "";
+}
+
+[[noreturn]] inline void refuse_missing(const std::string& where, const field_info& info) {
+  refuse(where, "missing (a required field" + (info.unit && *info.unit && std::string(info.unit) != "-"
+                                                   ? std::string(", in ") + info.unit
+                                                   : std::string()) + ")");
 }
 
 // Edit distance of two short names (for "did you mean").
@@ -166,7 +179,20 @@ class field_reader {
 
   template <class T>
   void field(const char* name, T& value, const field_info& info) {
-    if (const input_json* j = find(name)) read_value(*j, dotted(path_, name), value, info);
+    const input_json* j = find(name);
+    if constexpr (is_required<T>::value) {
+      if (!j) refuse_missing(dotted(path_, name), info);
+    }
+    if (j) read_value(*j, dotted(path_, name), value, info);
+  }
+
+  template <class E>
+  void choice(const char* name, required<E>& value, const choice_list<E>& names, const char* help) {
+    if (object_.find(name) == object_.end()) {
+      known_.emplace_back(name);
+      refuse(dotted(path_, name), "missing (a required field: one of " + choice_names(names) + ")");
+    }
+    choice(name, value.value, names, help);
   }
 
   template <class E>
@@ -211,7 +237,18 @@ class field_reader {
 
 template <class T>
 void read_value(const input_json& j, const std::string& where, T& value, const field_info& info) {
-  if constexpr (is_optional<T>::value) {  // null: none
+  if constexpr (is_required<T>::value) {
+    read_value(j, where, value.value, info);
+  } else if constexpr (std::is_same_v<T, number_or_auto>) {
+    if (j.is_string() && j.get_ref<const std::string&>() == "auto") {
+      value = number_or_auto{};
+    } else {
+      if (!j.is_number())
+        refuse(where, "must be a number" + unit_suffix(info) + " or \"auto\", got " +
+                          (j.is_string() ? "\"" + j.get<std::string>().substr(0, 40) + "\"" : kind(j)));
+      value = number_or_auto::number(read_number(j, where, info));
+    }
+  } else if constexpr (is_optional<T>::value) {  // null: none
     if (j.is_null()) {
       value.reset();
     } else {
@@ -254,6 +291,10 @@ class field_writer {
     out_[name] = write_value(value);
   }
   template <class E>
+  void choice(const char* name, required<E>& value, const choice_list<E>& names, const char* help) {
+    choice(name, value.value, names, help);
+  }
+  template <class E>
   void choice(const char* name, E& value, const choice_list<E>& names, const char*) {
     for (const auto& [n, e] : names) {
       if (e == value) out_[name] = n;
@@ -266,7 +307,11 @@ class field_writer {
 
   template <class T>
   static output_json write_value(T& value) {
-    if constexpr (is_optional<T>::value) {
+    if constexpr (is_required<T>::value) {
+      return write_value(value.value);
+    } else if constexpr (std::is_same_v<T, number_or_auto>) {
+      return value.automatic ? output_json("auto") : output_json(value.value);
+    } else if constexpr (is_optional<T>::value) {
       return value ? write_value(*value) : output_json(nullptr);
     } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
       return value;
@@ -288,74 +333,6 @@ class field_writer {
   output_json& out_;
 };
 
-// One Markdown row per described field: dotted name, unit, default, range, help.
-class field_lister {
- public:
-  field_lister(std::string& rows, std::string path) : rows_(rows), path_(std::move(path)) {}
-
-  template <class T>
-  void field(const char* name, T& value, const field_info& info) {
-    std::string range;
-    if constexpr (is_optional<T>::value) {
-      range = "null or a value";
-    } else if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
-      range = "";
-    } else if constexpr (std::is_same_v<T, point2<double>>) {
-      range = "[x, y], each " + info.range.text();
-    } else if constexpr (is_vector<T>::value) {
-      range = items(info);
-      if constexpr (!is_struct_vector<T>::value) {
-        if constexpr (std::is_arithmetic_v<typename T::value_type>) range += ", each " + info.range.text();
-      }
-    } else {
-      range = info.range.text();
-      if constexpr (std::is_integral_v<T>) {
-        const bool bounded = info.range.lo > -interval::inf || info.range.hi < interval::inf;
-        range = "integer " + (bounded ? range : integer_limits<T>());
-      }
-    }
-    if constexpr (is_struct_vector<T>::value) {
-      row(dotted(path_, name), "", field_writer::write_value(value).dump(), items(info), info.help);
-      typename T::value_type item{};
-      field_lister inner(rows_, dotted(path_, name) + "[i]");
-      describe(inner, item);
-    } else {
-      row(dotted(path_, name), info.unit, field_writer::write_value(value).dump(), range, info.help);
-    }
-  }
-  template <class E>
-  void choice(const char* name, E& value, const choice_list<E>& names, const char* help) {
-    std::string current;
-    for (const auto& [n, e] : names) {
-      if (e == value) current = std::string("\"") + n + "\"";
-    }
-    row(dotted(path_, name), "", current, "one of " + choice_names(names), help);
-  }
-  template <class Sub>
-  void object(const char* name, Sub& sub) {
-    field_lister inner(rows_, dotted(path_, name));
-    describe(inner, sub);
-  }
-
- private:
-  static std::string items(const field_info& info) {
-    const bool bounded = info.max_items != std::numeric_limits<std::size_t>::max();
-    return bounded ? std::to_string(info.min_items) + " to " + std::to_string(info.max_items) + " items"
-                   : "at least " + std::to_string(info.min_items) + " items";
-  }
-  void row(const std::string& name, const char* unit, const std::string& def, const std::string& range, const char* help) {
-    rows_ += "| `" + name + "` | " + (unit && *unit ? unit : "") + " | `" + def + "` | " + range + " | " + escape(help) + " |\n";
-  }
-  static std::string escape(const char* text) {
-    std::string s;
-    for (const char* c = text; c && *c; ++c) s += *c == '|' ? std::string("\\|") : std::string(1, *c);
-    return s;
-  }
-
-  std::string& rows_;
-  std::string path_;
-};
-
 }  // namespace reading
 
 // Reads a described struct from JSON text named `source`: every field absent from the text keeps
@@ -369,15 +346,6 @@ void read_described(std::string_view text, const std::string& source, Params& pa
 template <class Params>
 output_json to_json_described(Params params) {
   return reading::field_writer::write_value(params);
-}
-
-// The Markdown table of every field of Params (its defaults are those of Params{}).
-template <class Params>
-std::string field_table(Params params = Params{}) {
-  std::string rows = "| field | unit | default | range | description |\n|---|---|---|---|---|\n";
-  reading::field_lister lister(rows, "");
-  describe(lister, params);
-  return rows;
 }
 
 }  // namespace sbfdem::cli

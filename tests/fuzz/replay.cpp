@@ -7,15 +7,12 @@
 //                                        input libFuzzer wrote), printing each outcome
 //
 // expected.tsv: one line per file, "<command>/<file>\taccepted" or
-// "<command>/<file>\trefused\t<text the message must contain>", optionally followed by
-// "\tpending" for an outcome the readers do not give yet (reported, not failed; an accepted line
-// then reads "accepted\t-\tpending"); '#' starts a
-// comment. Every finding-* file needs a line. Fails (exit 1) when a reader lets a foreign exception
-// escape (bad input must be refused with a library error), when an outcome differs from its line,
-// or when a line names no file. A crash or a hang fails the test by itself; the address space is
-// limited to 2 GB, so that an unbounded allocation fails as std::bad_alloc instead of exhausting
-// the machine. Under ASan (which reserves far more address space) no limit is possible, and the
-// pending findings are skipped: some of them allocate without bound.
+// "<command>/<file>\trefused\t<text the message must contain>"; '#' starts a comment. Every
+// finding-* file needs a line. Fails (exit 1) when a reader lets a foreign exception escape (bad
+// input must be refused with a library error), when an outcome differs from its line, or when a
+// line names no file. A crash or a hang fails the test by itself; the address space is limited to
+// 2 GB (not under ASan, which reserves far more), so that an unbounded allocation fails as
+// std::bad_alloc instead of exhausting the machine.
 #include <algorithm>
 #include <cstdlib>
 #include <cstddef>
@@ -44,17 +41,10 @@ namespace {
 #define SBFDEM_REPLAY_UNDER_ASAN 1
 #endif
 #endif
-#ifdef SBFDEM_REPLAY_UNDER_ASAN
-constexpr bool under_asan = true;
-#else
-constexpr bool under_asan = false;
-#endif
-
 
 struct expectation {
   bool accepted = false;
   std::string contains;  // for a refusal
-  bool pending = false;  // a known finding not met yet: reported, not failed
   bool seen = false;
 };
 
@@ -74,9 +64,8 @@ std::map<std::string, expectation> read_expectations(const fs::path& tsv) {
     expectation e;
     e.accepted = cols.size() >= 2 && cols[1] == "accepted";
     if (cols.size() >= 3) e.contains = cols[2];
-    e.pending = cols.size() >= 4 && cols[3] == "pending";
-    if (cols.size() < 2 || (!e.accepted && (cols[1] != "refused" || e.contains.empty())) ||
-        (cols.size() >= 4 && !e.pending)) {
+    if (cols.size() < 2 || cols.size() > 3 || (e.accepted && cols.size() != 2) ||
+        (!e.accepted && (cols[1] != "refused" || e.contains.empty()))) {
       std::cerr << tsv.string() << ": malformed line: " << line << "\n";
       std::exit(1);
     }
@@ -103,24 +92,16 @@ bool meets(const outcome& o, const expectation* e) {
 
 // One file through one reader; prints the outcome; returns false on a failure.
 bool replay_one(sbfdem_fuzz::reader r, const fs::path& file, const std::string& key, expectation* e) {
-  if (e && e->pending && under_asan) {
-    e->seen = true;
-    std::cout << key << ": pending, skipped under ASan" << std::endl;
-    return true;
-  }
   const outcome o = sbfdem_fuzz::check(r, read_file(file));
   std::cout << key << ": " << name_of(o.what) << (o.message.empty() ? "" : ": ")
             << shown(o.message) << std::endl;
   if (e) e->seen = true;
-  if (meets(o, e)) {
-    if (e && e->pending) std::cout << "  note: meets its pending expectation; drop \"pending\" in expected.tsv\n";
-    return true;
-  }
+  if (meets(o, e)) return true;
   const std::string wanted = o.what == outcome::escaped ? "an exception that is not a sbfdem::error escaped the reader"
                              : e->accepted              ? "expected to be accepted"
                                                         : "expected a refusal containing \"" + e->contains + "\"";
-  std::cout << (e && e->pending ? "  PENDING: " : "  FAIL: ") << wanted << std::endl;
-  return e && e->pending;
+  std::cout << "  FAIL: " << wanted << std::endl;
+  return false;
 }
 
 std::vector<fs::path> files_in(const fs::path& p) {

@@ -9,6 +9,8 @@
 # source tree); each target's executions and coverage are printed at the end. With
 # FUZZ_KEEP_GOING=1 a target runs on after a crash, hang or out-of-memory (libFuzzer's fork mode,
 # one worker), collecting every crash input, for long campaigns; it still exits 1 if any was found.
+# With FUZZ_RUNS=N a target stops after N executions (or SECONDS, whichever comes first), and the
+# wall time of each target is printed with its executions.
 set -euo pipefail
 build=${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
 seconds=${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
@@ -20,18 +22,15 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 summary=()
 for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
-  # The seeds, without the findings the readers do not meet yet ("pending" finding-* lines of
-  # expected.tsv: an unbounded allocation there would stop the run before it starts).
-  rm -rf "$work/seeds-$t" && mkdir -p "$work/seeds-$t"
-  cp "$here/corpus/$t"/* "$work/seeds-$t/"
-  awk -F'\t' -v t="$t/" '$4 == "pending" && index($1, t "finding-") == 1 {print substr($1, length(t) + 1)}' \
-    "$here/corpus/expected.tsv" | while read -r f; do rm -f "$work/seeds-$t/$f"; done
   log="$work/$t.log"
   echo "=== fuzz_$t for $seconds s (log: $log)"
   status=0
   keep_going=()
   [ "${FUZZ_KEEP_GOING:-0}" = 1 ] && keep_going=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
-  "$build/tests/fuzz/fuzz_$t" "$work/$t" "$work/seeds-$t" -dict="$here/json.dict" "${keep_going[@]}" \
+  runs=()
+  [ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
+  start=$(date +%s)
+  "$build/tests/fuzz/fuzz_$t" "$work/$t" "$here/corpus/$t" -dict="$here/json.dict" "${keep_going[@]}" "${runs[@]}" \
     -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$work/$t-" >"$log" 2>&1 || status=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
@@ -41,7 +40,7 @@ for t in "${targets[@]}"; do
     [ "$found" -eq 0 ] || status=1
   fi
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 || true)
-  summary+=("$(printf '%-8s %12s executions  %-10s exit %d' "$t" "${execs:-?}" "$cov" "$status")")
+  summary+=("$(printf '%-8s %12s executions in %6d s  %-10s exit %d' "$t" "${execs:-?}" "$(( $(date +%s) - start ))" "$cov" "$status")")
   if [ "$status" -ne 0 ]; then
     tail -n 60 "$log" >&2
     echo "fuzz_$t failed (exit $status); the input is in $work/$t-*" >&2
