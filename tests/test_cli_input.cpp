@@ -330,3 +330,9 @@ TEST_CASE("a refused input leaves nothing behind: no output directory is made") 
     CHECK(!fs::exists(out));
   }
 }
+
+TEST_CASE("a parametric study whose two tests would share an output directory is refused before it runs") {
+  // Both 100 kPa and 100.04 kPa would write into sigma3_100kPa/: the second would overwrite the first.
+  refused("biaxial", R"({"confining_stresses": [1e5, 1.0004e5]})",
+          "confining_stresses[1]: 100040 Pa would write into sigma3_100kPa/ as confining_stresses[0] does");
+}

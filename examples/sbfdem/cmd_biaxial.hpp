@@ -37,10 +37,23 @@ void describe(V& v, biaxial_config& c) {
            "a parametric study: one test per sigma3 (empty: biaxial.confining_stress)", 0, 20});
 }
 
-// Refuses a configuration that cannot make a test, before anything runs.
+// The output directory of one test of a parametric study, named by its sigma3 in kPa.
+inline std::string study_directory(double confining_stress) {
+  return "sigma3_" + std::to_string(long(confining_stress / 1e3)) + "kPa";
+}
+
+// Refuses a configuration that cannot make a test, before anything runs: the test's and the
+// breakage's fields, and a study whose two tests would write into one directory.
 inline void check_config(const biaxial_config& c) {
   experiments::validate(c.test);
   if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
+  const std::vector<double>& s = c.confining_stresses;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (study_directory(s[i]) == study_directory(s[j]))
+        throw config_error("confining_stresses[" + std::to_string(i) + "]: " + interval::number(s[i]) +
+                           " Pa would write into " + study_directory(s[i]) + "/ as confining_stresses[" +
+                           std::to_string(j) + "] does (each sigma3 of a study needs its own kPa)");
 }
 
 namespace detail {
@@ -132,7 +145,7 @@ inline int run_biaxial_command(int argc, char** argv) {
   for (double s3 : stresses) {
     experiments::biaxial_params p = c.test;
     p.confining_stress = s3;
-    p.output.directory = stresses.size() == 1 ? o.out_dir : o.out_dir + "/sigma3_" + std::to_string(long(s3 / 1e3)) + "kPa";
+    p.output.directory = stresses.size() == 1 ? o.out_dir : o.out_dir + "/" + study_directory(s3);
     std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, breakage " << (c.breakage.enabled ? "on" : "off")
               << ", output in " << p.output.directory << "\n" << std::flush;
     results.push_back(c.breakage.enabled
@@ -151,7 +164,7 @@ inline int run_biaxial_command(int argc, char** argv) {
     for (const auto& r : results) {
       rows.push_back({r.confining_stress, r.peak_q, r.peak_axial_strain, r.peak_friction_angle, r.final_friction_angle,
                       double(r.breakage_events), r.hardin_br, r.einav_b});
-      const std::string dir = "sigma3_" + std::to_string(long(r.confining_stress / 1e3)) + "kPa";
+      const std::string dir = study_directory(r.confining_stress);
       q.series.push_back({dir + "/series.csv", 2, 6, dir});
     }
     study.table("peaks.csv", {"sigma3_Pa", "peak_q_Pa", "axial_strain_at_peak", "peak_friction_angle_deg",
