@@ -24,8 +24,21 @@ target_include_directories(sbfdem INTERFACE
 target_compile_features(sbfdem INTERFACE cxx_std_17)
 target_link_libraries(sbfdem INTERFACE Eigen3::Eigen Boost::headers)
 
+# sbfdem::openmp: sbfdem with OpenMP, for a program whose traits pick
+# sbfdem::parallel::openmp_threads (GCC: libgomp). sbfdem::sbfdem itself never needs OpenMP.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  add_library(sbfdem_openmp INTERFACE)
+  add_library(sbfdem::openmp ALIAS sbfdem_openmp)
+  set_target_properties(sbfdem_openmp PROPERTIES EXPORT_NAME openmp)
+  target_link_libraries(sbfdem_openmp INTERFACE sbfdem OpenMP::OpenMP_CXX)
+endif()
+
 if(SBFDEM_INSTALL)
   install(TARGETS sbfdem EXPORT sbfdemTargets)
+  if(TARGET sbfdem_openmp)
+    install(TARGETS sbfdem_openmp EXPORT sbfdemTargets)
+  endif()
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(SBFDEM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/sbfdem)
   install(EXPORT sbfdemTargets NAMESPACE sbfdem:: DESTINATION ${SBFDEM_CMAKE_DIR})

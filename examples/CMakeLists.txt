@@ -4,7 +4,11 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
                           sbfdem/cmd_experiments.cpp)
 set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
-target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
+if(NOT TARGET sbfdem::openmp)
+  message(FATAL_ERROR "the sbfdem program needs OpenMP (GCC's libgomp): find_package(OpenMP) found none")
+endif()
+# The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp).
+target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled sbfdem::openmp nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)
 
 # A custom experiment (own loading path and breakage criterion) in under 50 lines; CI runs it with

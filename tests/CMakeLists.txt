@@ -27,6 +27,14 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   endif()
 endforeach()
 
+# test_parallel runs the host under parallel::openmp_threads (GCC's libgomp).
+if(TARGET test_parallel)
+  if(NOT TARGET sbfdem::openmp)
+    message(FATAL_ERROR "tests/test_parallel.cpp needs OpenMP (find_package(OpenMP) found none)")
+  endif()
+  target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
+endif()
+
 # With no timing history (a fresh build), ctest -j starts the costliest tests first so that the
 # long ones overlap instead of finishing last.
 foreach(slow IN ITEMS sbfem experiments_biaxial breakage_model)

@@ -289,6 +289,33 @@ TEST_CASE("walls: prescribed velocity, reported force equals the contact forces,
   CHECK(sim.grain(on).position.y() > 0.49);
 }
 
+TEST_CASE("a wall moved or turned between steps finds every grain it reaches (its candidates follow it)") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.gravity = vec2::Zero();
+  sbfdem::simulation sim(p);
+  // Ten unit squares in a row, bottoms at y = -0.5; the skin is 0.1 x 0.707 m.
+  for (int i = 0; i < 10; ++i) sim.add_grain(rectangle({1.5 * i, 0.0}, 0.5, 0.5), 1000.0);
+  const auto floor = sim.add_half_plane({0, -0.6}, {1, -0.6});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 0);
+  // Turned about a by 0.02 rad: b moves 0.02 m (under half the skin), but far along the wall the
+  // face rises above y = -0.5 for x > 5 m: grains 4 to 9 are reached, grain 3 just touches.
+  sim.set_wall_position(floor, {0, -0.6}, {1, -0.58});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 6);
+  // Moved 0.5 m up at once, far beyond the skin: every grain.
+  sim.set_wall_position(floor, {0, -0.1}, {1, -0.1});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 10);
+  // And at speed: 3 skins in one step.
+  sim.set_wall_position(floor, {0, -0.7}, {1, -0.7});
+  const double skin = 0.1 * std::sqrt(0.5), dt = 2e-4;
+  sim.set_wall_velocity(floor, vec2(0, 3 * skin / dt));
+  sim.step();  // the face at -0.7 + 3 skins = -0.488: into every grain at once
+  CHECK(sim.wall(floor).a.y() == rel(-0.7 + 3 * skin, 1e-12));
+  CHECK(sim.wall(floor).contacts == 10);
+}
+
 namespace {
 struct quiet_traits : sbfdem::default_traits<> {
   using damping = dem::local_damping;

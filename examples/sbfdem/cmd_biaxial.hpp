@@ -12,6 +12,7 @@
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
 #include "hash_text.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/recorder.hpp"
@@ -73,7 +74,7 @@ inline json summary_json(const experiments::biaxial_result& r) {
           {"seconds_by_work", {{"dem", r.times.work.dem}, {"stress_checks", r.times.work.stress_checks},
                                {"breakage", r.times.work.breakage}, {"output", r.times.work.output},
                                {"other", r.times.work.other}}},
-          {"steps_per_second", steps_per_second(r)},
+          {"steps_per_second", steps_per_second(r)}, {"threads", threads_in_use()},
           {"peak_memory_MB", peak_memory_mb()}};
 }
 
@@ -136,9 +137,9 @@ inline int run_biaxial_command(int argc, char** argv) {
     std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, breakage " << (c.breakage.enabled ? "on" : "off")
               << ", output in " << p.output.directory << "\n" << std::flush;
     results.push_back(c.breakage.enabled
-                          ? detail::run_one<experiments::breakable_biaxial_traits>(
+                          ? detail::run_one<with_threads<experiments::breakable_biaxial_traits>>(
                                 p, experiments::make_breakage_model(c.breakage, p.size_cut), o)
-                          : detail::run_one<experiments::biaxial_traits>(p, no_breakage{}, o));
+                          : detail::run_one<with_threads<experiments::biaxial_traits>>(p, no_breakage{}, o));
     detail::print_summary(std::cout, results.back());
     summary.push_back(detail::summary_json(results.back()));
   }

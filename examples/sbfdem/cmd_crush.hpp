@@ -10,6 +10,7 @@
 #include "cmd_biaxial.hpp"
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
 
@@ -60,9 +61,9 @@ inline int run_crush_command(int argc, char** argv) {
   auto progress = progress_for(o, bar);
   const experiments::crush_result r =
       c.breakage.enabled
-          ? experiments::run_crush<experiments::breakable_crush_traits>(
+          ? experiments::run_crush<with_threads<experiments::breakable_crush_traits>>(
                 c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress)
-          : experiments::run_crush<experiments::crush_traits>(c.test, no_breakage{}, progress);
+          : experiments::run_crush<with_threads<experiments::crush_traits>>(c.test, no_breakage{}, progress);
   bar->finish();
   char buf[400];
   std::snprintf(buf, sizeof buf,
@@ -80,6 +81,7 @@ inline int run_crush_command(int argc, char** argv) {
               {"breakage", breakage_counts_json(r.breakage_counts)}, {"fragments", r.fragments},
               {"fragment_sizes", sizes}, {"grain_area_initial_m2", r.area_initial},
               {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"seconds", r.seconds},
+              {"threads", threads_in_use()},
               {"seconds_by_work", {{"dem", r.work.dem}, {"stress_checks", r.work.stress_checks},
                                    {"breakage", r.work.breakage}, {"output", r.work.output}, {"other", r.work.other}}},
               {"state_hash", hex_hash(r.state_hash)},

@@ -28,6 +28,7 @@
 #include "finite_json.hpp"
 #include "hash_text.hpp"
 #include "json_reader.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
@@ -171,6 +172,7 @@ struct output_spec {
 struct rigid_traits : sbfdem::default_traits<> {
   using contact_law = sbfdem::dem::any_contact_law;
   using damping = sbfdem::dem::viscous_and_local_damping;
+  using threads = sbfdem::cli::program_threads;  // --threads (threads_option.hpp)
 };
 struct breakage_traits : rigid_traits {
   using breakage_model = run::breakage_model;
@@ -829,6 +831,7 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0,
   const vec2 p = sim.linear_momentum();
   const sbfdem::dem::energy_account<double> e = sim.energy();
   return {{"steps", sim.stats().steps},
+          {"threads", sbfdem::cli::threads_in_use()},
           {"time", sim.time()},
           {"time_step", sim.params().time_step},
           {"critical_time_step", sim.critical_time_step()},

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/reproducible.hpp"
 #include "sbfdem/version.hpp"
@@ -37,7 +38,10 @@ void print_help(std::ostream& out) {
   for (const command& c : commands) {
     if (c.name) out << "  " << c.usage << "\n      " << c.summary << "\n";
   }
-  out << "  --help, -h\n      this text\n  --version\n      the library version\n";
+  out << "  --help, -h\n      this text\n  --version\n      the library version\n\n"
+         "options of every command:\n"
+         "  --threads N\n      threads of the simulation (default: one per core, or OMP_NUM_THREADS); "
+         "the results are the same for any N\n";
 }
 
 }  // namespace
@@ -60,7 +64,9 @@ int main(int argc, char** argv) {
   for (const command& c : commands) {
     if (!c.name || name != c.name) continue;
     try {
-      return c.run(argc - 1, argv + 1);
+      int args = argc - 1;
+      sbfdem::cli::take_threads_option(args, argv + 1);
+      return c.run(args, argv + 1);
     } catch (const std::exception& e) {
       std::cerr << "sbfdem " << name << ": " << e.what() << "\n";
       return 1;

@@ -70,6 +70,8 @@
 #include "sbfdem/io/gnuplot.hpp"
 #include "sbfdem/io/progress.hpp"
 #include "sbfdem/io/vtk.hpp"
+#include "sbfdem/parallel/openmp_threads.hpp"
+#include "sbfdem/parallel/serial_threads.hpp"
 #include "sbfdem/sbfem/coefficients.hpp"
 #include "sbfdem/sbfem/decomposition.hpp"
 #include "sbfdem/sbfem/edge_divisions.hpp"

@@ -5,12 +5,17 @@
 // fragments -> replace_grain; stats() counts hits, splits by cut and refusals by reason. S-elements
 // are built lazily, once per grain (the body-frame shape never changes), and only for grains
 // that are checked; a split grain's element is dropped and its children get theirs when checked.
+// A check runs in four passes: the grains to check (in storage order), their missing S-elements
+// and then their stresses and verdicts on the simulation's threads (Sim::threads(),
+// parallel/serial_threads.hpp; each grain writes only its own slot), then the splits one at a time
+// in that order, so the outcome is the same for any number of threads.
 //
 //   struct traits : sbfdem::default_traits<> {
 //     using breakage_model = sbfdem::breakage::stress_breakage<sbfdem::breakage::tensile_at_centre<>>;
 //   };
 //   sbfdem::basic_simulation<traits> sim(params, {{4e6}, {}, sbfdem::breakage::default_model_params()});
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +24,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -31,6 +37,7 @@
 #include "sbfdem/breakage/grain_stress.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/breakage/stats.hpp"
+#include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/core/profiler.hpp"
@@ -38,6 +45,7 @@
 #include "sbfdem/dem/grain.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/geometry/properties.hpp"
+#include "sbfdem/parallel/serial_threads.hpp"
 #include "sbfdem/sbfem/element.hpp"
 #include "sbfdem/sbfem/line_element.hpp"
 #include "sbfdem/sbfem/material.hpp"
@@ -53,8 +61,9 @@ enum class time_step_rule {
 };
 
 // Stages of a stress check, for a benchmark's profiler (the library never reads a clock): `check`
-// spans a whole checking step (it contains the others, splits included).
-enum class stage : std::size_t { contacts, elements, stress, criterion, split, check, count };
+// spans a whole checking step (it contains the others, splits included); `stress` is the loads,
+// stresses and criterion of every checked grain.
+enum class stage : std::size_t { contacts, elements, stress, split, check, count };
 
 struct model_params {
   std::size_t check_interval = 1;  // k: stresses are checked every k steps
@@ -118,9 +127,16 @@ class stress_breakage {
     profiler_.begin(stage::contacts);
     gather_contacts(sim);
     profiler_.end(stage::contacts);
-    ids_.clear();
-    for (const auto& g : sim.grains()) ids_.push_back(g.id);
-    for (const dem::grain_id id : ids_) check_grain(sim, id);
+    select_checked(sim);
+    profiler_.begin(stage::elements);
+    build_elements(sim);
+    profiler_.end(stage::elements);
+    profiler_.begin(stage::stress);
+    evaluate_checked(sim);
+    profiler_.end(stage::stress);
+    profiler_.begin(stage::split);
+    for (const pending_split& p : splits_) try_split(sim, checked_[p.order], p.grain, p.verdict);
+    profiler_.end(stage::split);
     profiler_.end(stage::check);
   }
 
@@ -139,7 +155,9 @@ class stress_breakage {
     if (gathered_at_step_ != steps_) gather_contacts(sim);
     const stress_element* e = element_for(sim.grain(id));
     if (!e) return std::nullopt;
-    return loaded(sim, id, *e);
+    if (scratch_.empty()) scratch_.resize(1);
+    ++stats_.stress_evaluations;
+    return load_into(sim, id, *e, scratch_[0]);
   }
 
  private:
@@ -152,9 +170,23 @@ class stress_breakage {
   std::unordered_map<dem::grain_id, stress_element> elements_;
   std::vector<bool> unbreakable_;
   std::vector<std::vector<contact_load<double>>> contacts_;  // by grain id, world frame
-  std::vector<dem::grain_id> ids_, touched_;
-  Eigen::VectorXd loads_;
-  loaded_grain<double> grain_;
+  std::vector<dem::grain_id> touched_;
+  // Per thread: the nodal loads and the loaded grain of the grain it checks.
+  struct check_scratch {
+    Eigen::VectorXd loads;
+    loaded_grain<double> grain;
+  };
+  // A grain whose criterion holds, with what it saw; `order` is its place in checked_.
+  struct pending_split {
+    std::size_t order = 0;
+    loaded_grain<double> grain;
+    decision<double> verdict;
+  };
+  std::vector<check_scratch> scratch_;
+  std::vector<dem::grain_id> checked_, unbuilt_;      // this check's grains; those without element
+  std::vector<std::optional<stress_element>> built_;  // by unbuilt_ slot
+  std::vector<std::vector<pending_split>> found_;     // per thread
+  std::vector<pending_split> splits_;                 // in checked_ order
   unsigned long long steps_ = 0;
   unsigned long long gathered_at_step_ = ~0ULL;  // steps_ when contacts_ was last gathered
 
@@ -193,86 +225,149 @@ class stress_breakage {
   const stress_element* element_for(const dem::grain<double>& g) {
     const auto it = elements_.find(g.id);
     if (it != elements_.end()) return &it->second;
+    std::optional<stress_element> e = try_build(g);
+    if (!e) ++stats_.element_failures;
+    return e ? &add_element(g.id, std::move(*e)) : nullptr;
+  }
+  // The S-element of grain g, or nothing when it cannot be built (a pure function of the grain).
+  std::optional<stress_element> try_build(const dem::grain<double>& g) const {
     sbfem::material m = params_.material;
     m.density = g.density;
     const std::string label = "S-element of grain " + std::to_string(g.id);
     sbfem::element_options opt;
     opt.label = label;
     try {
-      stress_element e = make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
-      ++stats_.elements_built;
-      return &elements_.emplace(g.id, std::move(e)).first->second;
+      return make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
     } catch (const numerical_error&) {
-      ++stats_.element_failures;
-      return nullptr;
+      return std::nullopt;
+    }
+  }
+  stress_element& add_element(dem::grain_id id, stress_element e) {
+    ++stats_.elements_built;
+    return elements_.emplace(id, std::move(e)).first->second;
+  }
+
+  // This check's grains, in storage order: breakable, loaded by a contact and above the
+  // comminution limit (a grain below it is marked unbreakable: never checked again, no S-element).
+  template <class Sim>
+  void select_checked(const Sim& sim) {
+    checked_.clear();
+    unbuilt_.clear();
+    for (const dem::grain<double>& g : sim.grains()) {
+      if (is_unbreakable(g.id) || contacts_of(g.id).empty()) continue;
+      if (geometry::equivalent_diameter(g.body_shape) < params_.guards.min_size) {
+        mark_unbreakable(g.id);
+        continue;
+      }
+      checked_.push_back(g.id);
+      if (elements_.find(g.id) == elements_.end()) unbuilt_.push_back(g.id);
     }
   }
 
-  // Contacts -> nodal loads (body frame) -> stress, filled into grain_ (world frame).
+  // The missing S-elements, built on the simulation's threads, stored in order; a grain whose
+  // element cannot be built is marked unbreakable and not checked.
   template <class Sim>
-  const loaded_grain<double>& loaded(const Sim& sim, dem::grain_id id, const stress_element& e) {
+  void build_elements(const Sim& sim) {
+    if (unbuilt_.empty()) return;
+    built_.assign(unbuilt_.size(), std::nullopt);
+    threads_of(sim).for_blocks(unbuilt_.size(), 1, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t k = begin; k < end; ++k) built_[k] = try_build(sim.grain(unbuilt_[k]));
+    });
+    bool failed = false;
+    for (std::size_t k = 0; k < unbuilt_.size(); ++k) {
+      if (built_[k]) {
+        add_element(unbuilt_[k], std::move(*built_[k]));
+      } else {
+        ++stats_.element_failures;
+        mark_unbreakable(unbuilt_[k]);
+        failed = true;
+      }
+    }
+    built_.clear();
+    if (failed)
+      checked_.erase(std::remove_if(checked_.begin(), checked_.end(), [&](dem::grain_id id) { return is_unbreakable(id); }),
+                     checked_.end());
+  }
+
+  // Stress and criterion of every checked grain on the simulation's threads; the grains whose
+  // criterion holds go to splits_, in checked_ order.
+  template <class Sim>
+  void evaluate_checked(const Sim& sim) {
+    const auto& threads = threads_of(sim);
+    const std::size_t t = threads.thread_count();
+    if (scratch_.size() < t) scratch_.resize(t);
+    found_.resize(std::max(found_.size(), t));
+    for (std::vector<pending_split>& f : found_) f.clear();
+    threads.for_blocks(checked_.size(), check_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const dem::grain_id id = checked_[k];
+        const loaded_grain<double>& lg = load_into(sim, id, elements_.find(id)->second, scratch_[thread]);
+        const decision<double> d = criterion_.evaluate(lg);
+        if (d.breaks) found_[thread].push_back({k, lg, d});
+      }
+    });
+    stats_.stress_evaluations += checked_.size();
+    splits_.clear();
+    for (std::vector<pending_split>& f : found_)
+      for (pending_split& p : f) splits_.push_back(std::move(p));
+    std::sort(splits_.begin(), splits_.end(),
+              [](const pending_split& a, const pending_split& b) { return a.order < b.order; });
+  }
+
+  // The simulation's threading policy (serial for a host without one).
+  template <class Sim>
+  static const auto& threads_of(const Sim& sim) {
+    if constexpr (is_detected_v<threads_member_t, Sim>) {
+      return sim.threads();
+    } else {
+      static constexpr parallel::serial_threads serial{};
+      return serial;
+    }
+  }
+  template <class Sim>
+  using threads_member_t = decltype(std::declval<const Sim&>().threads());
+  // Grains per block of the stress pass (a check costs about a microsecond).
+  static constexpr std::size_t check_block = 64;
+
+  // Contacts -> nodal loads (body frame) -> stress, filled into s.grain (world frame).
+  template <class Sim>
+  const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
+                                        check_scratch& s) const {
     const dem::grain<double>& g = sim.grain(id);
     const mat2 r = rotation(g.angle), rt = r.transpose();
     const vec2 centre = g.position + r * e.element.scaling_centre();
-    loads_.setZero(e.element.dof_count());
+    s.loads.setZero(e.element.dof_count());
     for (const contact_load<double>& c : contacts_of(id)) {
-      add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), loads_, id);
+      add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), s.loads, id);
     }
-    add_dalembert_load(e, g.angular_velocity, loads_);
-    const stress_pair s = stress_from_loads(e, loads_);
-    ++stats_.stress_evaluations;
-    grain_.id = id;
-    grain_.shape.assign_valid_ccw(sim.world_vertices(id));
-    grain_.centre = centre;
-    grain_.size = geometry::equivalent_diameter(g.body_shape);
-    grain_.centre_stress = rotate_stress(s.centre, r);
-    grain_.average_stress = rotate_stress(s.average, r);
-    grain_.out_of_plane_stress.reset();
+    add_dalembert_load(e, g.angular_velocity, s.loads);
+    const stress_pair sp = stress_from_loads(e, s.loads);
+    loaded_grain<double>& lg = s.grain;
+    lg.id = id;
+    lg.shape.assign_valid_ccw(sim.world_vertices(id));
+    lg.centre = centre;
+    lg.size = geometry::equivalent_diameter(g.body_shape);
+    lg.centre_stress = rotate_stress(sp.centre, r);
+    lg.average_stress = rotate_stress(sp.average, r);
+    lg.out_of_plane_stress.reset();
     if (params_.material.condition == sbfem::plane::strain) {
-      grain_.out_of_plane_stress = params_.material.poisson_ratio * (s.centre[0] + s.centre[1]);
+      lg.out_of_plane_stress = params_.material.poisson_ratio * (sp.centre[0] + sp.centre[1]);
     }
-    grain_.contacts = contacts_of(id);
-    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g.position, r, e);
-    return grain_;
+    lg.contacts = contacts_of(id);
+    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g.position, r, e, s);
+    return lg;
   }
 
   // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses).
   // No levels (a criterion_variant holding a centre criterion): no samples, no work.
-  void add_samples(const vec2& position, const mat2& r, const stress_element& e) {
-    grain_.samples.clear();
+  void add_samples(const vec2& position, const mat2& r, const stress_element& e, check_scratch& s) const {
+    s.grain.samples.clear();
     const std::vector<double> levels = criterion_.sample_levels();
     if (levels.empty()) return;
-    const Eigen::VectorXd u = e.element.flexibility() * loads_;
-    for (const sbfem::stress_sample& s : sbfem::sampled_stresses(e.element, u, levels)) {
-      grain_.samples.push_back({vec2(position + r * s.point), rotate_stress(s.stress, r)});
+    const Eigen::VectorXd u = e.element.flexibility() * s.loads;
+    for (const sbfem::stress_sample& x : sbfem::sampled_stresses(e.element, u, levels)) {
+      s.grain.samples.push_back({vec2(position + r * x.point), rotate_stress(x.stress, r)});
     }
-  }
-
-  template <class Sim>
-  void check_grain(Sim& sim, dem::grain_id id) {
-    if (is_unbreakable(id) || contacts_of(id).empty()) return;
-    const dem::grain<double>& g = sim.grain(id);
-    if (geometry::equivalent_diameter(g.body_shape) < params_.guards.min_size) {
-      mark_unbreakable(id);  // the comminution limit: never checked again, no S-element
-      return;
-    }
-    profiler_.begin(stage::elements);
-    const stress_element* e = element_for(g);
-    profiler_.end(stage::elements);
-    if (!e) {
-      mark_unbreakable(id);
-      return;
-    }
-    profiler_.begin(stage::stress);
-    const loaded_grain<double>& lg = loaded(sim, id, *e);
-    profiler_.end(stage::stress);
-    profiler_.begin(stage::criterion);
-    const decision<double> d = criterion_.evaluate(lg);
-    profiler_.end(stage::criterion);
-    if (!d.breaks) return;
-    profiler_.begin(stage::split);
-    try_split(sim, id, lg, d);
-    profiler_.end(stage::split);
   }
 
   // The split rule's cut, then the fallbacks of candidate_cuts, until one passes the guards; a

@@ -1,7 +1,9 @@
 #pragma once
 // The evaluation stage of the host: every pair of the pair list on its own (dem/pair_contact.hpp),
-// each writing only its own result and history, so the loops below can be split over threads as
-// they are (with a scratch buffer per thread); contact_gather.hpp then sums the results in order.
+// each writing only its own result and history, so the loops below run on any range of pairs and
+// the host splits them among threads (a scratch buffer per thread, parallel/serial_threads.hpp);
+// contact_gather.hpp then sums the results in order.
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -33,8 +35,7 @@ void grain_motions(const grain_store<S>& store, const Integrator& integrator, S 
 template <class S, class Model>
 void evaluate_grain_pairs(const Model& model, const grain_store<S>& store, const std::vector<dem::body_motion<S>>& motions,
                           std::vector<typename pair_list<S>::grain_pair>& pairs, std::size_t begin, std::size_t end,
-                          dem::overlap_scratch<S>& scratch, S dt, std::vector<dem::contact_result<S>>& results) {
-  results.resize(end - begin);
+                          dem::overlap_scratch<S>& scratch, S dt, dem::contact_result<S>* results) {
   for (std::size_t k = begin; k < end; ++k) {
     auto& p = pairs[k];
     dem::contact_result<S>& r = results[k - begin];
@@ -46,22 +47,24 @@ void evaluate_grain_pairs(const Model& model, const grain_store<S>& store, const
   }
 }
 
-// One result per grain–wall pair of the step: results[k] for list.wall_pairs()[k]. A wall of its
-// own friction coefficient (>= 0) uses the model's friction with that coefficient.
+// One result per grain–wall pair k of list.wall_pairs()[begin, end): results[k] (the caller sizes
+// `results` to every wall pair). A wall of its own friction coefficient (>= 0) uses the model's
+// friction with that coefficient.
 template <class S, class Model>
 void evaluate_wall_pairs(const Model& model, const grain_store<S>& store, const std::vector<dem::wall<S>>& walls,
-                         const std::vector<dem::body_motion<S>>& motions, pair_list<S>& list,
-                         dem::overlap_scratch<S>& scratch, S dt, std::vector<dem::contact_result<S>>& results) {
+                         const std::vector<dem::body_motion<S>>& motions, pair_list<S>& list, std::size_t begin,
+                         std::size_t end, dem::overlap_scratch<S>& scratch, S dt,
+                         std::vector<dem::contact_result<S>>& results) {
   auto& pairs = list.wall_pairs();
-  results.resize(pairs.size());
-  for (std::size_t w = 0; w < walls.size(); ++w) {
+  for (std::size_t k = begin; k < end;) {  // the pairs of one wall at a time
+    const std::size_t w = pairs[k].wall, stop = std::min(end, list.wall_begin(w + 1));
     const dem::wall<S>& wall = walls[w];
     const dem::wall_view<S> wv = wall.view();
     const dem::body_motion<S> wm{wall.a, wall.velocity, wall.velocity, S(0), S(0), S(0)};
     const auto friction = wall.friction_coefficient >= 0
                               ? dem::with_friction_coefficient(model.friction, wall.friction_coefficient)
                               : model.friction;
-    for (std::size_t k = list.wall_begin(w); k < list.wall_begin(w + 1); ++k) {
+    for (; k < stop; ++k) {
       auto& p = pairs[k];
       dem::contact_result<S>& r = results[k];
       if (!dem::evaluate_grain_wall(model, friction, store.view(p.grain), wv, motions[p.grain], wm, p.history, scratch,

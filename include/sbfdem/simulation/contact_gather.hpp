@@ -28,7 +28,7 @@ void add_energy(dem::energy_account<S>& e, const dem::contact_result<S>& r) {
 // Grain pairs[begin, end): results[k - begin] belongs to pairs[k].
 template <class S>
 void gather_grain_pairs(const std::vector<typename pair_list<S>::grain_pair>& pairs, std::size_t begin, std::size_t end,
-                        const std::vector<dem::contact_result<S>>& results, std::vector<dem::grain<S>>& grains,
+                        const dem::contact_result<S>* results, std::vector<dem::grain<S>>& grains,
                         dem::energy_account<S>& energy, std::vector<dem::contact<S>>& contacts) {
   for (std::size_t k = begin; k < end; ++k) {
     const dem::contact_result<S>& r = results[k - begin];

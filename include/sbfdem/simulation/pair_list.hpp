@@ -2,8 +2,10 @@
 // The pair list of the host: the candidate grain pairs of the broad phase (a Verlet list: boxes
 // inflated by the skin, rebuilt when a grain may have moved half the skin or grains were added or
 // removed), each with its contact history, carried over a rebuild by key; the grain–wall pairs of
-// the step (every grain whose bounding circle reaches a wall), their histories kept while they
-// touch; and the hand-over of a split grain's histories to its children.
+// the step (every grain whose bounding circle reaches a wall, searched among the wall's
+// candidates of the last rebuild: the grains within the skin of it), their histories kept while
+// they touch; and the hand-over of a split grain's histories to its children. A rebuild changes no
+// result: every pair that touches is a candidate, and the pairs are kept in key order.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -41,14 +43,18 @@ class pair_list {
 
   // Grains were added or removed: the next update rebuilds.
   void invalidate() noexcept { stale_ = true; }
-  // True when the list must be rebuilt: invalidated, or a grain may have moved half the skin.
-  bool stale(S max_moved) const noexcept { return stale_ || 2 * max_moved > skin_; }
+  // True when the list must be rebuilt: invalidated, a grain may have moved half the skin, or a
+  // wall may have (or walls were added).
+  bool stale(S max_moved, const std::vector<dem::wall<S>>& walls) const {
+    return stale_ || 2 * max_moved > skin_ || 2 * walls_moved(walls) > skin_;
+  }
   S skin() const noexcept { return skin_; }
 
   // New candidates from the broad phase on the boxes inflated by the skin (`skin` < 0: 0.1 x the
   // largest bounding radius); pairs that stay candidates keep their history.
+  // The walls' candidates are found at the same time.
   template <class BroadPhase>
-  void rebuild(grain_store<S>& store, BroadPhase& broad_phase, S skin) {
+  void rebuild(grain_store<S>& store, BroadPhase& broad_phase, S skin, const std::vector<dem::wall<S>>& walls) {
     S rmax(0);
     for (const dem::grain<S>& g : store.grains()) rmax = std::max(rmax, g.radius);
     skin_ = skin >= 0 ? skin : S(0.1) * rmax;
@@ -73,6 +79,7 @@ class pair_list {
       if (j < pairs_.size() && pairs_[j].key == s.key) s.history = pairs_[j].history;
     }
     pairs_.swap(buffer_);
+    find_wall_candidates(store, walls);
     store.set_reference();
     stale_ = false;
   }
@@ -82,21 +89,16 @@ class pair_list {
 
   // This step's grain–wall pairs, wall by wall, grains in storage order: a grain is a candidate
   // when its bounding circle reaches the wall's solid. Each starts with the history it had while
-  // touching the wall at the last step (or none).
+  // touching the wall at the last step (or none). Only the wall's candidates are tested: a grain
+  // that reaches a wall now was within the skin of it at the rebuild (stale() bounds the motions).
   void find_wall_pairs(const grain_store<S>& store, const std::vector<dem::wall<S>>& walls) {
     wall_pairs_.clear();
     wall_begin_.assign(1, 0);
     for (std::uint32_t k = 0; k < walls.size(); ++k) {
       const dem::wall<S>& w = walls[k];
-      const dem::wall_view<S> wv = w.view();
-      const S len = (w.b - w.a).norm();
-      for (std::uint32_t i = 0; i < store.size(); ++i) {
-        const typename grain_store<S>::circle& c = store.circles()[i];
-        if (dem::depth(wv, c.centre) < -c.radius) continue;
-        if (wv.bounded) {
-          const S s = (c.centre - w.a).dot(wv.direction);
-          if (s < -c.radius || s > len + c.radius) continue;
-        }
+      for (std::size_t j = candidate_begin_[k]; j < candidate_begin_[k + 1]; ++j) {
+        const std::uint32_t i = candidates_of_walls_[j];
+        if (!reaches(w, store.circles()[i], S(0))) continue;
         wall_pair p;
         p.key = wall_key(w.id, store[i].id);
         p.wall = k;
@@ -170,6 +172,50 @@ class pair_list {
     return a.key < b.key;
   }
 
+  // Whether a circle reaches within `margin` of the wall's solid.
+  static bool reaches(const dem::wall<S>& w, const typename grain_store<S>::circle& c, S margin) {
+    const dem::wall_view<S> wv = w.view();
+    const S r = c.radius + margin;
+    if (dem::depth(wv, c.centre) < -r) return false;
+    if (!wv.bounded) return true;
+    const S s = (c.centre - w.a).dot(wv.direction);
+    return !(s < -r || s > (w.b - w.a).norm() + r);
+  }
+
+  // Each wall's candidates: the grains whose circle reaches within the skin of it (in storage
+  // order), and the wall's pose, to bound how far it moves from there.
+  void find_wall_candidates(const grain_store<S>& store, const std::vector<dem::wall<S>>& walls) {
+    candidates_of_walls_.clear();
+    candidate_begin_.assign(1, 0);
+    wall_poses_.clear();
+    point2<S> lo = point2<S>::Constant(std::numeric_limits<S>::infinity()), hi = -lo;
+    for (const typename grain_store<S>::circle& c : store.circles()) lo = lo.cwiseMin(c.centre), hi = hi.cwiseMax(c.centre);
+    for (const dem::wall<S>& w : walls) {
+      for (std::uint32_t i = 0; i < store.size(); ++i)
+        if (reaches(w, store.circles()[i], skin_)) candidates_of_walls_.push_back(i);
+      candidate_begin_.push_back(candidates_of_walls_.size());
+      S reach(0);  // the farthest grain centre from the wall's ends
+      if (store.size() > 0)
+        for (const point2<S>& corner : {lo, hi, point2<S>(lo.x(), hi.y()), point2<S>(hi.x(), lo.y())})
+          reach = std::max({reach, (corner - w.a).norm(), (corner - w.b).norm()});
+      wall_poses_.push_back({w.a, w.b, w.normal(), reach});
+    }
+  }
+
+  // The most any wall's solid may have moved at a grain centre since the rebuild: its ends'
+  // displacement, and its turn over the farthest centre (infinite when walls were added).
+  S walls_moved(const std::vector<dem::wall<S>>& walls) const {
+    if (walls.size() != wall_poses_.size()) return std::numeric_limits<S>::infinity();
+    S moved(0);
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      const wall_pose& p = wall_poses_[k];
+      const S da = (walls[k].a - p.a).norm(), db = (walls[k].b - p.b).norm();
+      const S turn = (walls[k].normal() - p.normal).norm() * (p.reach + da + db + skin_);
+      moved = std::max(moved, std::max(da, db) + turn);
+    }
+    return moved;
+  }
+
   // The spring a wall pair had when it last touched; its point and flag start afresh.
   history_type touching_history(std::uint64_t key) const {
     const auto old = std::lower_bound(touching_walls_.begin(), touching_walls_.end(), key,
@@ -182,6 +228,14 @@ class pair_list {
   std::vector<grain_pair> pairs_, buffer_;  // buffers swap
   std::vector<wall_pair> wall_pairs_;
   std::vector<std::size_t> wall_begin_;
+  // A wall's pose at the rebuild, and the farthest grain centre from its ends then.
+  struct wall_pose {
+    point2<S> a, b, normal;
+    S reach = 0;
+  };
+  std::vector<wall_pose> wall_poses_;
+  std::vector<std::uint32_t> candidates_of_walls_;  // wall k's: [candidate_begin_[k], candidate_begin_[k + 1])
+  std::vector<std::size_t> candidate_begin_{0};
   std::vector<keyed_history> touching_walls_;
   std::vector<dem::aabb<S>> inflated_;
   std::vector<dem::index_pair> candidates_;

@@ -8,6 +8,9 @@
 //   and gather the results in a fixed order                contact_gather.hpp
 //   integrate the second half, account the walls' work     diagnostics.hpp
 //   breakage hook (compiled out for no_breakage), observers.
+// The loops over grains and pairs run under the traits' threading policy (Traits::threads,
+// parallel/serial_threads.hpp): each item writes only its own slot, and every sum is taken
+// afterwards in list order, so the results are bitwise the same for any number of threads.
 // The stable time step belongs to time_step.hpp; energy, momenta and the state hash to
 // diagnostics.hpp.
 //
@@ -62,6 +65,7 @@ class basic_simulation {
   using integrator_type = typename Traits::integrator;
   using breakage_model = typename Traits::breakage_model;
   using profiler_type = profiler_t<Traits>;
+  using threads_type = threads_t<Traits>;
   using S = scalar_type;
   using vector_type = point2<S>;
   using polygon_type = geometry::convex_polygon<S>;
@@ -96,6 +100,9 @@ class basic_simulation {
   const breakage_model& breakage() const noexcept { return breakage_; }
   observer_lists<basic_simulation, S>& observers() noexcept { return observers_; }
   profiler_type& profiler() noexcept { return profiler_; }
+  // The threading policy (e.g. parallel::openmp_threads::threads, the thread count).
+  threads_type& threads() noexcept { return threads_; }
+  const threads_type& threads() const noexcept { return threads_; }
 
   // ---- grains ---------------------------------------------------------------------------
   // Adds a grain given in world coordinates; it is stored once in its body frame about the
@@ -114,7 +121,6 @@ class basic_simulation {
     g.material_id = material_id;
     if (!(g.mass > 0)) throw invalid_polygon(where + ": zero or negative area");
     const grain_id id = store_.add(std::move(g));
-    scratch_.reserve(world_shape.size() + store_.max_vertices());
     structure_changed();
     ++stats_.grains_added;
     for (const auto& f : observers_.grain_added) f(*this, id);
@@ -264,6 +270,7 @@ class basic_simulation {
   broad_phase_type broad_phase_{};
   integrator_type integrator_{};
   profiler_type profiler_{};
+  threads_type threads_{};
   observer_lists<basic_simulation, S> observers_{};
   simulation_stats stats_{};
   dem::energy_account<S> energy_{};  // work and dissipation so far; elastic energy of the last evaluation
@@ -274,12 +281,15 @@ class basic_simulation {
   std::vector<dem::body_motion<S>> motions_;  // by dense grain index, for this evaluation
   std::vector<dem::contact_result<S>> grain_results_, wall_results_;  // one per pair
   std::vector<contact_type> contacts_;
-  dem::overlap_scratch<S> scratch_;
-  // Grain pairs evaluated before their results are gathered: few enough that the results stay in
-  // the L1 cache. Measured on the DEM pile (bench_dem step/1000, callgrind, D1 misses): 72.7e6 (8),
-  // 73.5e6 (16), 75.7e6 (32), 80.1e6 (64) and 89.4e6 (all at once); 16 has the fewest instructions
-  // of the first three.
+  std::vector<dem::overlap_scratch<S>> scratch_;  // one per thread
+  std::vector<S> grain_terms_;  // per-grain terms of this pass, summed in grain order afterwards
+  // On one thread, grain pairs evaluated before their results are gathered: few enough that the
+  // results stay in the L1 cache. Measured on the DEM pile (bench_dem step/1000, callgrind, D1
+  // misses): 72.7e6 (8), 73.5e6 (16), 75.7e6 (32), 80.1e6 (64) and 89.4e6 (all at once); 16 has
+  // the fewest instructions of the first three. On more threads every pair is evaluated first.
   static constexpr std::size_t evaluation_block = 16;
+  // The blocks the threads share (parallel/serial_threads.hpp): pairs and grains.
+  static constexpr std::size_t pair_block = 256, grain_block = 512;
   S time_ = 0;
   S max_moved_ = 0;  // the most any grain may have moved since the last pair rebuild
   bool forces_valid_ = false;
@@ -310,35 +320,45 @@ class basic_simulation {
 
   // Walls move (a servo wall at the velocity of its current stress); grains take the first half
   // of the integrator's step, with the work of gravity and of the user forces over it, and their
-  // motion for the force evaluation (in the same pass over the grains).
+  // motion for the force evaluation (in the same pass over the grains; the work terms are summed
+  // in grain order afterwards).
   void integrate_first_half(S dt) {
     profiler_.begin(dem::stage::integration);
     walls_.advance(dt);
-    motions_.resize(store_.size());
+    const std::size_t n = store_.size();
+    motions_.resize(n);
+    grain_terms_.resize(3 * n);  // per grain: work of gravity, of the user forces, distance moved
+    threads_.for_blocks(n, grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) {
+        grain_type& g = store_[i];
+        const vector_type x0 = g.position;
+        const S a0 = g.angle;
+        integrator_.first_half(g, dt);
+        if (!g.position.allFinite() || !std::isfinite(g.angle))
+          throw numerical_error("grain " + std::to_string(g.id) + ": position became non-finite at t = " + num(time_));
+        grain_terms_[3 * i] = g.mass * params_.gravity.dot(g.position - x0);
+        grain_terms_[3 * i + 1] = g.external_force.dot(g.position - x0) + g.external_torque * (g.angle - a0);
+        store_.update_world(i);
+        grain_terms_[3 * i + 2] = store_.moved_since_reference(i);
+        motions_[i] = motion_of(g, integrator_, dt);
+      }
+    });
     S work_g(0), work_x(0);
-    for (std::size_t i = 0; i < store_.size(); ++i) {
-      grain_type& g = store_[i];
-      const vector_type x0 = g.position;
-      const S a0 = g.angle;
-      integrator_.first_half(g, dt);
-      if (!g.position.allFinite() || !std::isfinite(g.angle))
-        throw numerical_error("grain " + std::to_string(g.id) + ": position became non-finite at t = " + num(time_));
-      work_g += g.mass * params_.gravity.dot(g.position - x0);
-      work_x += g.external_force.dot(g.position - x0) + g.external_torque * (g.angle - a0);
-      store_.update_world(i);
-      max_moved_ = std::max(max_moved_, store_.moved_since_reference(i));
-      motions_[i] = motion_of(g, integrator_, dt);
+    for (std::size_t i = 0; i < n; ++i) {
+      work_g += grain_terms_[3 * i];
+      work_x += grain_terms_[3 * i + 1];
+      max_moved_ = std::max(max_moved_, grain_terms_[3 * i + 2]);
     }
     energy_.work_gravity += work_g;
     energy_.work_external += work_x;
     profiler_.end(dem::stage::integration);
   }
 
-  // A new candidate list when a grain may have left its skin or grains changed.
+  // A new candidate list when a grain or a wall may have left its skin or grains changed.
   void update_pairs() {
-    if (!pairs_.stale(max_moved_)) return;
+    if (!pairs_.stale(max_moved_, walls_.all())) return;
     profiler_.begin(dem::stage::broad_phase);
-    pairs_.rebuild(store_, broad_phase_, params_.skin);
+    pairs_.rebuild(store_, broad_phase_, params_.skin, walls_.all());
     max_moved_ = 0;
     ++stats_.broad_phase_rebuilds;
     stats_.candidate_pairs = pairs_.grain_pairs().size();
@@ -346,28 +366,45 @@ class basic_simulation {
   }
 
   // Every pair evaluated on its own (contact_evaluation.hpp), the results gathered in list order
-  // (contact_gather.hpp): grain pairs a block at a time, then the grains near each wall; then the
-  // grains accelerate.
+  // (contact_gather.hpp): grain pairs (on one thread a block at a time), then the grains near each
+  // wall; then the grains accelerate.
   void evaluate_and_gather(S dt) {
     std::vector<grain_type>& grains = store_.grains();
-    for (grain_type& g : grains) {
-      g.force = g.mass * params_.gravity + g.external_force;
-      g.torque = g.external_torque;
-    }
+    const std::size_t thread_count = prepare_scratch();
+    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) {
+        grains[i].force = grains[i].mass * params_.gravity + grains[i].external_force;
+        grains[i].torque = grains[i].external_torque;
+      }
+    });
     contacts_.clear();
     energy_.elastic_normal = energy_.elastic_tangential = 0;
     profiler_.begin(dem::stage::grain_contacts);
     auto& pairs = pairs_.grain_pairs();
     stats_.narrow_phase_tests += pairs.size();
-    for (std::size_t b = 0; b < pairs.size(); b += evaluation_block) {
-      const std::size_t e = std::min(pairs.size(), b + evaluation_block);
-      evaluate_grain_pairs(params_.contact, store_, motions_, pairs, b, e, scratch_, dt, grain_results_);
-      gather_grain_pairs(pairs, b, e, grain_results_, grains, energy_, contacts_);
+    if (thread_count == 1) {
+      grain_results_.resize(evaluation_block);
+      for (std::size_t b = 0; b < pairs.size(); b += evaluation_block) {
+        const std::size_t e = std::min(pairs.size(), b + evaluation_block);
+        evaluate_grain_pairs(params_.contact, store_, motions_, pairs, b, e, scratch_[0], dt, grain_results_.data());
+        gather_grain_pairs(pairs, b, e, grain_results_.data(), grains, energy_, contacts_);
+      }
+    } else {
+      grain_results_.resize(pairs.size());
+      threads_.for_blocks(pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
+        evaluate_grain_pairs(params_.contact, store_, motions_, pairs, begin, end, scratch_[thread], dt,
+                             grain_results_.data() + begin);
+      });
+      gather_grain_pairs(pairs, 0, pairs.size(), grain_results_.data(), grains, energy_, contacts_);
     }
     profiler_.end(dem::stage::grain_contacts);
     profiler_.begin(dem::stage::wall_contacts);
     pairs_.find_wall_pairs(store_, walls_.all());
-    evaluate_wall_pairs(params_.contact, store_, walls_.all(), motions_, pairs_, scratch_, dt, wall_results_);
+    wall_results_.resize(pairs_.wall_pairs().size());
+    threads_.for_blocks(wall_results_.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
+      evaluate_wall_pairs(params_.contact, store_, walls_.all(), motions_, pairs_, begin, end, scratch_[thread], dt,
+                          wall_results_);
+    });
     gather_wall_pairs(pairs_, wall_results_, grains, walls_.all(), energy_, contacts_);
     pairs_.keep_touching_walls();
     profiler_.end(dem::stage::wall_contacts);
@@ -383,25 +420,41 @@ class basic_simulation {
         for (const auto& f : observers_.contact) f(*this, c);
   }
 
-  // Each grain's body damping on its gathered force (with its dissipation), then its accelerations.
+  // One narrow-phase scratch per thread, each big enough for the largest pair; the thread count.
+  std::size_t prepare_scratch() {
+    const std::size_t thread_count = threads_.thread_count();
+    if (scratch_.size() < thread_count) scratch_.resize(thread_count);
+    for (dem::overlap_scratch<S>& s : scratch_) s.reserve(2 * store_.max_vertices());
+    return thread_count;
+  }
+
+  // Each grain's body damping on its gathered force (with its dissipation, summed in grain order
+  // afterwards), then its accelerations.
   void accelerate(S dt) {
     std::vector<grain_type>& grains = store_.grains();
     profiler_.begin(dem::stage::integration);
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      grain_type& g = grains[i];
-      const vector_type f0 = g.force, v = motions_[i].velocity_est;
-      const S t0 = g.torque, w = motions_[i].omega_est;
-      params_.contact.damping.body(g.force, g.torque, v, w);
-      energy_.dissipated_damping += ((f0 - g.force).dot(v) + (t0 - g.torque) * w) * dt;
-      g.acceleration = g.force / g.mass;
-      g.angular_acceleration = g.torque / g.inertia;
-    }
+    grain_terms_.resize(grains.size());
+    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) {
+        grain_type& g = grains[i];
+        const vector_type f0 = g.force, v = motions_[i].velocity_est;
+        const S t0 = g.torque, w = motions_[i].omega_est;
+        params_.contact.damping.body(g.force, g.torque, v, w);
+        grain_terms_[i] = ((f0 - g.force).dot(v) + (t0 - g.torque) * w) * dt;
+        g.acceleration = g.force / g.mass;
+        g.angular_acceleration = g.torque / g.inertia;
+      }
+    });
+    for (std::size_t i = 0; i < grains.size(); ++i) energy_.dissipated_damping += grain_terms_[i];
     profiler_.end(dem::stage::integration);
   }
 
   void integrate_second_half(S dt) {
     profiler_.begin(dem::stage::integration);
-    for (grain_type& g : store_.grains()) integrator_.second_half(g, dt);
+    std::vector<grain_type>& grains = store_.grains();
+    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t i = begin; i < end; ++i) integrator_.second_half(grains[i], dt);
+    });
     profiler_.end(dem::stage::integration);
   }
 };

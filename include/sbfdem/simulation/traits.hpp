@@ -8,6 +8,7 @@
 #include "sbfdem/dem/integrator.hpp"
 #include "sbfdem/dem/munjiza.hpp"
 #include "sbfdem/dem/profiler.hpp"
+#include "sbfdem/parallel/serial_threads.hpp"
 
 namespace sbfdem {
 
@@ -24,6 +25,9 @@ struct default_traits {
   using integrator = dem::velocity_verlet;
   using breakage_model = no_breakage;
   using profiler = sbfdem::no_profiler;  // stage timing hooks (optional in a user's traits)
+  // How the loops of a step run (parallel/serial_threads.hpp; optional in a user's traits):
+  // parallel::openmp_threads shares them among OpenMP threads with the same results.
+  using threads = parallel::serial_threads;
 };
 
 namespace detail {
@@ -37,10 +41,24 @@ template <class T>
 struct profiler_of<T, true> {
   using type = typename T::profiler;
 };
+
+template <class T>
+using threads_alias_t = typename T::threads;
+template <class T, bool = is_detected_v<threads_alias_t, T>>
+struct threads_of {
+  using type = parallel::serial_threads;
+};
+template <class T>
+struct threads_of<T, true> {
+  using type = typename T::threads;
+};
 }  // namespace detail
 
 // Traits::profiler when declared, else sbfdem::no_profiler.
 template <class Traits>
 using profiler_t = typename detail::profiler_of<Traits>::type;
+// Traits::threads when declared, else parallel::serial_threads.
+template <class Traits>
+using threads_t = typename detail::threads_of<Traits>::type;
 
 }  // namespace sbfdem
