@@ -15,6 +15,8 @@ foreach(source IN LISTS SBFDEM_BENCH_SOURCES)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   sbfdem_project_options(${name})
 endforeach()
+# bench_dem's pile runs under parallel::openmp_threads (the thread-scaling table).
+target_link_libraries(bench_dem PRIVATE sbfdem::openmp)
 if(TARGET bench_box2d)
   target_link_libraries(bench_box2d PRIVATE box2d::box2d)
 endif()

@@ -3,6 +3,8 @@
 //    with stress checks every k steps (strength too high to break, so the scenes stay identical),
 //    with the default S-elements (d = 0: corner-graded cubic, issue 11) or the old default (d = 1:
 //    one linear element per edge);
+//  - BM_check_scaling/<cols>: the stress check alone (every step, nothing breaks) on packed boxes of
+//    cols x cols heptagons, per grain checked, to see how a check grows with the grain count;
 //  - BM_breakage_event: one split (fragments + replace_grain with contact hand-over) plus the two
 //    children's S-elements;
 //  - after the benchmarks, a crushing run (the test's 10 x 10 box, >= 1000 events) timed by stage,
@@ -78,11 +80,12 @@ sbfdem::simulation_params_for<rigid_traits> box_params() {
   return p;
 }
 
-// The packed box: 400 grains placed overlapping their neighbours (circumradius 0.55 cell), pushed
-// apart against the walls and pressed by the platen for 1500 steps, then the platen stops.
+// The packed box: 400 grains (cols = 20) placed overlapping their neighbours (circumradius 0.55
+// cell), pushed apart against the walls and pressed by the platen for 1500 steps, then the platen
+// stops.
 template <class Sim>
-void packed_box(Sim& sim) {
-  fill_box(sim, 20, 0.5, 3, 0.55);
+void packed_box(Sim& sim, int cols = 20) {
+  fill_box(sim, cols, 0.5, 3, 0.55);
   sim.run(1500);
   sim.set_wall_velocity(3, vec2::Zero());
 }
@@ -120,6 +123,25 @@ BENCHMARK(BM_step)
     ->Args({10, 1})
     ->Args({100, 1})
     ->Unit(benchmark::kMillisecond);
+
+// Wall time of the stress checks (the breakage model's `check` stage, splits excluded: none happen)
+// per check and per grain checked, on a packed box of cols x cols grains.
+void BM_check_scaling(benchmark::State& state) {
+  const int cols = static_cast<int>(state.range(0));
+  b::model_params mp = b::default_model_params();
+  sbfdem::basic_simulation<profiled_traits> sim(box_params(), profiled_traits::breakage_model({1e12}, {}, mp));
+  packed_box(sim, cols);
+  const auto checks0 = sim.breakage().stats().checks, stresses0 = sim.breakage().stats().stress_evaluations;
+  const double seconds0 = sim.breakage().profiler().seconds[4 + std::size_t(b::stage::check)];
+  for (auto _ : state) sim.step();
+  const double seconds = sim.breakage().profiler().seconds[4 + std::size_t(b::stage::check)] - seconds0;
+  const double checks = double(sim.breakage().stats().checks - checks0);
+  const double stresses = double(sim.breakage().stats().stress_evaluations - stresses0);
+  state.counters["grains"] = double(sim.grain_count());
+  state.counters["check_ms"] = 1e3 * seconds / checks;
+  state.counters["check_us_per_grain"] = 1e6 * seconds / stresses;
+}
+BENCHMARK(BM_check_scaling)->Arg(20)->Arg(40)->Arg(80)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 // One breakage event in the packed box: fragments along a line through the centroid, the split
 // with contact hand-over (replace_grain), and the S-elements of both children (the breakage
@@ -165,13 +187,13 @@ void crushing_by_stage() {
   const stage_clock& s = sim.breakage().profiler();
   const auto& st = sim.breakage().stats();
   const char* names[] = {"DEM broad phase", "DEM grain contacts", "DEM wall contacts", "DEM integration",
-                         "stress: contact gather",
-                         "stress: S-element builds", "stress: loads + solve", "criterion", "split (fragments + replace)"};
+                         "stress: contact gather", "stress: S-element builds", "stress: loads + solve + criterion",
+                         "split (fragments + replace)"};
   double listed = 0;
   std::printf("\ncrushing run: 4800 steps, %llu events, %llu S-elements, %llu stress evaluations, %zu grains at the end\n",
               st.events, st.elements_built, st.stress_evaluations, sim.grain_count());
   std::printf("| stage | s | share |\n|---|---|---|\n");
-  for (std::size_t i = 0; i < 9; ++i) {
+  for (std::size_t i = 0; i < 8; ++i) {
     const double v = i < 4 ? d.seconds[i] : s.seconds[i];
     listed += v;
     std::printf("| %s | %.3f | %.1f %% |\n", names[i], v, 100 * v / total);
@@ -179,7 +201,7 @@ void crushing_by_stage() {
   std::printf("| rest (bookkeeping) | %.3f | %.1f %% |\n| total | %.3f | 100 %% |\n", total - listed,
               100 * (total - listed) / total, total);
   std::printf("\nstage,seconds\n");
-  for (std::size_t i = 0; i < 9; ++i) std::printf("%s,%.6f\n", names[i], i < 4 ? d.seconds[i] : s.seconds[i]);
+  for (std::size_t i = 0; i < 8; ++i) std::printf("%s,%.6f\n", names[i], i < 4 ? d.seconds[i] : s.seconds[i]);
   std::printf("total,%.6f\n", total);
 }
 }  // namespace

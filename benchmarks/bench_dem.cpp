@@ -6,7 +6,9 @@
 // - `stage_*/N`: the public functions the host calls, replayed on the settled pile, to split the
 //   grain-contact stage into narrow phase (overlap_polygons on every candidate pair) and forces
 //   (the same plus the area-penalty law and the Coulomb spring), and to time one broad-phase
-//   rebuild (cell_grid::find_pairs on the skin-inflated boxes; the host rebuilds rarely).
+//   rebuild (cell_grid::find_pairs on the skin-inflated boxes; the host rebuilds rarely);
+// - `step_threads/N/T`: wall time per step on T threads (parallel::openmp_threads); the other
+//   benchmarks run on the threads OMP_NUM_THREADS gives (set it to 1 for the one-core tables).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "dem_pile.hpp"
+#include "sbfdem/parallel/openmp_threads.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 
 namespace {
@@ -50,6 +53,7 @@ struct stage_clock {
 struct pile_traits : sbfdem::default_traits<> {
   using damping = dem::local_damping;
   using profiler = stage_clock;
+  using threads = sbfdem::parallel::openmp_threads;
 };
 using pile_simulation = sbfdem::basic_simulation<pile_traits>;
 
@@ -108,6 +112,16 @@ void step(benchmark::State& state, std::size_t n) {
       benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
   state.counters["contacts_per_s"] = benchmark::Counter(contacts, benchmark::Counter::kIsRate);
   state.counters["dt"] = sim.params().time_step;
+}
+
+// Wall time per step on `threads` threads (the same bits on any count), as step() reports.
+void step_threads(benchmark::State& state, std::size_t n, std::size_t threads) {
+  pile_simulation& sim = settled(n);
+  const std::size_t before = sim.threads().threads;
+  sim.threads().threads = threads;
+  step(state, n);
+  state.counters["threads"] = double(threads);
+  sim.threads().threads = before;
 }
 
 // CPU microseconds per step in each host stage.
@@ -239,6 +253,13 @@ int main(int argc, char** argv) {
     for (std::size_t n : {100, 1000, 10000, 100000})
       benchmark::RegisterBenchmark((std::string(name) + "/" + std::to_string(n)).c_str(), f, n)
           ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
+          ->Unit(benchmark::kMicrosecond);
+  for (std::size_t n : {10000, 100000})
+    for (std::size_t t : {1, 2})
+      benchmark::RegisterBenchmark(("step_threads/" + std::to_string(n) + "/" + std::to_string(t)).c_str(),
+                                   [n, t](benchmark::State& s) { step_threads(s, n, t); })
+          ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
+          ->UseRealTime()
           ->Unit(benchmark::kMicrosecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
