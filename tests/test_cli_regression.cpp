@@ -1,4 +1,4 @@
-// Bitwise regression: the example scenes, a short biaxial test with breakage (3 splits) and a short
+// Bitwise regression: the example scenes, a short biaxial test with breakage (2 splits) and a short
 // single-grain crushing run end in the state hashes recorded in tests/regression/state_hashes.json.
 // The hash covers every grain's id, position, velocity, angle and angular velocity, every wall and
 // the time, so any change of behaviour (a force, an order of summation, a split) changes it.

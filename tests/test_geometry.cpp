@@ -11,6 +11,7 @@
 #include <boost/geometry/geometries/polygon.hpp>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <random>
@@ -436,6 +437,70 @@ TEST_CASE("random convex polygons: intersection with itself, a disjoint copy, sy
     }
     const g::overlap_result<double> fixed = g::overlap(a, b, buf);
     CHECK(fixed.area == ab.area);  // the same arithmetic, bit for bit
+  }
+  CHECK(overlapping > 100);
+}
+
+namespace {
+// a's boundary inside b, summed edge by edge: each edge of a clipped to b by the parameters of its
+// crossings with b's edge lines (Cyrus–Beck), independent of the ring.
+vec2 chord_by_edges(const g::polygon& a, const g::polygon& b) {
+  vec2 sum = vec2::Zero();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const vec2 p = a[i], d = a.vertex(i + 1) - p;
+    double t0 = 0, t1 = 1;
+    for (std::size_t j = 0; j < b.size() && t0 < t1; ++j) {
+      const vec2 e = b.vertex(j + 1) - b[j];
+      const double s0 = sbfdem::cross<double>(e, p - b[j]), ds = sbfdem::cross<double>(e, d);
+      if (ds == 0) {
+        if (s0 < 0) t1 = t0;
+      } else if (ds > 0) {
+        t0 = std::max(t0, -s0 / ds);
+      } else {
+        t1 = std::min(t1, -s0 / ds);
+      }
+    }
+    if (t0 < t1) sum += (t1 - t0) * d;
+  }
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("tagged convex intersection: the same ring, each edge on the polygon edge its tag names") {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::size_t> k(3, 24);
+  int overlapping = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const g::polygon a = random_convex(rng, k(rng));
+    const g::polygon b = moved(random_convex(rng, k(rng)), random_line(rng, a).point);
+    const std::size_t cap = a.size() + b.size();
+    ring_t ring(cap), scratch(cap), plain(cap), plain_scratch(cap);
+    std::vector<std::uint32_t> tags(cap), tag_scratch(cap);
+    const std::size_t n = g::intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(),
+                                               ring.data(), scratch.data(), tags.data(), tag_scratch.data(), cap);
+    REQUIRE(n == g::intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(), plain.data(),
+                                      plain_scratch.data(), cap));
+    if (n == 0) continue;
+    ++overlapping;
+    CHECK(std::equal(ring.begin(), ring.begin() + n, plain.begin()));  // the tags change no point
+    const double size = std::max(g::feret(a).max, g::feret(b).max), tol = 1e-9 * size;
+    vec2 chord = vec2::Zero();
+    bool on_edge = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const vec2 p = ring[i], q = ring[i + 1 == n ? 0 : i + 1];
+      REQUIRE(tags[i] < a.size() + b.size());
+      const g::polygon& owner = tags[i] < a.size() ? a : b;
+      const std::size_t e = tags[i] < a.size() ? tags[i] : tags[i] - a.size();
+      const vec2 u = owner[e], w = owner.vertex(e + 1), dir = (w - u).normalized();
+      // Both ends on the edge (its line, between its ends), and the ring runs along it.
+      for (const vec2& x : {p, q})
+        on_edge = on_edge && std::abs(sbfdem::cross<double>(dir, x - u)) <= tol && (x - u).dot(dir) >= -tol &&
+                  (x - w).dot(dir) <= tol;
+      on_edge = on_edge && (q - p).dot(dir) >= -tol;
+      if (tags[i] < a.size()) chord += q - p;
+    }
+    CHECK(on_edge);
+    CHECK((chord - chord_by_edges(a, b)).norm() <= 1e-9 * size);
   }
   CHECK(overlapping > 100);
 }

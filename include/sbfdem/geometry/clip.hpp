@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,32 +29,62 @@ namespace detail {
 // Sutherland–Hodgman against one half-plane (Sutherland & Hodgman 1974): keeps the part of the
 // convex ring `in` left of the line through `a` with direction `d`, writing at most `capacity`
 // points to `out`. Returns the output count, or `capacity + 1` if the output would not fit (a
-// ring that is not convex).
-template <class Scalar>
-std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
-                           const point2<Scalar>& d, point2<Scalar>* out, std::size_t capacity) {
+// ring that is not convex). Tagged (`in_tags`, `out_tags` not null), each vertex carries the tag
+// of the ring edge that leaves it: an output vertex on a part of an input edge keeps that edge's
+// tag, one whose edge runs along the line gets `line_tag`. The points are the same either way.
+template <bool Tagged, class Scalar>
+std::size_t clip_ring_left_impl(const point2<Scalar>* in, const std::uint32_t* in_tags, std::size_t n,
+                                const point2<Scalar>& a, const point2<Scalar>& d, std::uint32_t line_tag,
+                                point2<Scalar>* out, std::uint32_t* out_tags, std::size_t capacity) {
   std::size_t m = 0;
   if (n == 0) return 0;
   point2<Scalar> prev = in[n - 1];
   Scalar s_prev = cross<Scalar>(d, prev - a);
+  bool retag_last = false;  // in[n - 1] lies on the line and its edge leaves the half-plane
+  const auto emit = [&](const point2<Scalar>& x, std::uint32_t tag) {
+    out[m] = x;
+    if constexpr (Tagged) out_tags[m] = tag;
+    ++m;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const point2<Scalar>& cur = in[i];
     const Scalar s_cur = cross<Scalar>(d, cur - a);
+    const std::uint32_t t_prev = Tagged ? in_tags[i == 0 ? n - 1 : i - 1] : 0, t_cur = Tagged ? in_tags[i] : 0;
     if (s_cur >= 0) {
       if (s_prev < 0) {
         if (m == capacity) return capacity + 1;
-        out[m++] = prev + (s_prev / (s_prev - s_cur)) * (cur - prev);
+        emit(prev + (s_prev / (s_prev - s_cur)) * (cur - prev), t_prev);  // entering along prev -> cur
       }
       if (m == capacity) return capacity + 1;
-      out[m++] = cur;
+      emit(cur, t_cur);
     } else if (s_prev > 0) {
       if (m == capacity) return capacity + 1;
-      out[m++] = prev + (s_prev / (s_prev - s_cur)) * (cur - prev);
+      emit(prev + (s_prev / (s_prev - s_cur)) * (cur - prev), line_tag);  // leaving: along the line
+    } else if (Tagged && s_prev == 0) {  // prev, kept, leaves along the line
+      if (i == 0) retag_last = true;
+      else if (m > 0) out_tags[m - 1] = line_tag;
     }
     prev = cur;
     s_prev = s_cur;
   }
+  if constexpr (Tagged) {
+    if (retag_last && m > 0) out_tags[m - 1] = line_tag;
+  }
   return m;
+}
+
+template <class Scalar>
+std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
+                           const point2<Scalar>& d, point2<Scalar>* out, std::size_t capacity) {
+  return clip_ring_left_impl<false>(in, nullptr, n, a, d, 0, out, nullptr, capacity);
+}
+
+// The same with tags (see clip_ring_left_impl).
+template <class Scalar>
+std::size_t clip_ring_left(const point2<Scalar>* in, const std::uint32_t* in_tags, std::size_t n,
+                           const point2<Scalar>& a, const point2<Scalar>& d, std::uint32_t line_tag,
+                           point2<Scalar>* out, std::uint32_t* out_tags, std::size_t capacity) {
+  return clip_ring_left_impl<true>(in, in_tags, n, a, d, line_tag, out, out_tags, capacity);
 }
 
 // True when every point of the ring is on the left of (or on) the line: the clip changes nothing.
@@ -72,6 +103,52 @@ bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
 }
 }  // namespace detail
 
+namespace detail {
+template <bool Tagged, class Scalar>
+std::size_t intersection_ring_impl(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
+                                   std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
+                                   std::uint32_t* out_tags, std::uint32_t* scratch_tags, std::size_t capacity) {
+  if (capacity < na + nb) {
+    throw invalid_parameter("intersection_ring: buffer capacity " + std::to_string(capacity) +
+                            " is below na + nb = " + std::to_string(na + nb));
+  }
+  if (na < 3 || nb < 3) return 0;
+  const point2<Scalar>* cur = a;
+  std::size_t n = na;
+  point2<Scalar>* bufs[2] = {out, scratch};
+  std::uint32_t* tag_bufs[2] = {out_tags, scratch_tags};
+  const std::uint32_t* cur_tags = nullptr;
+  if constexpr (Tagged) {
+    for (std::size_t i = 0; i < na; ++i) scratch_tags[i] = static_cast<std::uint32_t>(i);
+    cur_tags = scratch_tags;
+  }
+  int next = 1;  // written alternately, so that the last write can be moved into `out`
+  for (std::size_t i = 0; i < nb && n > 0; ++i) {
+    const point2<Scalar>& p = b[i];
+    const point2<Scalar> d = b[i + 1 == nb ? 0 : i + 1] - p;
+    if (all_left(cur, n, p, d)) continue;
+    if constexpr (Tagged) {
+      // The tags' buffer must differ from the input's: the a-tags start in scratch_tags.
+      const int t = cur_tags == tag_bufs[next] ? 1 - next : next;
+      n = clip_ring_left_impl<true>(cur, cur_tags, n, p, d, static_cast<std::uint32_t>(na + i), bufs[next],
+                                    tag_bufs[t], capacity);
+      cur_tags = tag_bufs[t];
+    } else {
+      n = clip_ring_left_impl<false>(cur, nullptr, n, p, d, 0, bufs[next], nullptr, capacity);
+    }
+    if (n > capacity) throw_clip_overflow(capacity);
+    cur = bufs[next];
+    next = 1 - next;
+  }
+  if (n < 3) return 0;
+  if (cur != out) std::copy(cur, cur + n, out);
+  if constexpr (Tagged) {
+    if (cur_tags != out_tags) std::copy(cur_tags, cur_tags + n, out_tags);
+  }
+  return n;
+}
+}  // namespace detail
+
 // Intersection of the convex rings a (na points) and b (nb points), both counter-clockwise, by
 // clipping a successively against every edge of b. Allocation-free: `out` and `scratch` are
 // caller buffers of at least `capacity` >= na + nb points, overlapping neither input. Returns the
@@ -81,27 +158,18 @@ template <class Scalar>
 std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
                               std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
                               std::size_t capacity) {
-  if (capacity < na + nb) {
-    throw invalid_parameter("intersection_ring: buffer capacity " + std::to_string(capacity) +
-                            " is below na + nb = " + std::to_string(na + nb));
-  }
-  if (na < 3 || nb < 3) return 0;
-  const point2<Scalar>* cur = a;
-  std::size_t n = na;
-  point2<Scalar>* bufs[2] = {out, scratch};
-  int next = 1;  // written alternately, so that the last write can be moved into `out`
-  for (std::size_t i = 0; i < nb && n > 0; ++i) {
-    const point2<Scalar>& p = b[i];
-    const point2<Scalar> d = b[i + 1 == nb ? 0 : i + 1] - p;
-    if (detail::all_left(cur, n, p, d)) continue;
-    n = detail::clip_ring_left(cur, n, p, d, bufs[next], capacity);
-    if (n > capacity) detail::throw_clip_overflow(capacity);
-    cur = bufs[next];
-    next = 1 - next;
-  }
-  if (n < 3) return 0;
-  if (cur != out) std::copy(cur, cur + n, out);
-  return n;
+  return detail::intersection_ring_impl<false>(a, na, b, nb, out, scratch, nullptr, nullptr, capacity);
+}
+
+// The same, with the origin of every edge of the ring: out_tags[k] is i when the edge from out[k]
+// to the next vertex is a part of a's edge i (a[i] -> a[i + 1]), na + j when it is a part of b's
+// edge j. So a's boundary inside b (the contact chord of the narrow phase) is read off the ring
+// without clipping a's edges again. `out_tags` and `scratch_tags` hold `capacity` tags each.
+template <class Scalar>
+std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
+                              std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
+                              std::uint32_t* out_tags, std::uint32_t* scratch_tags, std::size_t capacity) {
+  return detail::intersection_ring_impl<true>(a, na, b, nb, out, scratch, out_tags, scratch_tags, capacity);
 }
 
 // A fixed-capacity ring buffer for the allocation-free intersection (the contact hot loop):
