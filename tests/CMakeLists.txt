@@ -30,6 +30,19 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   endif()
 endforeach()
 
+# test_parallel runs the host under parallel::openmp_threads (GCC's libgomp). A compiler without
+# OpenMP (clang without libomp: the fuzz build of .ci/run, which builds no test) leaves it out and
+# ctest lists it as disabled.
+if(TARGET test_parallel)
+  if(TARGET sbfdem::openmp)
+    target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
+  else()
+    message(WARNING "no OpenMP found: test_parallel is not built and its test is disabled")
+    set_target_properties(test_parallel PROPERTIES EXCLUDE_FROM_ALL ON)
+    set_tests_properties(parallel PROPERTIES DISABLED ON)
+  endif()
+endif()
+
 # With no timing history (a fresh build), ctest -j starts the costliest tests first so that the
 # long ones overlap instead of finishing last.
 foreach(slow IN ITEMS sbfem experiments_biaxial breakage_model)

@@ -17,6 +17,7 @@
 #include "breakage_input.hpp"
 #include "json_reader.hpp"
 #include "scene_input.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
@@ -55,6 +56,7 @@ struct wall_spec {
 struct rigid_traits : sbfdem::default_traits<> {
   using contact_law = sbfdem::dem::any_contact_law;
   using damping = sbfdem::dem::viscous_and_local_damping;
+  using threads = sbfdem::cli::program_threads;  // --threads (threads_option.hpp)
 };
 struct breakage_traits : rigid_traits {
   using breakage_model = run::breakage_model;

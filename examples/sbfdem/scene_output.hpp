@@ -11,6 +11,7 @@
 
 #include "breakage_input.hpp"
 #include "hash_text.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/dem/contact.hpp"
 #include "sbfdem/geometry/properties.hpp"
@@ -151,6 +152,7 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0,
   const vec2 p = sim.linear_momentum();
   const sbfdem::dem::energy_account<double> e = sim.energy();
   return {{"steps", sim.stats().steps},
+          {"threads", sbfdem::cli::threads_in_use()},
           {"time", sim.time()},
           {"time_step", sim.params().time_step},
           {"critical_time_step", sim.critical_time_step()},
