@@ -163,7 +163,7 @@ TEST_CASE("unbounded counts are refused before anything runs, with the bound") {
   refused("biaxial", R"({"biaxial": {"output": {"vtk_frames": 100000}}})",
           "biaxial.output.vtk_frames: must be an integer in [0, 10000], got 100000");
   refused("element", "{" + triangle + ", " + material + R"(, "elements_per_edge": 64, "order": 10})",
-          "elements_per_edge: the element would have 3840 degrees of freedom (2 x 3 edges x 64 elements x order 10); the bound is 1024");
+          "elements_per_edge: the element would have 3840 degrees of freedom (2 x 3 edges x 64 elements x order 10); the bound is 256");
   refused("biaxial", R"({"biaxial": {"specimen": {"width": 900, "height": 900}}})",
           "biaxial.specimen: width x height / d_min^2 = 8.1e+09 grains at most; the bound is 1e6");
 }

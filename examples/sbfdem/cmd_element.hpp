@@ -63,9 +63,11 @@ void describe(V& v, material_input& m) {
            "plane stress or plane strain");
 }
 
-// The most degrees of freedom an element may have: its eigenproblem has twice as many unknowns
-// and dense matrices of that size squared.
-inline constexpr std::size_t max_degrees_of_freedom = 1024;
+// The most degrees of freedom an element may have: its eigenproblem has twice as many unknowns,
+// dense matrices of that size squared, and a cost that grows as about its cube. Measured on the
+// shared 2-core machine under load (Release, "schur"): 216 DOF 1.5 s, 1024 DOF 320 s (the fuzzer
+// found the latter kind as a timeout); 256 keeps the worst input to a few seconds.
+inline constexpr std::size_t max_degrees_of_freedom = 256;
 
 // A concentrated force at a point of the boundary (issue 11).
 struct point_load_input {

@@ -10,7 +10,9 @@
 # FUZZ_KEEP_GOING=1 a target runs on after a crash, hang or out-of-memory (libFuzzer's fork mode,
 # one worker), collecting every crash input, for long campaigns; it still exits 1 if any was found.
 # With FUZZ_RUNS=N a target stops after N executions (or SECONDS, whichever comes first), and the
-# wall time of each target is printed with its executions.
+# wall time of each target is printed with its executions. FUZZ_TIMEOUT (default 10 s) is the
+# time one input may take before it counts as a hang (the element reader builds and solves the
+# element: its largest admitted elements take longer under the sanitizers).
 set -euo pipefail
 build=${1:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
 seconds=${2:?usage: run_fuzzers.sh BUILD_DIR SECONDS [WORK_DIR] [TARGET...]}
@@ -31,7 +33,7 @@ for t in "${targets[@]}"; do
   [ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
   start=$(date +%s)
   "$build/tests/fuzz/fuzz_$t" "$work/$t" "$here/corpus/$t" -dict="$here/json.dict" "${keep_going[@]}" "${runs[@]}" \
-    -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+    -max_total_time="$seconds" -max_len=8192 -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$work/$t-" >"$log" 2>&1 || status=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   if [ ${#keep_going[@]} -gt 0 ]; then  # fork mode: "#<executions>: cov: ... crash: a/b/c ..."
