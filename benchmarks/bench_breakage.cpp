@@ -1,7 +1,7 @@
 // Breakage costs (benchmarks/RESULTS.md, section "Breakage"):
 //  - BM_step/<k>/<d>: one DEM step of a packed box of 400 heptagons, without breakage (k = 0) and
 //    with stress checks every k steps (strength too high to break, so the scenes stay identical),
-//    with the default S-elements (d = 0: corner-graded cubic, issue 11) or the old default (d = 1:
+//    with the default S-elements (d = 0: the resolved layout, issue 11) or the old default (d = 1:
 //    one linear element per edge);
 //  - BM_breakage_event: one split (fragments + replace_grain with contact hand-over) plus the two
 //    children's S-elements;

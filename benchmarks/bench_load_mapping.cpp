@@ -14,11 +14,17 @@
 // B (order 7, 3 patch layers), corner-graded for <= 8 vertices; B is the reference, |A - B| / |B| is printed as its uncertainty,
 // and B is compared against R1 / R2 where those apply.
 //
-// Options: fixed elements built once per grain (uniform order p, m elements per edge; corner-graded)
-// with the consistent load N_i(s) F of each force at its exact place along the edge; and the
-// point-load rule (element ends at the load points, rebuilt for every check: its build time is its
-// check time).
+// Options: fixed elements built once per grain (uniform order p, m elements per edge; corner-graded;
+// the resolved layout of breakage::grain_discretisation at several tolerances, also with the
+// Schur route forced) with the consistent load N_i(s) F of each force at its exact place along the
+// edge; and the point-load rule (element ends at the load points, rebuilt for every check: its
+// build time is its check time). Times: the fastest of 7 runs (the machine is shared).
+//
+// Usage: bench_load_mapping [DIR] [--only SUBSTRING] [--reference-cache FILE]: --only runs the
+// options whose name contains SUBSTRING (CSV: DIR/load_mapping_selected.csv); the references are
+// read from FILE when it holds them, else computed and written there.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,13 +53,13 @@ struct polygon_case {
   sbfdem::geometry::polygon poly;
 };
 
-// The Voronoi cell of a seed at the origin among 8 neighbours of a jittered hexagonal lattice.
-sbfdem::geometry::polygon voronoi_cell(unsigned seed) {
+// The Voronoi cell of a seed at the origin among `neighbours` jittered neighbours on a ring.
+sbfdem::geometry::polygon voronoi_cell(unsigned seed, int neighbours = 8) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.3, 0.3);
   sbfdem::geometry::polygon cell({{-5, -5}, {5, -5}, {5, 5}, {-5, 5}});
-  for (int i = 0; i < 8; ++i) {
-    const double a = 2 * pi * i / 8 + jitter(rng);
+  for (int i = 0; i < neighbours; ++i) {
+    const double a = 2 * pi * i / neighbours + jitter(rng);
     const vec2 s = (1.0 + jitter(rng)) * vec2(std::cos(a), std::sin(a));
     cell = sbfdem::geometry::clip(cell, {0.5 * s, vec2(-s.y(), s.x())});  // the bisector, origin on its left
   }
@@ -68,6 +74,12 @@ std::vector<polygon_case> polygons() {
     out.push_back({std::to_string(n) + "-gon", sbfdem::testing::regular_polygon<double>(n, 1.0, pi / 2)});
   }
   for (unsigned s = 1; s <= 4; ++s) out.push_back({"voronoi-" + std::to_string(s), voronoi_cell(s)});
+  for (unsigned s = 5; s <= 6; ++s) out.push_back({"voronoi-" + std::to_string(s), voronoi_cell(s, 14)});
+  // Fragment-like shapes: a slender obtuse triangle (loaded on its long edge) and a hexagon cut off-centre.
+  out.push_back({"slender-triangle", sbfdem::geometry::polygon({{0, 0}, {3, 0}, {0.5, 1}})});
+  const sbfdem::geometry::polygon hex = sbfdem::testing::regular_polygon<double>(6, 1.0, pi / 2);
+  out.push_back({"hexagon-piece",
+                 sbfdem::geometry::split(hex, sbfdem::geometry::line<double>{{0.2, 0}, {std::cos(1.2), std::sin(1.2)}}).left});
   return out;
 }
 
@@ -108,21 +120,21 @@ voigt3<double> centre_stress(const b::stress_element& e, const load_pair& l, Eig
   return b::stress_from_loads(e, f).centre;
 }
 
+template <class Disc, class Strategy = sb::automatic_decomposition>
+b::stress_element build(const sbfdem::geometry::polygon& poly, const Disc& d, const Strategy& s = {}) {
+  return b::make_stress_element(sb::make_element(poly, mat, d, s));
+}
+
+// The fastest of `reps` runs (the machine is shared: the minimum is the least disturbed).
 template <class F>
-double median_seconds(F&& f, int reps) {
-  std::vector<double> t;
+double min_seconds(F&& f, int reps) {
+  double best = 1e300;
   for (int i = 0; i < reps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
-template <class Disc>
-b::stress_element build(const sbfdem::geometry::polygon& poly, const Disc& d) {
-  return b::make_stress_element(sb::make_element(poly, mat, d));
+  return best;
 }
 
 // Level A: order 5, 2 patch layers; level B: order 7, 3 patch layers; both graded toward the
@@ -156,6 +168,18 @@ std::vector<option> options() {
                      return build(poly, sb::corner_graded_edges{p, 1, 0.2});
                    }});
   }
+  const auto resolved = [&](double tol, bool schur) {
+    b::grain_discretisation d;
+    d.resolved.tolerance = tol;
+    char name[64];
+    std::snprintf(name, sizeof name, "resolved tol=%.0e%s", tol, schur ? " schur" : "");
+    out.push_back({name, false, [d, schur](const sbfdem::geometry::polygon& poly, const load_pair&) {
+                     const sb::fixed_layout layout{b::grain_layout(poly, d)};
+                     return schur ? build(poly, layout, sb::schur_decomposition{}) : build(poly, layout);
+                   }});
+  };
+  for (const double tol : {1e-3, 2e-3, 4e-3, 8e-3}) resolved(tol, false);
+  resolved(2e-3, true);
   for (int p = 1; p <= 2; ++p) {
     for (int layers : {0, 2}) {
       if (p == 2 && layers == 2) continue;  // 37 ms per check on the hexagon, error 10 %: measured once
@@ -172,27 +196,75 @@ double rel(const voigt3<double>& a, const voigt3<double>& ref) { return (a - ref
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : "benchmarks/results";
-  const std::vector<polygon_case> polys = polygons();
-  const std::vector<option> opts = options();
-  Eigen::VectorXd f;
-  // References (level B), their uncertainty |A - B| / |B|, and the R1 / R2 checks.
+namespace {
+
+// The references (level B) of every case and their uncertainty |A - B| / |B|, computed, or read
+// from `cache` when it holds them (written there after computing).
+std::vector<std::array<voigt3<double>, 4>> references(const std::vector<polygon_case>& polys, const std::string& cache,
+                                                      double& worst_ref) {
   std::vector<std::array<voigt3<double>, 4>> ref(polys.size());
-  std::printf("reference: point nodes + patch, order 5 (A) and 7 (B); B is used\n");
-  std::printf("| polygon | position | sxx | syy | sxy | |A-B|/|B| |\n|---|---|---|---|---|---|\n");
-  double worst_ref = 0;
-  for (std::size_t i = 0; i < polys.size(); ++i) {
+  std::vector<std::array<double, 4>> unc(polys.size());
+  bool cached = false;
+  if (std::FILE* in = cache.empty() ? nullptr : std::fopen(cache.c_str(), "r")) {
+    cached = true;
+    for (std::size_t i = 0; i < polys.size() && cached; ++i) {
+      for (std::size_t k = 0; k < 4 && cached; ++k) {
+        cached = std::fscanf(in, "%lf %lf %lf %lf", &ref[i][k][0], &ref[i][k][1], &ref[i][k][2], &unc[i][k]) == 4;
+      }
+    }
+    std::fclose(in);
+  }
+  Eigen::VectorXd f;
+  for (std::size_t i = 0; i < polys.size() && !cached; ++i) {
     for (int k = 0; k < 4; ++k) {
       const load_pair l = loads_at(polys[i].poly, k);
       const voigt3<double> sa = centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 0)), l, f);
-      const voigt3<double> sbv = centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 1)), l, f);
-      ref[i][static_cast<std::size_t>(k)] = sbv;
-      worst_ref = std::max(worst_ref, rel(sa, sbv));
-      std::printf("| %s | %s | %.7f | %.7f | %.2e | %.1e |\n", polys[i].name.c_str(), position_names[k], sbv[0],
-                  sbv[1], sbv[2], rel(sa, sbv));
+      ref[i][static_cast<std::size_t>(k)] = centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 1)), l, f);
+      unc[i][static_cast<std::size_t>(k)] = rel(sa, ref[i][static_cast<std::size_t>(k)]);
     }
   }
+  if (!cached && !cache.empty()) {
+    if (std::FILE* out = std::fopen(cache.c_str(), "w")) {
+      for (std::size_t i = 0; i < polys.size(); ++i) {
+        for (std::size_t k = 0; k < 4; ++k) {
+          std::fprintf(out, "%.17g %.17g %.17g %.17g\n", ref[i][k][0], ref[i][k][1], ref[i][k][2], unc[i][k]);
+        }
+      }
+      std::fclose(out);
+    }
+  }
+  std::printf("reference: point nodes + patch, order 5 (A) and 7 (B); B is used%s\n", cached ? " (cached)" : "");
+  std::printf("| polygon | position | sxx | syy | sxy | |A-B|/|B| |\n|---|---|---|---|---|---|\n");
+  worst_ref = 0;
+  for (std::size_t i = 0; i < polys.size(); ++i) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      worst_ref = std::max(worst_ref, unc[i][k]);
+      std::printf("| %s | %s | %.7f | %.7f | %.2e | %.1e |\n", polys[i].name.c_str(), position_names[k], ref[i][k][0],
+                  ref[i][k][1], ref[i][k][2], unc[i][k]);
+    }
+  }
+  return ref;
+}
+
+}  // namespace
+
+// Usage: bench_load_mapping [DIR] [--only SUBSTRING] [--reference-cache FILE]
+int main(int argc, char** argv) {
+  std::string dir = "benchmarks/results", only, cache;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--only" && a + 1 < argc) only = argv[++a];
+    else if (arg == "--reference-cache" && a + 1 < argc) cache = argv[++a];
+    else dir = arg;
+  }
+  const std::vector<polygon_case> polys = polygons();
+  std::vector<option> opts;
+  for (option& o : options()) {
+    if (only.empty() || o.name.find(only) != std::string::npos) opts.push_back(std::move(o));
+  }
+  Eigen::VectorXd f;
+  double worst_ref = 0;
+  const std::vector<std::array<voigt3<double>, 4>> ref = references(polys, cache, worst_ref);
   const voigt3<double> r2_square(0.3151628, -0.9625046, 0), r2_hex(0.3282614, -1.0052688, 0),
       r1_16(0.3191625, -0.9579551, 0);
   const std::size_t square = 1, hexagon = 3, sixteen = 13;
@@ -200,7 +272,7 @@ int main(int argc, char** argv) {
               "R2 hexagon vertex %.1e, R1 16-gon vertex %.1e\n",
               worst_ref, rel(ref[square][0], r2_square), rel(ref[hexagon][3], r2_hex), rel(ref[sixteen][3], r1_16));
 
-  const std::string csv_path = dir + "/load_mapping.csv";
+  const std::string csv_path = dir + (only.empty() ? "/load_mapping.csv" : "/load_mapping_selected.csv");
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (csv) std::fprintf(csv, "option,polygon,dof,build_us,check_us,err_mid,err_0.3,err_corner5,err_vertex\n");
   std::printf("\n| option | hexagon DOF | hexagon build [us] | hexagon check [us] | worst mid-edge | worst 0.3 | "
@@ -224,10 +296,10 @@ int main(int argc, char** argv) {
       }
       const load_pair l = loads_at(poly, 1);
       const b::stress_element e = o.make(poly, l);
-      const double build_s = median_seconds([&] { const b::stress_element x = o.make(poly, l); (void)x; }, 5);
+      const double build_s = min_seconds([&] { const b::stress_element x = o.make(poly, l); (void)x; }, 7);
       voigt3<double> sink = voigt3<double>::Zero();
       const int evals = 2000;
-      double check_s = median_seconds([&] { for (int r = 0; r < evals; ++r) sink += centre_stress(e, l, f); }, 5) / evals;
+      double check_s = min_seconds([&] { for (int r = 0; r < evals; ++r) sink += centre_stress(e, l, f); }, 7) / evals;
       if (o.per_check) check_s += build_s;
       if (!sink.allFinite()) std::printf("non-finite stress\n");
       if (polys[i].name == "6-gon") {

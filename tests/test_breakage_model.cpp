@@ -169,6 +169,10 @@ crushing_result crush(int cols, int steps, double min_size, std::uint64_t seed) 
   p.time_step = 4e-6;
   p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   b::model_params mp = b::default_model_params();
+  // One linear element per edge: these runs check conservation, guards and determinism over
+  // >= 1000 splits, not the stress; the resolved default would build ~2000 elements of 24-64
+  // nodes and make the test minutes long (its accuracy: test_breakage_stress.cpp).
+  mp.discretisation = b::grain_discretisation::uniform();
   mp.guards.min_size = min_size;
   mp.on_unstable_fragments = b::time_step_rule::reduce_time_step;
   const b::tensile_at_centre<double> crit{2e3, {cell, 3.0, true, seed}};
@@ -296,9 +300,12 @@ TEST_CASE("a criterion that asks for samples gets the centre and the sector mid-
   sim.add_half_plane(vec2(1, 0.2 + r - 1e-5), vec2(-1, 0.2 + r - 1e-5));
   sim.run(10);
   const b::loaded_grain<double> lg = sim.breakage().load(sim, id);
-  // The centre, then two levels on each boundary element's mid-line (16 edges x the default's
-  // elements per edge).
-  REQUIRE(lg.samples.size() == std::size_t(1 + 16 * b::elements_per_edge(b::default_model_params().discretisation) * 2));
+  // The centre, then two levels on each boundary element's mid-line (the default's elements on
+  // the 16 edges).
+  const int elements =
+      b::grain_layout(sbfdem::testing::regular_polygon<double>(16, r, pi / 2), b::default_model_params().discretisation)
+          .element_count();
+  REQUIRE(lg.samples.size() == std::size_t(1 + elements * 2));
   CHECK((lg.samples[0].point - lg.centre).norm() < 1e-12);
   CHECK((lg.samples[0].stress - lg.centre_stress).norm() <= 1e-9 * lg.centre_stress.norm());
   CHECK(lg.centre_stress[1] < 0);  // loaded across the vertical diameter

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/principal.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/element.hpp"
@@ -42,22 +43,38 @@ voigt3<double> centre_stress_by_displacements(const b::stress_element& e, const 
   return e.element.elasticity() * (e.element.centre_strain_map() * u);
 }
 
-// Centre stress of a diametral pair of unit forces through the breakage model's corner-graded S-element
-// and load mapping (make_grain_element, add_point_load), for the polygon scaled by `scale` and
-// moved by `shift`; the loads are given for the unscaled polygon.
+// Centre stress of a force fa at a and -fa at b through a stress element and the breakage model's
+// load mapping (add_point_load, add_dalembert_load, stress_from_loads).
+voigt3<double> centre_stress_of_pair(const b::stress_element& e, const vec2& a, const vec2& b_, const vec2& fa) {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
+  const vec2 c = e.element.scaling_centre();
+  b::add_point_load(e.element.mesh(), a - c, fa, f, 0);
+  b::add_point_load(e.element.mesh(), b_ - c, -fa, f, 0);
+  b::add_dalembert_load(e, 0.0, f);
+  return b::stress_from_loads(e, f).centre;
+}
+
+const s::material unit_material{1.0, 0.25, 1.0, s::plane::stress};
+
+// The same through the breakage model's default S-element (make_grain_element), for the polygon
+// scaled by `scale` and moved by `shift`; the loads (a diametral pair, +-fa at +-a) are given for
+// the unscaled polygon.
 voigt3<double> default_centre_stress(const sbfdem::geometry::polygon& unit, double scale, const vec2& shift,
                                      const vec2& a, const vec2& fa) {
   std::vector<vec2> v;
   for (const vec2& x : unit) v.push_back(scale * x + shift);
   const sbfdem::geometry::polygon poly(v);
-  const b::stress_element e = b::make_stress_element(
-      b::make_grain_element(poly, s::material{1.0, 0.25, 1.0, s::plane::stress}, b::grain_discretisation::corner_graded()));
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
-  const vec2 c = e.element.scaling_centre();
-  b::add_point_load(e.element.mesh(), scale * a + shift - c, fa, f, 0);
-  b::add_point_load(e.element.mesh(), -scale * a + shift - c, -fa, f, 0);
-  b::add_dalembert_load(e, 0.0, f);
-  return b::stress_from_loads(e, f).centre;
+  const b::stress_element e =
+      b::make_stress_element(b::make_grain_element(poly, unit_material, b::default_model_params().discretisation));
+  return centre_stress_of_pair(e, scale * a + shift, -scale * a + shift, fa);
+}
+
+// An independent, refined solve of the same pair: element ends at both load points with a
+// geometric patch of ends around them and corner grading, order 5 (the level-A reference of
+// benchmarks/bench_load_mapping.cpp, within 1e-4 of order 7 there).
+voigt3<double> refined_centre_stress(const sbfdem::geometry::polygon& poly, const vec2& a, const vec2& b_, const vec2& fa) {
+  const s::point_refined_edges d{5, 1, {a, b_}, 2, 0.1, 0.3, 1e-9, 1, 0.2};
+  return centre_stress_of_pair(b::make_stress_element(s::make_element(poly, unit_material, d)), a, b_, fa);
 }
 
 double relative_error(const voigt3<double>& s, const voigt3<double>& ref) { return (s - ref).norm() / ref.norm(); }
@@ -66,7 +83,7 @@ double relative_error(const voigt3<double>& s, const voigt3<double>& ref) { retu
 // docs/reference-values.md R1 and R2 (FreeFem++, converged): the default discretisation of the
 // breakage model against an independent solve, also scaled by 0.01 (stress x 100) and far from the
 // origin (the stress of a traction problem depends on neither place nor, per unit force, E).
-TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon vertex, R1 16-gon, within 1 %") {
+TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon vertex, R1 16-gon") {
   const sbfdem::geometry::polygon square({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
   const auto hexagon = sbfdem::testing::regular_polygon<double>(6, 1.0, pi / 2);
   const auto sixteen = sbfdem::testing::regular_polygon<double>(16, 1.0, pi / 2);
@@ -76,12 +93,13 @@ TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon verte
     for (const vec2& shift : {vec2(0, 0), vec2(3.7e4, -1.2e4)}) {
       CAPTURE(scale);
       CAPTURE(shift.x());
-      // Measured errors (benchmarks/RESULTS.md, load mapping): 2.8e-4, 1.9e-4 (of 1e-2 allowed).
-      CHECK(relative_error(default_centre_stress(square, scale, shift, vec2(0, -1), vec2(0, 1)) * scale, r2_square) < 0.01);
-      CHECK(relative_error(default_centre_stress(hexagon, scale, shift, vec2(0, 1), vec2(0, -1)) * scale, r2_hexagon) < 0.01);
+      // Measured errors (benchmarks/RESULTS.md, load mapping): 2.4e-4 and 1.2e-3.
+      CHECK(relative_error(default_centre_stress(square, scale, shift, vec2(0, -1), vec2(0, 1)) * scale, r2_square) < 5e-4);
+      CHECK(relative_error(default_centre_stress(hexagon, scale, shift, vec2(0, 1), vec2(0, -1)) * scale, r2_hexagon) < 2.5e-3);
     }
   }
-  CHECK(relative_error(default_centre_stress(sixteen, 1.0, vec2(0, 0), vec2(0, 1), vec2(0, -1)), r1_sixteen) < 0.01);
+  // Measured 3.3e-4.
+  CHECK(relative_error(default_centre_stress(sixteen, 1.0, vec2(0, 0), vec2(0, 1), vec2(0, -1)), r1_sixteen) < 7e-4);
   // The pre-issue-11 default (one linear element per edge) misses the square's splitting tension
   // entirely: sxx = 0 exactly (the forces land on the corners).
   const b::stress_element lin = element_of(square, 1.0);
@@ -89,6 +107,41 @@ TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon verte
   b::add_point_load(lin.element.mesh(), vec2(0, -1), vec2(0, 1), f, 0);
   b::add_point_load(lin.element.mesh(), vec2(0, 1), vec2(0, -1), f, 0);
   CHECK(std::abs(b::stress_from_loads(lin, f).centre[0]) < 1e-12);
+}
+
+// Loads off the nodes, where the interpolation of the load mapping matters: the equilateral triangle
+// (the hardest measured polygon) at 0.3 of an edge and 5 % of an edge from a corner, and an
+// irregular pentagon at 0.3 of an edge, each against an independent refined solve. The pair
+// presses along the line through the centroid; measured errors in the comments.
+TEST_CASE("default breakage discretisation: loads off the nodes against a refined solve") {
+  const auto triangle = sbfdem::testing::regular_polygon<double>(3, 1.0, pi / 2);
+  const sbfdem::geometry::polygon pentagon({{0, 0}, {2, -0.2}, {2.6, 1.1}, {1.2, 2.0}, {-0.3, 1.2}});
+  struct load_case {
+    const sbfdem::geometry::polygon* poly;
+    double t;    // where along edge 0 the first force acts
+    double tol;  // about twice the measured error
+  };
+  // Measured: 7.0e-4, 1.8e-3, 1.7e-3.
+  for (const load_case& lc : {load_case{&triangle, 0.3, 1.5e-3}, load_case{&triangle, 0.05, 4e-3},
+                              load_case{&pentagon, 0.3, 3.5e-3}}) {
+    const sbfdem::geometry::polygon& poly = *lc.poly;
+    const vec2 a = poly[0] + lc.t * (poly[1] - poly[0]), c = sbfdem::geometry::centroid(poly);
+    // The other force where the line from a through the centroid leaves the polygon.
+    vec2 b_ = a;
+    for (std::size_t i = 1; i + 1 <= poly.size(); ++i) {
+      const vec2 p = poly.vertex(i), q = poly.vertex(i + 1), d = c - a;
+      const double den = sbfdem::cross<double>(d, q - p);
+      if (std::abs(den) < 1e-14) continue;
+      const double t = sbfdem::cross<double>(p - a, q - p) / den, u = sbfdem::cross<double>(p - a, d) / den;
+      if (t > 1 && u >= 0 && u <= 1) b_ = a + t * d;
+    }
+    const vec2 fa = (b_ - a).normalized();
+    const b::stress_element e =
+        b::make_stress_element(b::make_grain_element(poly, unit_material, b::default_model_params().discretisation));
+    CAPTURE(lc.t);
+    CAPTURE(poly.size());
+    CHECK(relative_error(centre_stress_of_pair(e, a, b_, fa), refined_centre_stress(poly, a, b_, fa)) < lc.tol);
+  }
 }
 
 TEST_CASE("average stress of contact loads on the boundary equals the Love formula of the contacts") {

@@ -146,18 +146,17 @@ TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 sq
     }
     return std::sqrt(d / n);
   };
-  // "breakage": exactly the breakage model's default S-element and load mapping, today one linear
-  // element per edge (the accurate corner-graded element is an option, not yet the default: it is
-  // ~100x the build-time target; its 1 % accuracy is tested in test_breakage_stress). The mid-edge
-  // forces then land on the corners: sxx = 0 exactly, syy = -1/2 (docs/reference-values.md R2).
+  // "breakage": exactly the breakage model's default S-element and load mapping (the resolved
+  // layout, breakage/grain_stress.hpp): for the square order 4, two elements per edge split at
+  // the mid-edge, and the R2 values within 2.4e-4 (measured; benchmarks/RESULTS.md, load mapping).
   const result b = element(std::string("{") + r2_square + loads + R"(, "discretisation": "breakage"})");
   REQUIRE(b.status == 0);
   const json ob = json::parse(b.out);
   CHECK(ob["discretisation"] == "breakage");
-  CHECK(ob["order"] == 1);
-  CHECK(ob["elements_per_edge"] == 1);
-  CHECK(std::abs(ob["stress_at_centre"][0].get<double>()) < 1e-12);
-  CHECK(ob["stress_at_centre"][1].get<double>() == doctest::Approx(-0.5).epsilon(1e-9));
+  CHECK(ob["edge_division"] == "resolved");
+  CHECK(ob["order"] == 4);
+  CHECK(ob["elements_per_edge"] == json::array({2, 2, 2, 2}));
+  CHECK(error(ob["stress_at_centre"]) < 5e-4);
   // "book" (the default) with one linear element per edge: the forces land on the corners, so
   // sxx = 0 exactly (docs/reference-values.md R2) and the error is about 0.5 (measured 0.55).
   const result k = element(std::string("{") + r2_square + loads + "}");

@@ -238,6 +238,15 @@ TEST_CASE("line elements: Gauss-Lobatto nodes, Gauss quadrature, shape functions
     for (int i = 0; i <= p; ++i) d += sh.derivatives(0.3)(i) * std::pow(sh.nodes()(i), p);
     CHECK(d == doctest::Approx(p * std::pow(0.3, p - 1)).epsilon(1e-12));
   }
+  // The allocation-free form (barycentric weights) equals the Lagrange products, up to order 10.
+  for (int p = 1; p <= max_element_order; ++p) {
+    const line_shape sh(p);
+    double v[max_element_order + 1];
+    for (const double eta : {-1.0, -0.37, 0.0, 0.81}) {
+      sh.values(eta, v);
+      CHECK((Eigen::Map<const VectorXd>(v, p + 1) - sh.values(eta)).norm() < 1e-13);
+    }
+  }
   CHECK_THROWS_WITH_AS(make_element(regular(4, 1), book, runtime_edges{0, 1}), doctest::Contains("element order"),
                        invalid_parameter);
   CHECK_THROWS_WITH_AS(make_element(regular(4, 1), book, runtime_edges{1, 0}), doctest::Contains("elements_per_edge"),
@@ -764,4 +773,44 @@ TEST_CASE("division policies: corner grading, element ends at load points, bad b
                        invalid_parameter);
   CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{0, 1, 0.2}), doctest::Contains("element order"),
                        invalid_parameter);
+}
+
+// The resolved layout (edge_divisions.hpp, docs/method.md §1.8): for a regular N-gon with one
+// element per edge the near-singularity of the centre-stress influence function sits at
+// z = i cot(pi/N), so rho = cot(pi/(2N)) in closed form, and the order is the lowest p whose bound
+// 2 rho^-p / (rho - 1) is within the tolerance, unless splitting gives fewer nodes.
+TEST_CASE("resolved layout: element bound within the tolerance, fewest nodes, capped") {
+  const resolved_edges r{};
+  for (const int n : {3, 4, 6, 16}) {
+    CAPTURE(n);
+    const geometry::polygon p = regular(n, 1.0);
+    const edge_layout l = resolved_layout(p, vec2::Zero(), r);
+    const double rho = 1.0 / std::tan(pi / (2.0 * n));
+    CHECK(sbfem::detail::near_singularity_ratio(-0.5, 0.5, 0.5 / std::tan(pi / n)) == doctest::Approx(rho).epsilon(1e-12));
+    // Every element of every edge meets the bound, at the element's own rho.
+    const double d = 0.5 / std::tan(pi / n);  // centre-to-edge distance over the edge length
+    for (const std::vector<double>& t : l.breaks) {
+      for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        CHECK(sbfem::detail::resolves(sbfem::detail::near_singularity_ratio(t[k] - 0.5, t[k + 1] - 0.5, d), l.order, r.tolerance));
+      }
+    }
+    // No order with one element per edge and fewer nodes meets it.
+    const int nodes = l.order * l.element_count();
+    for (int q = r.min_order; q <= r.max_order && q * n < nodes; ++q) CHECK_FALSE(sbfem::detail::resolves(rho, q, r.tolerance));
+  }
+  // The hexagon: rho = 2 + sqrt(3); p = 4 gives 3.8e-3 > 2e-3, p = 5 gives 1.0e-3: one order-5
+  // element per edge. The triangle (rho = sqrt(3)) splits every edge at its middle (the foot).
+  const edge_layout hex = resolved_layout(regular(6, 1.0), vec2::Zero(), r);
+  CHECK(hex.order == 5);
+  CHECK(hex.element_count() == 6);
+  const edge_layout tri = resolved_layout(regular(3, 1.0), vec2::Zero(), r);
+  CHECK(tri.element_count() == 6);
+  CHECK(tri.breaks[0][1] == doctest::Approx(0.5).epsilon(1e-12));
+  // A sliver (centroid close to its long edge) is capped at max_nodes by loosening the tolerance.
+  const geometry::polygon sliver = poly({vec2(0, 0), vec2(10, 0), vec2(5, 0.2)});
+  const edge_layout s = resolved_layout(sliver, geometry::centroid(sliver), r);
+  CHECK(s.order * s.element_count() <= r.max_nodes);
+  CHECK(make_element(sliver, material{1.0, 0.25, 1.0, plane::stress}, fixed_layout{s}).dof_count() ==
+        2 * s.order * s.element_count());
+  CHECK_THROWS_AS(resolved_layout(sliver, vec2::Zero(), resolved_edges{2.0, 2, 8, 64}), invalid_parameter);
 }

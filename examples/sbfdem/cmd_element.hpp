@@ -245,11 +245,15 @@ inline sbfdem::sbfem::s_element build_for_input(const element_input& in, json& o
   const sbfdem::breakage::grain_discretisation d = sbfdem::breakage::default_model_params().discretisation;
   out["discretisation"] = "breakage";
   out["edge_division"] = sbfdem::breakage::to_string(d.choice);
-  out["order"] = d.element_order;
-  out["elements_per_edge"] = sbfdem::breakage::elements_per_edge(d);
   const sbfdem::sbfem::material mat{in.material.E, in.material.nu, in.material.density, in.material.plane};
   sbfdem::sbfem::validate(mat, "material");
-  return sbfdem::breakage::make_grain_element(sbfdem::geometry::polygon(in.polygon, "polygon"), mat, d);
+  const sbfdem::geometry::polygon poly(in.polygon, "polygon");
+  const sbfdem::sbfem::edge_layout layout = sbfdem::breakage::grain_layout(poly, d);
+  out["order"] = layout.order;
+  json per_edge = json::array();  // the resolved rule chooses the count per edge
+  for (const std::vector<double>& t : layout.breaks) per_edge.push_back(t.size() - 1);
+  out["elements_per_edge"] = per_edge;
+  return sbfdem::breakage::make_grain_element(poly, mat, d);
 }
 
 // The nodal loads of the point loads: the breakage model's mapping (breakage::add_point_load) for

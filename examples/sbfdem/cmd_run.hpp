@@ -569,15 +569,16 @@ inline std::optional<breakage_spec> parse_breakage(const in_json& j) {
     b.params.check_interval = sbfdem::cli::reading::read_integer<std::size_t>(
         *k, field(path, "check_interval"), {"", sbfdem::interval::closed(1, 1e6)});
   if (const in_json* m = find(j, "material")) parse_grain_material(*m, b.params.material);
-  // S-elements (breakage/grain_stress.hpp): "uniform" (default) or "corner_graded"; an order or an
-  // element count given without "discretisation" means "uniform".
+  // S-elements (breakage/grain_stress.hpp): "resolved" (default), "corner_graded" or "uniform"; an
+  // order or an element count given without "discretisation" means "uniform".
   br::grain_discretisation& d = b.params.discretisation;
   const in_json* rule = find(j, "discretisation");
-  if (rule && *rule != "corner_graded" && *rule != "uniform")
-    fail(field(path, "discretisation"), "expected \"corner_graded\" or \"uniform\"");
+  if (rule && *rule != "resolved" && *rule != "corner_graded" && *rule != "uniform")
+    fail(field(path, "discretisation"), "expected \"resolved\", \"corner_graded\" or \"uniform\"");
   const in_json* o = find(j, "element_order");
   const in_json* n = find(j, "elements_per_edge");
   if (rule && *rule == "corner_graded") d = br::grain_discretisation::corner_graded();
+  if ((rule && *rule == "uniform") || (!rule && (o || n))) d = br::grain_discretisation::uniform();
   if (o) d.element_order = element_count(*o, field(path, "element_order"), 10);
   if (n) d.elements_per_edge = element_count(*n, field(path, "elements_per_edge"), 64);
   if (const in_json* g = find(j, "guards")) parse_guards(*g, b.params.guards);

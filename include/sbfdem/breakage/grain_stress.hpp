@@ -26,37 +26,46 @@ namespace sbfdem::breakage {
 // How a grain's S-element is discretised for its stress checks (docs/method.md §1.8, load mapping;
 // the choice is measured in benchmarks/RESULTS.md, "Load mapping (issue 11)"). The contact forces
 // are mapped as consistent nodal loads N_i(s) F at their exact place along the edge (add_point_load).
-//  - corner_graded (grain_discretisation::corner_graded()): order `element_order` (3) elements, graded toward both corners of
-//    every edge (ends at ratio^k / 2 of the edge, k = 1..layers; layers 1, ratio 0.2): 4 elements
-//    per edge. Centre-stress error <= 1 % for point loads anywhere on regular 4..16-gons and
-//    Voronoi cells (1.4 % on the equilateral triangle), at about 1 ms x (nodes / 16)^3 per build
-//    (12 nodes per edge: a hexagon has 72, about 0.1 s; a 32-gon 384, seconds).
-//  - uniform (the default): `elements_per_edge` equal elements of order `element_order` (1 and 1:
-//    a mid-face force then reaches only the two corners, so a tensile criterion at the centre misses
-//    the splitting tension; see docs/method.md §1.8). The accurate corner_graded element is not yet
-//    the default because it costs about 100x the 1 ms build target per grain and makes the default
-//    biaxial test about 46x slower (benchmarks/RESULTS.md, "Load mapping (issue 11)").
+//  - resolved (the default): order and element ends chosen per polygon so that every element
+//    resolves the centre-stress influence function (sbfem::resolved_layout, parameters in
+//    `resolved`): few-sided polygons and edges close to the centroid get more nodes, many-sided
+//    ones fewer (a hexagon: one order-5 element per edge, 30 nodes).
+//  - corner_graded (grain_discretisation::corner_graded()): order `element_order` (3) elements,
+//    graded toward both corners of every edge (ends at ratio^k / 2 of the edge, k = 1..layers;
+//    layers 1, ratio 0.2): 4 elements per edge, 12 nodes per edge (a hexagon has 72).
+//  - uniform: `elements_per_edge` equal elements of order `element_order` (1 and 1 is the
+//    pre-issue-11 default: a mid-face force then reaches only the two corners, so a tensile
+//    criterion at the centre misses the splitting tension; see docs/method.md §1.8).
 struct grain_discretisation {
-  enum class rule { corner_graded, uniform };
-  rule choice = rule::uniform;
-  int element_order = 1;
+  enum class rule { resolved, corner_graded, uniform };
+  rule choice = rule::resolved;
+  int element_order = 1;      // uniform, corner_graded
   int elements_per_edge = 1;  // uniform only
   int layers = 1;             // corner_graded only
   double ratio = 0.2;         // corner_graded only
+  sbfem::resolved_edges resolved{};  // resolved only
 
-  // The measured accurate choice: cubic elements graded toward the corners (1 layer, ratio 0.2).
-  static grain_discretisation corner_graded() { return {rule::corner_graded, 3, 1, 1, 0.2}; }
+  // Cubic elements graded toward the corners (1 layer, ratio 0.2).
+  static grain_discretisation corner_graded() { return {rule::corner_graded, 3, 1, 1, 0.2, {}}; }
+  // `elements_per_edge` equal elements of order `order` (1, 1: the pre-issue-11 default).
+  static grain_discretisation uniform(int order = 1, int elements_per_edge = 1) {
+    return {rule::uniform, order, elements_per_edge, 1, 0.2, {}};
+  }
 };
 
-// "corner_graded" / "uniform".
+// "resolved" / "corner_graded" / "uniform".
 inline const char* to_string(grain_discretisation::rule r) {
-  return r == grain_discretisation::rule::corner_graded ? "corner_graded" : "uniform";
+  switch (r) {
+    case grain_discretisation::rule::resolved: return "resolved";
+    case grain_discretisation::rule::corner_graded: return "corner_graded";
+    case grain_discretisation::rule::uniform: break;
+  }
+  return "uniform";
 }
 
-// Elements per polygon edge of the discretisation (the same on every edge).
-inline int elements_per_edge(const grain_discretisation& d) {
-  return d.choice == grain_discretisation::rule::corner_graded ? 2 * (d.layers + 1) : d.elements_per_edge;
-}
+// The layout (order and element ends per edge) of discretisation `d` on a grain shape, about its
+// centroid (the scaling centre of make_grain_element).
+SBFDEM_KERNEL sbfem::edge_layout grain_layout(const geometry::polygon& shape, const grain_discretisation& d);
 
 // Throws invalid_parameter naming the field (prefix "breakage.discretisation").
 SBFDEM_KERNEL void validate(const grain_discretisation& d);

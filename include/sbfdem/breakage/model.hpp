@@ -60,8 +60,8 @@ struct model_params {
   std::size_t check_interval = 1;  // k: stresses are checked every k steps
   // Elastic constants of every grain's S-element (the density comes from the grain).
   sbfem::material material{70e9, 0.25, 0.0, sbfem::plane::stress};
-  // Each grain's S-element and load mapping (grain_stress.hpp): corner-graded cubic elements by
-  // default; rule::uniform with element_order 1, elements_per_edge 1 is the pre-issue-11 choice.
+  // Each grain's S-element and load mapping (grain_stress.hpp): the resolved layout by default;
+  // grain_discretisation::uniform() (one linear element per edge) is the pre-issue-11 choice.
   grain_discretisation discretisation{};
   fragment_guards<double> guards{};
   time_step_rule on_unstable_fragments = time_step_rule::refuse_split;

@@ -35,6 +35,8 @@ struct breakage_settings {
   double poisson_ratio = 0.25;       // [-]
   double min_area_fraction = 0.1;    // smallest child / parent area [-]
   double min_angle_deg = 10;         // smallest interior angle of a child [deg]
+  // The grains' S-elements (breakage/grain_stress.hpp): resolved by default.
+  breakage::grain_discretisation::rule discretisation = breakage::grain_discretisation::rule::resolved;
 };
 
 // The largest strength accepted [Pa].
@@ -55,6 +57,22 @@ void describe(V& v, breakage_settings& b) {
   v.field("poisson_ratio", b.poisson_ratio, {"-", interval::open(-1, 0.5), "Poisson's ratio of the grains"});
   v.field("min_area_fraction", b.min_area_fraction, {"-", interval::closed_open(0, 0.5), "smallest child / parent area of a split"});
   v.field("min_angle_deg", b.min_angle_deg, {"deg", interval::closed_open(0, 60), "smallest interior angle of a child"});
+  using rule = breakage::grain_discretisation::rule;
+  v.choice("discretisation", b.discretisation,
+           choice_list<rule>{{"resolved", rule::resolved}, {"corner_graded", rule::corner_graded}, {"uniform", rule::uniform}},
+           "line elements of the grains' S-elements: resolved (order and element ends per grain shape, centre stress "
+           "within about 1 % for a contact anywhere), corner_graded (cubic, graded toward the corners) or uniform "
+           "(one linear element per edge, the pre-issue-11 default)");
+}
+
+// The discretisation of a rule with its default parameters.
+inline breakage::grain_discretisation discretisation_of(breakage::grain_discretisation::rule r) {
+  switch (r) {
+    case breakage::grain_discretisation::rule::resolved: break;
+    case breakage::grain_discretisation::rule::corner_graded: return breakage::grain_discretisation::corner_graded();
+    case breakage::grain_discretisation::rule::uniform: return breakage::grain_discretisation::uniform();
+  }
+  return {};
 }
 
 // The breakage of `sbfdem crush`: deterministic strength (no random draw, so the breakage load is
@@ -81,6 +99,7 @@ inline default_breakage_model make_breakage_model(const breakage_settings& b, do
   mp.guards.min_size = min_size;
   mp.guards.min_area_fraction = b.min_area_fraction;
   mp.guards.min_angle = b.min_angle_deg * sbfdem::pi / 180;
+  mp.discretisation = discretisation_of(b.discretisation);
   mp.on_unstable_fragments = breakage::time_step_rule::reduce_time_step;
   return default_breakage_model(crit, breakage::split_by_failure_mode{b.seed}, mp);
 }

@@ -7,9 +7,13 @@
 //  - lagrange_edges<P>, runtime_edges (line_element.hpp): `elements_per_edge` equal elements;
 //  - corner_graded_edges: elements graded geometrically toward both corners of every edge;
 //  - point_refined_edges: an element end at each given boundary point (the "point-load rule"),
-//    with an optional geometric patch of element ends around it and optional corner grading.
+//    with an optional geometric patch of element ends around it and optional corner grading;
+//  - resolved_edges / resolved_layout: order and element ends per polygon chosen so that every
+//    element resolves the centre-stress influence function (its near-singularity seen from the
+//    scaling centre), fixed_layout: a precomputed layout as a policy.
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <sstream>
 #include <string>
@@ -120,6 +124,100 @@ struct point_refined_edges {
     return out;
   }
 };
+
+// A precomputed layout as a division policy (for make_element).
+struct fixed_layout {
+  edge_layout layout;
+  int order() const noexcept { return layout.order; }
+  std::vector<double> divisions(const geometry::polygon& /*poly*/, std::size_t edge) const {
+    return edge < layout.breaks.size() ? layout.breaks[edge] : std::vector<double>{0.0, 1.0};
+  }
+};
+
+// Elements that resolve the centre-stress influence function (docs/method.md §1.8, "resolved").
+// By Betti's theorem the centre stress of a boundary force F at x is G(x) F, G the boundary trace
+// of the field of a strain nucleus at the scaling centre O; along an edge at distance d from O,
+// with s measured from the foot of the perpendicular, G behaves like functions of d^2 + s^2,
+// analytic except near s = +-i d. On an element of length h whose middle lies at s_m, that
+// near-singularity is at z = (-2 s_m + 2 i d) / h in the element's coordinate, and the order-p
+// interpolation error is bounded by 2 rho^-p / (rho - 1) times the function's size, with
+// rho = |z + sqrt(z^2 - 1)| (the larger root: the Bernstein ellipse through z; Trefethen,
+// Approximation Theory and Approximation Practice, SIAM 2013, Thm 8.2). Each edge is split (first
+// at the foot, then by halving) until every element's bound is <= tolerance, for every order
+// min_order..max_order; the order with the fewest nodes wins (ties: the lower order). A polygon
+// that would need more than max_nodes nodes gets its tolerance doubled until it fits. The
+// tolerance is calibrated by measurement (benchmarks/RESULTS.md, load mapping), not a guarantee.
+struct resolved_edges {
+  double tolerance = 2e-3;
+  int min_order = 2;
+  int max_order = 8;
+  int max_nodes = 64;
+};
+
+namespace detail {
+// rho of the element [s0, s1] (distances along the edge from its foot point) at distance d.
+inline double near_singularity_ratio(double s0, double s1, double d) {
+  const double h = s1 - s0;
+  const std::complex<double> z(-(s0 + s1) / h, 2.0 * d / h);
+  const std::complex<double> w = std::sqrt(z * z - 1.0);
+  return std::max(std::abs(z + w), std::abs(z - w));
+}
+
+// Whether the order-p interpolation bound 2 rho^-p / (rho - 1) of an element is within tol.
+inline bool resolves(double rho, int p, double tol) { return rho > 1.0 && 2.0 * std::pow(rho, -p) / (rho - 1.0) <= tol; }
+
+// Element ends t in [0, 1] of one edge (foot at t_f, distance d, both in units of the edge length)
+// such that every order-p element resolves(); at most `cap` elements.
+inline std::vector<double> resolved_breaks(double t_f, double d, int p, double tol, int cap) {
+  std::vector<double> t{0.0, 1.0};
+  if (resolves(near_singularity_ratio(-t_f, 1.0 - t_f, d), p, tol)) return t;
+  if (t_f > 0.05 && t_f < 0.95) t.insert(t.begin() + 1, t_f);
+  for (std::size_t k = 0; k + 1 < t.size() && static_cast<int>(t.size()) <= cap;) {
+    if (resolves(near_singularity_ratio(t[k] - t_f, t[k + 1] - t_f, d), p, tol)) {
+      ++k;
+    } else {
+      t.insert(t.begin() + static_cast<std::ptrdiff_t>(k) + 1, 0.5 * (t[k] + t[k + 1]));
+    }
+  }
+  return t;
+}
+}  // namespace detail
+
+// The resolved layout of a convex polygon about its scaling centre `centre`.
+inline edge_layout resolved_layout(const geometry::polygon& poly, const vec2& centre, const resolved_edges& r) {
+  if (!(r.tolerance > 0.0 && r.tolerance < 1.0) || r.min_order < 1 || r.max_order > max_element_order ||
+      r.min_order > r.max_order || r.max_nodes < static_cast<int>(poly.size()) * r.min_order) {
+    throw invalid_parameter("resolved_edges: tolerance must be in (0, 1), 1 <= min_order <= max_order <= " +
+                            std::to_string(max_element_order) + " and max_nodes >= edges x min_order");
+  }
+  std::vector<double> foot(poly.size()), dist(poly.size());
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const vec2 a = poly.vertex(i), e = poly.vertex(i + 1) - a;
+    const double len2 = e.squaredNorm();
+    foot[i] = (centre - a).dot(e) / len2;
+    dist[i] = std::abs(cross<double>(e, centre - a)) / len2;
+  }
+  for (double tol = r.tolerance;; tol = std::min(2.0 * tol, 0.5)) {
+    edge_layout best;
+    int best_nodes = 0;
+    for (int p = r.min_order; p <= r.max_order; ++p) {
+      edge_layout l{p, {}};
+      int nodes = 0;
+      for (std::size_t i = 0; i < poly.size() && nodes <= r.max_nodes; ++i) {
+        l.breaks.push_back(detail::resolved_breaks(foot[i], dist[i], p, tol, r.max_nodes));
+        nodes += p * static_cast<int>(l.breaks.back().size() - 1);
+      }
+      if (nodes <= r.max_nodes && (best.breaks.empty() || nodes < best_nodes)) {
+        best = std::move(l);
+        best_nodes = nodes;
+      }
+    }
+    if (!best.breaks.empty() || tol >= 0.5) {
+      if (best.breaks.empty()) best = edge_layout{r.min_order, std::vector<std::vector<double>>(poly.size(), {0.0, 1.0})};
+      return best;
+    }
+  }
+}
 
 template <class D>
 using divisions_t = decltype(std::declval<const D&>().divisions(std::declval<const geometry::polygon&>(),

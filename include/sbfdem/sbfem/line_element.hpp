@@ -106,7 +106,15 @@ inline Eigen::VectorXd gauss_lobatto_nodes(int p) {
 // Lagrange shape functions on the Gauss-Lobatto nodes of an order-p element.
 class line_shape {
  public:
-  explicit line_shape(int order = 1) : nodes_(detail::gauss_lobatto_nodes(order)) {}
+  explicit line_shape(int order = 1) : nodes_(detail::gauss_lobatto_nodes(order)), weights_(nodes_.size()) {
+    for (Eigen::Index i = 0; i < nodes_.size(); ++i) {
+      double w = 1.0;
+      for (Eigen::Index j = 0; j < nodes_.size(); ++j) {
+        if (j != i) w /= nodes_(i) - nodes_(j);
+      }
+      weights_(i) = w;
+    }
+  }
   int order() const noexcept { return static_cast<int>(nodes_.size()) - 1; }
   const Eigen::VectorXd& nodes() const noexcept { return nodes_; }
 
@@ -120,6 +128,19 @@ class line_shape {
       }
     }
     return v;
+  }
+
+  // The same into out[0..p], without a heap allocation: N_i = w_i prod_{j != i} (eta - x_j) with the
+  // weights w_i = 1 / prod_{j != i} (x_i - x_j) precomputed (for per-contact load mapping).
+  void values(double eta, double* out) const {
+    const Eigen::Index n = nodes_.size();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = weights_(i);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j != i) v *= eta - nodes_(j);
+      }
+      out[i] = v;
+    }
   }
 
   // dN_i/deta (product rule on the Lagrange products).
@@ -140,7 +161,7 @@ class line_shape {
   }
 
  private:
-  Eigen::VectorXd nodes_;
+  Eigen::VectorXd nodes_, weights_;
 };
 
 // Throws invalid_parameter unless 1 <= order <= max_element_order and elements_per_edge >= 1.

@@ -2,6 +2,7 @@
 // Grain stress kernels (grain_stress.hpp). Included by grain_stress.hpp (header-only) or compiled
 // once by <sbfdem/src.hpp> (SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
@@ -30,18 +32,43 @@ SBFDEM_KERNEL_DEF void validate(const grain_discretisation& d) {
     throw invalid_parameter(at + "layers must be 0..8 and ratio in (0, 1) (got " + std::to_string(d.layers) +
                             ", " + std::to_string(d.ratio) + ")");
   }
+  if (d.choice != grain_discretisation::rule::resolved) return;
+  const sbfem::resolved_edges& r = d.resolved;
+  if (!(r.tolerance > 0.0 && r.tolerance < 1.0)) {
+    throw invalid_parameter(at + "resolved.tolerance = " + std::to_string(r.tolerance) + " is invalid (must be in (0, 1))");
+  }
+  if (r.min_order < 1 || r.max_order > sbfem::max_element_order || r.min_order > r.max_order) {
+    throw invalid_parameter(at + "resolved.min_order, max_order must satisfy 1 <= min_order <= max_order <= " +
+                            std::to_string(sbfem::max_element_order) + " (got " + std::to_string(r.min_order) + ", " +
+                            std::to_string(r.max_order) + ")");
+  }
+  if (r.max_nodes < 3 * r.min_order || r.max_nodes > 4096) {
+    throw invalid_parameter(at + "resolved.max_nodes = " + std::to_string(r.max_nodes) +
+                            " is invalid (must be 3 x min_order..4096)");
+  }
+}
+
+SBFDEM_KERNEL_DEF sbfem::edge_layout grain_layout(const geometry::polygon& shape, const grain_discretisation& d) {
+  validate(d);
+  switch (d.choice) {
+    case grain_discretisation::rule::resolved: {
+      sbfem::resolved_edges r = d.resolved;
+      r.max_nodes = std::max(r.max_nodes, static_cast<int>(shape.size()) * r.min_order);  // every edge one element
+      return sbfem::resolved_layout(shape, geometry::centroid(shape), r);
+    }
+    case grain_discretisation::rule::corner_graded:
+      return sbfem::layout_of(sbfem::corner_graded_edges{d.element_order, d.layers, d.ratio}, shape);
+    case grain_discretisation::rule::uniform: break;
+  }
+  return sbfem::layout_of(sbfem::runtime_edges{d.element_order, d.elements_per_edge}, shape);
 }
 
 SBFDEM_KERNEL_DEF sbfem::s_element make_grain_element(const geometry::polygon& shape, const sbfem::material& mat,
                                                      const grain_discretisation& d,
                                                      const sbfem::element_options& opt) {
-  validate(d);
-  if (d.choice == grain_discretisation::rule::corner_graded) {
-    return sbfem::make_element(shape, mat, sbfem::corner_graded_edges{d.element_order, d.layers, d.ratio},
-                               sbfem::automatic_decomposition{}, std::nullopt, opt);
-  }
-  return sbfem::make_element(shape, mat, sbfem::runtime_edges{d.element_order, d.elements_per_edge},
-                             sbfem::automatic_decomposition{}, std::nullopt, opt);
+  if (shape.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
+  return sbfem::make_element(shape, mat, sbfem::fixed_layout{grain_layout(shape, d)}, sbfem::automatic_decomposition{},
+                             std::nullopt, opt);
 }
 
 SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
@@ -75,8 +102,9 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
       loads.segment<2>(2 * ib) += t * f;
       return;
     }
-    const Eigen::VectorXd n = mesh.shape.values(2 * t - 1);
-    for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n(j) * f;
+    double n[sbfem::max_element_order + 1];
+    mesh.shape.values(2 * t - 1, n);
+    for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n[j] * f;
     return;
   }
   throw numerical_error("grain " + std::to_string(grain) +
