@@ -389,6 +389,8 @@ TEST_CASE("malformed breakage blocks are refused with a message naming the field
                 "breakage.material.plane: must be one of \"stress\", \"strain\", got \"3d\"");
   check_refused(refused("br_order", with({{"criterion", tensile}, {"element_order", 11}})),
                 "breakage.element_order: must be an integer in [1, 10], got 11");
+  check_refused(refused("br_order_resolved", with({{"criterion", tensile}, {"element_order", 2}})),
+                "breakage.element_order: not used by discretisation \"resolved\"");
 }
 
 TEST_CASE("invalid polygons are refused naming the grain") {

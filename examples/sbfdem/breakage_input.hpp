@@ -170,10 +170,11 @@ void describe(V& v, breakage_input& b) {
   v.field("check_interval", b.check_interval, {"", interval::closed(1, 1e6), "stresses checked every this many steps"});
   v.object("material", b.material);
   v.choice("discretisation", b.discretisation,
-           sbfdem::choice_list<discretisation_rule>{{"uniform", discretisation_rule::uniform},
+           sbfdem::choice_list<discretisation_rule>{{"resolved", discretisation_rule::resolved},
+                                                    {"uniform", discretisation_rule::uniform},
                                                     {"corner_graded", discretisation_rule::corner_graded}},
-           "the S-elements' line elements: uniform (elements_per_edge equal elements), or cubic elements graded toward the corners");
-  v.field("element_order", b.element_order, {"", interval::closed(1, 10), "order of the line elements (null: 1 uniform, 3 corner_graded)"});
+           "the S-elements' line elements: resolved (order and element ends per grain shape, docs/method.md §1.8), uniform (elements_per_edge equal elements), or cubic elements graded toward the corners");
+  v.field("element_order", b.element_order, {"", interval::closed(1, 10), "uniform and corner_graded: order of the line elements (null: 1 uniform, 3 corner_graded)"});
   v.field("elements_per_edge", b.elements_per_edge, {"", interval::closed(1, 64), "uniform only: elements per edge (null: 1)"});
   v.object("guards", b.guards);
   v.choice("time_step_rule", b.time_step_rule,
@@ -198,8 +199,8 @@ struct breakage_spec {
   bool log = true;  // write breakage.csv
 };
 
-// Refuses what the ranges cannot: a Weibull block without its modulus, elements per edge of the
-// corner-graded discretisation.
+// Refuses what the ranges cannot: a Weibull block without its modulus, elements per edge other
+// than uniform's, an element order of the resolved discretisation.
 inline void validate(const breakage_input& b) {
   const weibull_input& w = b.criterion.value.weibull;
   if ((w.reference_size > 0 || w.random) && !w.modulus)
@@ -207,6 +208,10 @@ inline void validate(const breakage_input& b) {
                                  "missing (the Weibull modulus m > 0, needed by a size effect or random strengths)");
   if (b.elements_per_edge && b.discretisation != discretisation_rule::uniform)
     sbfdem::cli::reading::refuse("breakage.elements_per_edge", "only used by discretisation \"uniform\"");
+  if (b.element_order && b.discretisation == discretisation_rule::resolved)
+    sbfdem::cli::reading::refuse("breakage.element_order",
+                                 "not used by discretisation \"resolved\" (its orders come from each grain's shape); "
+                                 "give \"discretisation\": \"uniform\" or \"corner_graded\"");
 }
 
 inline any_criterion make_criterion(const criterion_input& c) {
@@ -265,6 +270,7 @@ inline breakage_spec make_breakage_spec(const breakage_input& in) {
   p.material.poisson_ratio = in.material.poisson_ratio;
   p.material.condition = in.material.plane;
   if (in.discretisation == discretisation_rule::corner_graded) p.discretisation = br::grain_discretisation::corner_graded();
+  if (in.discretisation == discretisation_rule::uniform) p.discretisation = br::grain_discretisation::uniform();
   if (in.element_order) p.discretisation.element_order = *in.element_order;
   if (in.elements_per_edge) p.discretisation.elements_per_edge = *in.elements_per_edge;
   p.guards.min_size = in.guards.min_size;
