@@ -4,11 +4,14 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
                           sbfdem/cmd_experiments.cpp)
 set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
-if(NOT TARGET sbfdem::openmp)
-  message(FATAL_ERROR "the sbfdem program needs OpenMP (GCC's libgomp): find_package(OpenMP) found none")
+target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
+# The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp);
+# without OpenMP (e.g. clang without libomp, the fuzzing build) it runs them on one thread.
+if(TARGET sbfdem::openmp)
+  target_link_libraries(sbfdem_cli PRIVATE sbfdem::openmp)
+else()
+  message(STATUS "OpenMP not found: the sbfdem program runs on one thread")
 endif()
-# The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp).
-target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled sbfdem::openmp nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)
 
 # A custom experiment (own loading path and breakage criterion) in under 50 lines; CI runs it with

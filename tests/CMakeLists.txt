@@ -9,6 +9,11 @@ sbfdem_test_options(sbfdem_test_main)
 # One file per module: tests/test_<module>.cpp becomes the executable test_<module>, registered
 # with CTest as <module>.
 file(GLOB SBFDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# test_parallel runs the host under parallel::openmp_threads: only where OpenMP is found.
+if(NOT TARGET sbfdem::openmp)
+  message(STATUS "OpenMP not found: tests/test_parallel.cpp is skipped")
+  list(FILTER SBFDEM_TEST_SOURCES EXCLUDE REGEX "/test_parallel\\.cpp$")
+endif()
 foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   string(REGEX REPLACE "^test_" "" module ${name})
@@ -27,11 +32,7 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   endif()
 endforeach()
 
-# test_parallel runs the host under parallel::openmp_threads (GCC's libgomp).
 if(TARGET test_parallel)
-  if(NOT TARGET sbfdem::openmp)
-    message(FATAL_ERROR "tests/test_parallel.cpp needs OpenMP (find_package(OpenMP) found none)")
-  endif()
   target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
 endif()
 
