@@ -4,14 +4,14 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
                           sbfdem/cmd_experiments.cpp)
 set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
-# The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp).
-# Without OpenMP (e.g. clang without libomp, as in the fuzz build of .ci/run) it runs on one thread.
+target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
+# The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp);
+# without OpenMP (e.g. clang without libomp, the fuzzing build) it runs them on one thread.
 if(TARGET sbfdem::openmp)
   target_link_libraries(sbfdem_cli PRIVATE sbfdem::openmp)
 else()
-  message(WARNING "no OpenMP found: the sbfdem program will run its simulations on one thread")
+  message(STATUS "OpenMP not found: the sbfdem program runs on one thread")
 endif()
-target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
 sbfdem_project_options(sbfdem_cli)
 
 # The two example programs; the sanitizer job of .ci/run skips them: the oedometer protocol runs
@@ -23,7 +23,6 @@ endif()
 
 # A custom experiment (own loading path and breakage criterion) in under 50 lines; CI runs it with
 # a tiny step count.
-
 add_executable(custom_experiment custom_experiment.cpp)
 target_link_libraries(custom_experiment PRIVATE sbfdem_compiled)
 sbfdem_project_options(custom_experiment)

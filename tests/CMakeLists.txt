@@ -11,6 +11,11 @@ sbfdem_test_options(sbfdem_test_main)
 # less compile time (test_dem_contact: 14.6 against 17.4 s), the same results (no fast-math, and
 # contraction is off); the library's kernels (sbfdem_compiled) stay at the build type's flags.
 file(GLOB SBFDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# test_parallel runs the host under parallel::openmp_threads: only where OpenMP is found.
+if(NOT TARGET sbfdem::openmp)
+  message(STATUS "OpenMP not found: tests/test_parallel.cpp is skipped")
+  list(FILTER SBFDEM_TEST_SOURCES EXCLUDE REGEX "/test_parallel\\.cpp$")
+endif()
 foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   string(REGEX REPLACE "^test_" "" module ${name})
@@ -30,17 +35,8 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   endif()
 endforeach()
 
-# test_parallel runs the host under parallel::openmp_threads (GCC's libgomp). A compiler without
-# OpenMP (clang without libomp: the fuzz build of .ci/run, which builds no test) leaves it out and
-# ctest lists it as disabled.
 if(TARGET test_parallel)
-  if(TARGET sbfdem::openmp)
-    target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
-  else()
-    message(WARNING "no OpenMP found: test_parallel is not built and its test is disabled")
-    set_target_properties(test_parallel PROPERTIES EXCLUDE_FROM_ALL ON)
-    set_tests_properties(parallel PROPERTIES DISABLED ON)
-  endif()
+  target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
 endif()
 
 # With no timing history (a fresh build), ctest -j starts the costliest tests first so that the
