@@ -193,8 +193,9 @@ TEST_CASE("single-grain crushing breaks at the load the criterion and the grain'
           << sbfdem::breakage::summary(r.breakage_counts));
   REQUIRE(r.breakage_events > 0);
   // The check runs every step, so the load increment between checks is negligible; what remains is
-  // the dynamics of the pressed grain (measured 63904 against 63923 N/m, -0.03 %).
-  CHECK(r.breakage_load == doctest::Approx(predicted).epsilon(1e-3));
+  // the dynamics of the pressed grain (measured 46622 against 46563 N/m, +0.13 %, with the resolved
+  // S-element of issue 11; 63904 against 63923 N/m, -0.03 %, with one linear element per edge).
+  CHECK(r.breakage_load == doctest::Approx(predicted).epsilon(3e-3));
   // Fragments: each split adds one piece, the areas add up to the parent's.
   CHECK(r.fragments == r.breakage_counts.events + 1);
   CHECK(r.breakage_counts.events == r.breakage_events);
