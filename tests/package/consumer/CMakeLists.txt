@@ -17,10 +17,12 @@ if(SBFDEM_CONSUME STREQUAL "find_package")
   endif()
 elseif(SBFDEM_CONSUME STREQUAL "add_subdirectory")
   add_subdirectory(${SBFDEM_SOURCE_DIR} sbfdem)
-  # Not the top-level project: sbfdem must add its library and nothing else (no tests, examples,
-  # benchmarks or header checks of its own in the user's build).
+  # Not the top-level project: sbfdem must add its library (and, where OpenMP is found, the
+  # optional sbfdem_openmp = sbfdem::openmp) and nothing else (no tests, examples, benchmarks or
+  # header checks of its own in the user's build).
   get_property(targets DIRECTORY ${SBFDEM_SOURCE_DIR} PROPERTY BUILDSYSTEM_TARGETS)
   get_property(subdirs DIRECTORY ${SBFDEM_SOURCE_DIR} PROPERTY SUBDIRECTORIES)
+  list(REMOVE_ITEM targets sbfdem_openmp)
   if(NOT targets STREQUAL "sbfdem" OR subdirs)
     message(FATAL_ERROR "add_subdirectory(sbfdem) added targets '${targets}', directories '${subdirs}'")
   endif()
