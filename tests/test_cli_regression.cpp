@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sanitizer.hpp"
 #include "cli_runner.hpp"
 
 namespace fs = std::filesystem;
@@ -49,7 +50,9 @@ TEST_CASE("the example scenes end in their recorded state hashes") {
   }
 }
 
-TEST_CASE("a short biaxial test with breakage ends in its recorded state hash") {
+// Under the sanitizers (tests/sanitizer.hpp) this run is skipped: with the resolved S-elements it
+// costs 8.6 s of CPU in Release, minutes there; its hash is asserted by the Release build.
+TEST_CASE("a short biaxial test with breakage ends in its recorded state hash" * doctest::skip(sbfdem_test::sanitized)) {
   CHECK(final_hash("biaxial", source_root / "tests" / "regression" / "biaxial_short.json", "biaxial") ==
         recorded().at("biaxial_short").get<std::string>());
 }

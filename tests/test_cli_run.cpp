@@ -455,7 +455,7 @@ TEST_CASE("--threads N: the same state hash on 1 and 2 threads, reported in the 
   for (const int n : {1, 2}) {
     const fs::path dir = out_dir("threads_" + std::to_string(n));
     const cli_result r =
-        sbfdem("run \"" + scene.string() + "\" --threads " + std::to_string(n) + " --out \"" + dir.string() + "\"");
+        cli("run \"" + scene.string() + "\" --threads " + std::to_string(n) + " --out \"" + dir.string() + "\"");
     INFO(r.output);
     REQUIRE(r.status == 0);
     const json s = read_json(dir / "summary.json");
@@ -466,12 +466,12 @@ TEST_CASE("--threads N: the same state hash on 1 and 2 threads, reported in the 
   CHECK(hashes[0] == hashes[1]);
   for (const std::string bad : {"0", "-1", "abc", "2x", "99999", ""}) {
     CAPTURE(bad);
-    const cli_result r = sbfdem("run \"" + scene.string() + "\" --out \"" + out_dir("threads_bad").string() +
+    const cli_result r = cli("run \"" + scene.string() + "\" --out \"" + out_dir("threads_bad").string() +
                                 "\" --threads '" + bad + "'");
     CHECK(r.status != 0);
     CHECK(r.output.find("--threads: expected a positive integer (1..1024), got '" + bad + "'") != std::string::npos);
   }
-  const cli_result missing = sbfdem("run \"" + scene.string() + "\" --threads");
+  const cli_result missing = cli("run \"" + scene.string() + "\" --threads");
   CHECK(missing.status != 0);
   CHECK(missing.output.find("--threads needs a value") != std::string::npos);
 }

@@ -39,6 +39,9 @@ ex::breakage_settings weak_grains() {
   b.cohesion = 2e6;
   b.tensile_strength = 1e6;
   b.check_interval = 20;
+  // Under the sanitizers one linear element per edge: the same breakage paths at a fraction of the
+  // S-element cost (tests/sanitizer.hpp); Release runs the default (resolved) elements.
+  if (sbfdem_test::sanitized) b.discretisation = sbfdem::breakage::grain_discretisation::rule::uniform;
   return b;
 }
 
