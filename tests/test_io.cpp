@@ -152,3 +152,51 @@ TEST_CASE("progress line: bar, percentage, elapsed and estimated time left") {
   CHECK(io::format_progress(0.5, 10, "q = 1", 10) == "[#####.....]  50.0 %  elapsed 0:10  left 0:10  q = 1");
   CHECK(io::format_progress(0.0, 3, "", 4) == "[....]   0.0 %  elapsed 0:03  left ?");
 }
+
+TEST_CASE("a write error (a full disk: /dev/full) throws io_error naming the file; nothing is lost silently") {
+  if (!fs::exists("/dev/full")) return;
+  const auto fails_naming = [](auto write, const std::string& file) {
+    try {
+      write();
+    } catch (const sbfdem::io_error& e) {
+      CHECK(std::string(e.what()).find("'" + file + "'") != std::string::npos);
+      return true;
+    }
+    return false;
+  };
+  // Rows are buffered: the error shows at a row once the buffer is full, or at close() at the latest.
+  CHECK(fails_naming([] {
+    io::csv_writer w("/dev/full", {"a", "b"});
+    w.row({1, 2});
+    w.close();
+  }, "/dev/full"));
+  CHECK(fails_naming([] {
+    io::csv_writer w("/dev/full", {"a"});
+    for (int i = 0; i < 100000; ++i) w.row({double(i)});
+  }, "/dev/full"));
+  CHECK(fails_naming([] { io::write_csv("/dev/full", {"a"}, {{1.0}}); }, "/dev/full"));
+  io::vtk_polydata d;
+  d.points = {vec2(0, 0), vec2(1, 0), vec2(0, 1)};
+  d.polys = {{0, 1, 2}};
+  CHECK(fails_naming([&] { io::write_vtp("/dev/full", d); }, "/dev/full"));
+  io::pvd_collection pvd;
+  pvd.add(0.0, "frames/frame_0000.vtp");
+  CHECK(fails_naming([&] { pvd.write("/dev/full"); }, "/dev/full"));
+  // A file that cannot be opened names itself too.
+  const fs::path dir = scratch("dev_full");
+  CHECK(fails_naming([&] { io::csv_writer w((dir / "no" / "such.csv").string(), {"a"}); },
+                     (dir / "no" / "such.csv").string()));
+  // Appending (a resumed run) writes no second header.
+  {
+    io::csv_writer w((dir / "s.csv").string(), {"a", "b"});
+    w.row({1, 2});
+    w.close();
+  }
+  {
+    io::csv_writer w((dir / "s.csv").string(), {"a", "b"}, io::csv_writer::mode::append);
+    w.row({3, 4});
+    w.close();
+  }
+  CHECK(slurp(dir / "s.csv") == "a,b\n1,2\n3,4\n");
+  fs::remove_all(dir);
+}

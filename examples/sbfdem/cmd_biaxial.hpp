@@ -6,9 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "checkpoint_options.hpp"
+#include "experiment_checkpoint.hpp"
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
 #include "hash_text.hpp"
@@ -96,12 +99,16 @@ inline void print_summary(std::ostream& out, const experiments::biaxial_result& 
   for (const std::string& w : r.warnings) out << "  warning: " << w << "\n";
 }
 
+// One test; with checkpoints (DIR/checkpoint.sbfck) and --resume (experiment_checkpoint.hpp).
+// Nothing when SIGINT/SIGTERM stopped it (a checkpoint written).
 template <class Traits, class Model>
-experiments::biaxial_result run_one(const experiments::biaxial_params& p, Model model,
-                                    const experiment_options& o) {
+std::optional<experiments::biaxial_result> run_one(const experiments::biaxial_params& p, Model model,
+                                                   const experiment_options& o) {
   std::shared_ptr<io::progress_bar> bar;
   auto progress = progress_for(o, bar);
-  experiments::biaxial_result r = experiments::run_biaxial<Traits>(p, std::move(model), progress);
+  experiments::biaxial_test<Traits> t(p, std::move(model), progress);
+  std::optional<experiments::biaxial_result> r =
+      run_with_checkpoints(t, t.cell().sim(), o.checkpoint, p.output.directory, "biaxial", "biaxial");
   bar->finish();
   return r;
 }
@@ -125,8 +132,13 @@ inline int run_biaxial_command(int argc, char** argv) {
     std::cout << "ok\n";
     return 0;
   }
+  const bool checkpoints = o.checkpoint.every || o.checkpoint.interval || !o.checkpoint.resume.empty();
+  if (checkpoints && stresses.size() > 1)
+    throw config_error("checkpoints and --resume are for one test at a time; confining_stresses lists " +
+                       std::to_string(stresses.size()) + " (run one sigma3 per call)");
   std::filesystem::create_directories(o.out_dir);
-  write_config(o.out_dir + "/config.json", c);
+  if (o.checkpoint.resume.empty()) write_config(o.out_dir + "/config.json", c);
+  install_stop_handlers();
   std::vector<experiments::biaxial_result> results;
   json summary = json::array();
   for (double s3 : stresses) {
@@ -135,10 +147,12 @@ inline int run_biaxial_command(int argc, char** argv) {
     p.output.directory = stresses.size() == 1 ? o.out_dir : o.out_dir + "/sigma3_" + std::to_string(long(s3 / 1e3)) + "kPa";
     std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, breakage " << (c.breakage.enabled ? "on" : "off")
               << ", output in " << p.output.directory << "\n" << std::flush;
-    results.push_back(c.breakage.enabled
-                          ? detail::run_one<experiments::breakable_biaxial_traits>(
-                                p, experiments::make_breakage_model(c.breakage, p.size_cut), o)
-                          : detail::run_one<experiments::biaxial_traits>(p, no_breakage{}, o));
+    std::optional<experiments::biaxial_result> r =
+        c.breakage.enabled ? detail::run_one<experiments::breakable_biaxial_traits>(
+                                 p, experiments::make_breakage_model(c.breakage, p.size_cut), o)
+                           : detail::run_one<experiments::biaxial_traits>(p, no_breakage{}, o);
+    if (!r) return stopped_status();
+    results.push_back(*std::move(r));
     detail::print_summary(std::cout, results.back());
     summary.push_back(detail::summary_json(results.back()));
   }

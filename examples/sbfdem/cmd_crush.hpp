@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cmd_biaxial.hpp"
+#include "experiment_checkpoint.hpp"
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
@@ -35,6 +37,15 @@ inline void check_config(const crush_config& c) {
   if (c.breakage.enabled) (void)experiments::make_breakage_model(c.breakage, c.test.size_cut);
 }
 
+namespace detail {
+template <class Traits, class Model, class Progress>
+std::optional<experiments::crush_result> run_crush_test(const experiments::crush_params& p, Model model,
+                                                        Progress progress, const experiment_options& o) {
+  experiments::crush_test<Traits> t(p, std::move(model), std::move(progress));
+  return run_with_checkpoints(t, t.sim(), o.checkpoint, p.directory, "crush", "crush");
+}
+}  // namespace detail
+
 inline int run_crush_command(int argc, char** argv) {
   const experiment_options o = parse_options(argc, argv, "crush");
   if (o.print_default) {
@@ -53,17 +64,19 @@ inline int run_crush_command(int argc, char** argv) {
   }
   c.test.directory = o.out_dir;
   std::filesystem::create_directories(o.out_dir);
-  write_config(o.out_dir + "/config.json", c);
+  if (o.checkpoint.resume.empty()) write_config(o.out_dir + "/config.json", c);
+  install_stop_handlers();
   std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir
             << "\n" << std::flush;
   std::shared_ptr<io::progress_bar> bar;
   auto progress = progress_for(o, bar);
-  const experiments::crush_result r =
-      c.breakage.enabled
-          ? experiments::run_crush<experiments::breakable_crush_traits>(
-                c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress)
-          : experiments::run_crush<experiments::crush_traits>(c.test, no_breakage{}, progress);
+  const std::optional<experiments::crush_result> result =
+      c.breakage.enabled ? detail::run_crush_test<experiments::breakable_crush_traits>(
+                               c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress, o)
+                         : detail::run_crush_test<experiments::crush_traits>(c.test, no_breakage{}, progress, o);
   bar->finish();
+  if (!result) return stopped_status();
+  const experiments::crush_result& r = *result;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "breakage load = %.4g N/m at a platen displacement of %.4g m, peak force = %.4g N/m\n"

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "checkpoint_options.hpp"
 #include "finite_json.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/io/progress.hpp"
@@ -33,21 +34,32 @@ struct experiment_options {
   bool print_fields = false;  // the Markdown table of the configuration's fields
   bool check = false;  // read and check the configuration, print "ok", run nothing
   bool quiet = false;
+  checkpoint_options checkpoint;  // --checkpoint-every, --checkpoint-interval, --resume DIR
 };
 
 inline experiment_options parse_options(int argc, char** argv, const char* experiment) {
   experiment_options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (parse_checkpoint_option(argc, argv, i, o.checkpoint)) continue;
     if (a == "--print-default-config") o.print_default = true;
     else if (a == "--print-fields") o.print_fields = true;
     else if (a == "--quiet") o.quiet = true;
     else if (a == "--check") o.check = true;
     else if (a == "--out" && i + 1 < argc) o.out_dir = argv[++i];
     else if (!a.empty() && a[0] == '-') throw config_error("unknown option '" + a + "' (usage: sbfdem " + experiment +
-                                                         " [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet])");
+                                                         " [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] " +
+                                                         checkpoint_usage_dir + ")");
     else if (o.config_file.empty()) o.config_file = a;
     else throw config_error("more than one configuration file given ('" + a + "')");
+  }
+  if (!o.checkpoint.resume.empty()) {  // the stopped run's directory and effective configuration
+    if (!o.config_file.empty())
+      throw config_error("--resume DIR continues with DIR/config.json: give no CONFIG.json (got '" + o.config_file + "')");
+    if (!o.out_dir.empty() && o.out_dir != o.checkpoint.resume)
+      throw config_error("--resume DIR writes into DIR: give no other --out");
+    o.out_dir = o.checkpoint.resume;
+    o.config_file = o.out_dir + "/config.json";
   }
   if (o.out_dir.empty()) {
     char stamp[32];
@@ -84,15 +96,19 @@ output_json to_json(const Config& c) {
 template <class Config>
 void write_config(const std::string& path, const Config& c) {
   std::ofstream out(path);
-  if (!out) throw error("cannot open '" + path + "' for writing");
+  if (!out) throw io_error("cannot open '" + path + "' for writing");
   out << to_json(c).dump(2) << "\n";
+  out.close();
+  if (!out) throw io_error("failed writing '" + path + "' (disk full or file system error)");
 }
 
 inline void write_json(const std::string& path, const json& j) {
   require_finite_numbers(j, path);  // a summary never holds NaN (written as null)
   std::ofstream out(path);
-  if (!out) throw error("cannot open '" + path + "' for writing");
+  if (!out) throw io_error("cannot open '" + path + "' for writing");
   out << j.dump(2) << "\n";
+  out.close();
+  if (!out) throw io_error("failed writing '" + path + "' (disk full or file system error)");
 }
 
 // A progress callback drawing on stdout when it is a terminal (and not --quiet).

@@ -23,10 +23,10 @@ struct command {
 
 // One row per subcommand (add yours here).
 const command commands[] = {
-    {"run", "run SCENE.json [--out DIR] [--check]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
-    {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem_cli::biaxial_command},
+    {"run", "run SCENE.json [--out DIR] [--check] [--checkpoint-every N | --checkpoint-interval S] [--resume FILE]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
+    {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem_cli::biaxial_command},
     {"element", "element [--check] [--print-default-config] [--print-fields] < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element_command},
-    {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
+    {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
     {nullptr, nullptr, nullptr, nullptr},
 };
 
@@ -37,7 +37,10 @@ void print_help(std::ostream& out) {
   for (const command& c : commands) {
     if (c.name) out << "  " << c.usage << "\n      " << c.summary << "\n";
   }
-  out << "  --help, -h\n      this text\n  --version\n      the library version\n";
+  out << "  --help, -h\n      this text\n  --version\n      the library version\n"
+         "\nrun, biaxial and crush write DIR/checkpoint.sbfck with --checkpoint-every N or --checkpoint-interval S,\n"
+         "and on SIGINT/SIGTERM, where they stop after the current step and print the command that resumes them\n"
+         "(--resume; README: Checkpoints and resuming).\n";
 }
 
 }  // namespace

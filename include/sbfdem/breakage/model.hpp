@@ -11,6 +11,7 @@
 //   };
 //   sbfdem::basic_simulation<traits> sim(params, {{4e6}, {}, sbfdem::breakage::default_model_params()});
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -20,6 +21,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -109,6 +111,44 @@ class stress_breakage {
   bool is_unbreakable(dem::grain_id id) const { return id < unbreakable_.size() && unbreakable_[id]; }
   Profiler& profiler() noexcept { return profiler_; }
 
+  // What a checkpoint keeps (simulation/state.hpp): the step counter of the check interval, the
+  // counters, the grains marked unbreakable and the grains that have an S-element. The strengths
+  // need nothing: each is a pure function of (seed, grain id) (strength.hpp). S-elements are
+  // rebuilt when next used (the same bits: the same shape and material), not counted again.
+  struct state_type {
+    unsigned long long steps = 0;
+    breakage_stats stats{};
+    std::vector<dem::grain_id> unbreakable;    // ascending
+    std::vector<dem::grain_id> with_elements;  // ascending
+  };
+  state_type save_state() const {
+    state_type s{steps_, stats_, {}, {}};
+    for (std::size_t id = 0; id < unbreakable_.size(); ++id)
+      if (unbreakable_[id]) s.unbreakable.push_back(dem::grain_id(id));
+    for (const auto& [id, e] : elements_) s.with_elements.push_back(id);
+    s.with_elements.insert(s.with_elements.end(), restored_elements_.begin(), restored_elements_.end());
+    std::sort(s.with_elements.begin(), s.with_elements.end());
+    return s;
+  }
+  // Takes the counters and marks of `s`; the configuration (criterion, split rule, parameters)
+  // stays this model's. Throws invalid_parameter, changing nothing, for ids out of order.
+  void restore_state(state_type s) {
+    if (!std::is_sorted(s.unbreakable.begin(), s.unbreakable.end()) ||
+        !std::is_sorted(s.with_elements.begin(), s.with_elements.end()))
+      throw invalid_parameter("breakage model state: grain ids not in ascending order");
+    std::vector<bool> unbreakable(s.unbreakable.empty() ? 0 : std::size_t(s.unbreakable.back()) + 1, false);
+    for (const dem::grain_id id : s.unbreakable) unbreakable[id] = true;
+    steps_ = s.steps;
+    stats_ = s.stats;
+    unbreakable_ = std::move(unbreakable);
+    elements_.clear();
+    restored_elements_ = std::unordered_set<dem::grain_id>(s.with_elements.begin(), s.with_elements.end());
+    for (const dem::grain_id id : touched_)
+      if (id < contacts_.size()) contacts_[id].clear();
+    touched_.clear();
+    gathered_at_step_ = ~0ULL;
+  }
+
   // The hook basic_simulation calls after each step.
   template <class Sim>
   void after_step(Sim& sim) {
@@ -157,12 +197,15 @@ class stress_breakage {
   loaded_grain<double> grain_;
   unsigned long long steps_ = 0;
   unsigned long long gathered_at_step_ = ~0ULL;  // steps_ when contacts_ was last gathered
+  // Grains whose S-element was built before a restore_state: rebuilt on use without counting.
+  std::unordered_set<dem::grain_id> restored_elements_;
 
   void mark_unbreakable(dem::grain_id id) {
     if (unbreakable_.size() <= id) unbreakable_.resize(id + 1, false);
     unbreakable_[id] = true;
     ++stats_.marked_unbreakable;
     elements_.erase(id);
+    restored_elements_.erase(id);
   }
 
   // The contact forces on each grain, bucketed by grain id (buckets reused between checks).
@@ -200,7 +243,7 @@ class stress_breakage {
     opt.label = label;
     try {
       stress_element e = make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
-      ++stats_.elements_built;
+      if (restored_elements_.erase(g.id) == 0) ++stats_.elements_built;
       return &elements_.emplace(g.id, std::move(e)).first->second;
     } catch (const numerical_error&) {
       ++stats_.element_failures;
@@ -334,6 +377,7 @@ class stress_breakage {
     const std::vector<dem::grain_id> children =
         sim.replace_grain(id, {f.children[0], f.children[1]});
     elements_.erase(id);
+    restored_elements_.erase(id);
     ev.children = {children[0], children[1]};
     ++stats_.events;
     ++stats_.splits_by_cut[static_cast<std::size_t>(cut.origin)];

@@ -36,4 +36,18 @@ class config_error : public error {
   using error::error;
 };
 
+// A file that cannot be opened, written, flushed or read (a full disk, a missing directory); the
+// message names the file.
+class io_error : public error {
+ public:
+  using error::error;
+};
+
+// A checkpoint that is refused: truncated, corrupted (checksum), of another format version or
+// written by another build (scalar type, traits); the message says which, and nothing is loaded.
+class checkpoint_error : public error {
+ public:
+  using error::error;
+};
+
 }  // namespace sbfdem

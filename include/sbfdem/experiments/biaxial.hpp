@@ -10,13 +10,16 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "sbfdem/breakage/stats.hpp"
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/experiments/biaxial_params.hpp"
+#include "sbfdem/experiments/biaxial_progress.hpp"
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/granular_measures.hpp"
 #include "sbfdem/experiments/psd.hpp"
@@ -36,6 +39,12 @@ struct biaxial_record {
   std::vector<double> row() const {
     return {time, axial_strain, volumetric_strain, sigma1, sigma3, q, p, friction_angle, coordination,
             grains, breakage_events, hardin_br, einav_b, inertial_number, kinetic_energy};
+  }
+  // The record of a row() (a resumed test's rows so far); nullopt-free: throws checkpoint_error
+  // for a row of another length.
+  static biaxial_record from_row(const std::vector<double>& v) {
+    if (v.size() != 15) throw checkpoint_error("biaxial row of " + std::to_string(v.size()) + " values, not 15");
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12], v[13], v[14]};
   }
 };
 
@@ -109,17 +118,81 @@ class biaxial_test {
   cell_type& cell() { return cell_; }
   const biaxial_result& result() const { return result_; }
 
+  // Called after every step of both stages (a checkpoint, a stop request): when it returns true
+  // the test stops there, stopped() is true and run() returns the result so far. A test restored
+  // from its progress (restore_progress) then continues where it stopped.
+  void set_step_hook(std::function<bool()> hook) { hook_ = std::move(hook); }
+  bool stopped() const noexcept { return stopped_; }
+  biaxial_stage stage() const noexcept { return stage_; }
+  // The protocol's state beside the simulation's (biaxial_progress.hpp), series.csv flushed.
+  std::vector<unsigned char> save_progress() {
+    biaxial_progress p;
+    p.stage = stage_;
+    p.consolidation = settle_;
+    p.shearing_started = shearing_started_;
+    p.shear_start_time = t_start_;
+    p.next_row = rows_.next();
+    p.next_frame = frames_.next();
+    p.next_psd = next_psd_;
+    p.shearing_steps = result_.shearing_steps;
+    for (const biaxial_record& r : result_.records) p.rows.push_back(r.row());
+    for (const psd_snapshot& x : result_.psd) p.psd.emplace_back(x.axial_strain, x.psd);
+    p.consolidated_porosity = result_.consolidated_porosity;
+    const double now = run_report::since(stage_clock_) - (out_.seconds() - stage_output_);
+    p.seconds_consolidation = result_.times.consolidation + (stage_ == biaxial_stage::consolidation ? now : 0.0);
+    p.seconds_shearing = result_.times.shearing + (stage_ == biaxial_stage::shearing ? now : 0.0);
+    p.cell = cell_.state();
+    p.frames = out_.frame_list();
+    p.output_seconds = out_.seconds();
+    p.series_bytes = out_.flush_series();
+    p.warnings = report_.warnings();
+    return encode(p);
+  }
+  // Continues from `bytes` of save_progress, after the simulation's own state was restored
+  // (io::load_checkpoint on cell().sim()); series.csv is cut back to its length at the checkpoint
+  // and appended to. Throws checkpoint_error naming `source` for bytes of another layout.
+  void restore_progress(const std::vector<unsigned char>& bytes, const std::string& source) {
+    const biaxial_progress p = decode_biaxial_progress(bytes, source);
+    std::vector<biaxial_record> records;
+    for (const std::vector<double>& r : p.rows) records.push_back(biaxial_record::from_row(r));
+    if (p.shearing_started) out_.reopen_series("series.csv", biaxial_columns(), p.series_bytes);
+    stage_ = p.stage;
+    settle_ = p.consolidation;
+    shearing_started_ = p.shearing_started;
+    t_start_ = p.shear_start_time;
+    rows_.resume_at(p.next_row);
+    frames_.resume_at(p.next_frame);
+    next_psd_ = p.next_psd;
+    result_.shearing_steps = p.shearing_steps;
+    result_.records = std::move(records);
+    result_.psd.clear();
+    for (const auto& [eps, g] : p.psd) result_.psd.push_back({eps, g});
+    result_.consolidation_steps = p.consolidation.steps;
+    result_.consolidated = p.consolidation.settled;
+    result_.consolidated_porosity = p.consolidated_porosity;
+    result_.times.consolidation = p.seconds_consolidation;
+    result_.times.shearing = p.seconds_shearing;
+    cell_.restore(p.cell);
+    out_.restore_frames(p.frames, p.output_seconds);
+    report_.restore_warnings(p.warnings);
+  }
+
   // Stage 1: all four walls servo-controlled to sigma3 until the criteria hold.
   void consolidate() {
-    const auto t0 = run_report::clock::now();
+    start_stage_clock();
     const consolidation_params& cp = bp_.consolidation;
     const settle_params sp{cp.stress_tolerance, cp.kinetic_tolerance, cp.max_wall_speed, cp.max_steps, cp.check_every};
-    const settle_result s = cell_.settle({side::bottom, side::right, side::top, side::left}, bp_.confining_stress, sp,
-                                         [&](double err, double ke) {
+    cell_.settle({side::bottom, side::right, side::top, side::left}, bp_.confining_stress, sp, settle_,
+                 [&](double err, double ke) {
       report_.progress(0.0, [&] {
         return "consolidating: stress error " + format_fixed(100 * err, 2) + " %, Ek/Ee " + format_fixed(ke, 6);
       });
-    });
+    }, [&] { return hook_ && hook_(); });
+    if (settle_.stopped) {
+      stopped_ = true;
+      return;
+    }
+    const settle_result& s = settle_;
     result_.consolidation_steps = s.steps;
     result_.consolidated = s.settled;
     if (!s.settled) {
@@ -127,22 +200,28 @@ class biaxial_test {
                    std::to_string(cp.max_steps) + " steps; shearing anyway");
     }
     result_.consolidated_porosity = cell_.porosity();
-    result_.times.consolidation = run_report::since(t0);
+    result_.times.consolidation += run_report::since(stage_clock_);
+    stage_ = biaxial_stage::shearing;
   }
 
   // Stage 2: platens at the constant strain rate, side walls at sigma3, up to the target strain.
   void shear() {
-    const auto t0 = run_report::clock::now();
+    stage_ = biaxial_stage::shearing;
+    start_stage_clock();
     auto& sim = cell_.sim();
-    cell_.mark_reference();
+    if (!shearing_started_) {
+      cell_.mark_reference();
+      cell_.move_platens(0.5 * bp_.strain_rate * cell_.reference_height());
+      cell_.reset_servo();
+      t_start_ = sim.time();
+      out_.open_series("series.csv", biaxial_columns());
+      shearing_started_ = true;
+    }
     const double h0 = cell_.reference_height(), target = bp_.target_axial_strain;
-    cell_.move_platens(0.5 * bp_.strain_rate * h0);
     const double side_speed = std::max(bp_.consolidation.max_wall_speed, side_speed_factor * bp_.strain_rate * h0);
-    cell_.reset_servo();
-    t_start_ = sim.time();
-    out_.open_series("series.csv", biaxial_columns());
-    cadence rows(bp_.output.record_strain), frames(target / double(std::max<std::size_t>(1, bp_.output.vtk_frames)));
-    std::size_t next_psd = 0;
+    cadence& rows = rows_;
+    cadence& frames = frames_;
+    std::size_t& next_psd = next_psd_;
     for (;;) {
       // A non-finite state stops the run: its strain would never reach the target (a hang).
       if (result_.shearing_steps % 20 == 0) check_finite_state(sim, sim.stats().steps);
@@ -162,15 +241,22 @@ class biaxial_test {
         return "eps_a " + format_fixed(100 * eps, 2) + " %  q " + format_fixed(cell_.stress().q() / 1e3, 1) +
                " kPa  grains " + std::to_string(sim.grain_count());
       });
+      if (hook_ && hook_()) {
+        stopped_ = true;
+        break;
+      }
     }
-    result_.times.shearing = run_report::since(t0) - out_.seconds();
+    result_.times.shearing += run_report::since(stage_clock_) - (out_.seconds() - stage_output_);
+    if (stopped_) return;
+    stage_ = biaxial_stage::finished;
     finish();
   }
 
-  // Both stages.
+  // Both stages (from where a restored test stopped); stopped() when the step hook stopped it.
   biaxial_result run() {
-    consolidate();
-    shear();
+    stopped_ = false;
+    if (stage_ == biaxial_stage::consolidation) consolidate();
+    if (!stopped_ && stage_ == biaxial_stage::shearing) shear();
     return result_;
   }
 
@@ -182,6 +268,11 @@ class biaxial_test {
   // limit 25 eps_rate H0: 2.2 %; and PI with kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
   static constexpr double side_speed_factor = 25;    // speed limit / (eps_rate H0) [-]
   static constexpr double side_integral_gain = 0.05;  // kappa of the PI servo [-]
+
+  void start_stage_clock() {
+    stage_clock_ = run_report::clock::now();
+    stage_output_ = out_.seconds();
+  }
 
   static typename cell_type::params_type checked_host_params(const biaxial_params& bp) {
     static_assert(std::is_same_v<typename cell_type::simulation_type::contact_model_type, experiment_contact>,
@@ -294,6 +385,17 @@ class biaxial_test {
   std::vector<double> sieves_;
   grading initial_;
   double t_start_ = 0;
+  // Where the protocol is (saved and restored with biaxial_progress).
+  biaxial_stage stage_ = biaxial_stage::consolidation;
+  settle_result settle_{};
+  bool shearing_started_ = false;
+  cadence rows_{bp_.output.record_strain};
+  cadence frames_{bp_.target_axial_strain / double(std::max<std::size_t>(1, bp_.output.vtk_frames))};
+  std::size_t next_psd_ = 0;
+  std::function<bool()> hook_;
+  bool stopped_ = false;
+  run_report::clock::time_point stage_clock_ = run_report::clock::now();  // the current stage's segment
+  double stage_output_ = 0;  // out_.seconds() at its start
 };
 
 // One biaxial test, both stages.

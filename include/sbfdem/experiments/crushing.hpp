@@ -7,12 +7,15 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "sbfdem/breakage/stats.hpp"
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/io/binary_codec.hpp"
 #include "sbfdem/experiments/crush_params.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/experiments/psd.hpp"
@@ -91,16 +94,80 @@ class crush_test {
     top_ = sim_.add_half_plane(vec2(1, height_), vec2(0, height_), vec2(0, -c.platen_speed));
     set_time_step(sim_, c.time_step_fraction);  // Δt: traits.hpp
     attach(sim_, lin_);
+    frames_ = cadence(c.target_displacement * height_ / double(std::max<std::size_t>(1, c.vtk_frames)));
     r_.area_initial = geometry::area(grain_);
   }
 
   simulation_type& sim() { return sim_; }
 
+  // Called after every step (a checkpoint, a stop request): when it returns true the test stops
+  // there, stopped() is true and run() returns the result so far; a test restored from its
+  // progress then continues where it stopped (as biaxial_test).
+  void set_step_hook(std::function<bool()> hook) { hook_ = std::move(hook); }
+  bool stopped() const noexcept { return stopped_; }
+
+  // The protocol's state beside the simulation's (steps, cadences, rows so far, breakage load,
+  // lineage, frames, the length of the series), the series flushed.
+  std::vector<unsigned char> save_progress() {
+    io::byte_writer w;
+    w.u64(r_.steps);
+    w.boolean(started_);
+    w.real(rows_.next());
+    w.real(frames_.next());
+    w.list(r_.records, [&](const crush_record& x) { w.list(x.row(), [&](double v) { w.real(v); }); });
+    for (double x : {r_.peak_force, r_.breakage_load, r_.displacement_at_break, r_.seconds + run_report::since(t0_)})
+      w.real(x);
+    w.list(lin_->parent, [&](std::int64_t x) { w.i64(x); });
+    w.u64(lin_->events);
+    w.list(out_.frame_list(), [&](const std::pair<double, std::string>& f) {
+      w.real(f.first);
+      w.text(f.second);
+    });
+    w.real(out_.seconds());
+    w.u64(out_.flush_series());
+    return w.take();
+  }
+  // Continues from `bytes` of save_progress after the simulation's state was restored; throws
+  // checkpoint_error naming `source` for bytes of another layout.
+  void restore_progress(const std::vector<unsigned char>& bytes, const std::string& source) {
+    io::byte_reader r(bytes, "checkpoint '" + source + "' section crush");
+    crush_result res = r_;
+    res.steps = static_cast<std::size_t>(r.u64());
+    const bool started = r.boolean();
+    const double next_row = r.real<double>(), next_frame = r.real<double>();
+    res.records = r.list<crush_record>(8, [&] {
+      const std::vector<double> v = r.list<double>(8, [&] { return r.real<double>(); });
+      if (v.size() != 6) r.fail("a row of " + std::to_string(v.size()) + " values, not 6");
+      return crush_record{v[0], v[1], v[2], v[3], v[4], v[5]};
+    });
+    for (double* x : {&res.peak_force, &res.breakage_load, &res.displacement_at_break, &res.seconds}) *x = r.real<double>();
+    lineage lin;
+    lin.parent = r.list<std::int64_t>(8, [&] { return r.i64(); });
+    lin.events = static_cast<std::size_t>(r.u64());
+    std::vector<std::pair<double, std::string>> frames = r.list<std::pair<double, std::string>>(16, [&] {
+      const double t = r.real<double>();
+      return std::pair<double, std::string>(t, r.text());
+    });
+    const double output_seconds = r.real<double>();
+    const std::uint64_t series_bytes = r.u64();
+    r.expect_end();
+    if (started) out_.reopen_series("force_displacement.csv", crush_columns(), series_bytes);
+    r_ = std::move(res);
+    started_ = started;
+    rows_.resume_at(next_row);
+    frames_.resume_at(next_frame);
+    *lin_ = std::move(lin);
+    out_.restore_frames(std::move(frames), output_seconds);
+  }
+
   crush_result run() {
-    const auto t0 = run_report::clock::now();
-    out_.open_series("force_displacement.csv", crush_columns());
+    t0_ = run_report::clock::now();
+    stopped_ = false;
+    if (!started_) out_.open_series("force_displacement.csv", crush_columns());
+    started_ = true;
     const double target = c_.target_displacement * height_;
-    cadence rows(double(c_.record_every)), frames(target / double(std::max<std::size_t>(1, c_.vtk_frames)));
+    cadence& rows = rows_;
+    cadence& frames = frames_;
     for (;;) {
       const double disp = height_ - sim_.wall(top_).a.y();
       const bool last = disp >= target;
@@ -124,9 +191,14 @@ class crush_test {
       report_.progress_every(r_.steps, 200, disp / target, [&] {
         return "force " + format_fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " + std::to_string(sim_.grain_count());
       });
+      if (hook_ && hook_()) {
+        stopped_ = true;
+        r_.seconds += run_report::since(t0_);
+        return r_;
+      }
     }
     finish();
-    r_.seconds = run_report::since(t0);
+    r_.seconds += run_report::since(t0_);
     r_.work = run_report::work(sim_, r_.seconds - out_.seconds(), out_.seconds());
     return r_;
   }
@@ -180,6 +252,13 @@ class crush_test {
   crush_result r_;
   dem::wall_id bottom_ = 0, top_ = 0;
   double height_ = 0, x0_ = 0, x1_ = 0;
+  // Where the test is (saved and restored with save_progress).
+  cadence rows_{double(c_.record_every)};
+  cadence frames_{0.0};  // set in the constructor, once the grain's height is known
+  bool started_ = false;
+  std::function<bool()> hook_;
+  bool stopped_ = false;
+  run_report::clock::time_point t0_ = run_report::clock::now();
 };
 
 // One crushing test.

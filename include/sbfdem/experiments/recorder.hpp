@@ -5,13 +5,16 @@
 // cadence says when a row or a frame is due.
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/experiments/frames.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/io/csv.hpp"
@@ -31,6 +34,9 @@ class cadence {
     next_ += step_;
     return true;
   }
+  // The next mark, and a cadence continued from a saved one (a resumed run).
+  double next() const noexcept { return next_; }
+  void resume_at(double next) noexcept { next_ = next; }
 
  private:
   double step_, next_ = 0;
@@ -54,6 +60,24 @@ class recorder {
     create_directories();
     series_ = std::make_unique<io::csv_writer>(path(file), std::move(columns));
   }
+  // The series of a resumed run: `file` cut back to the `bytes` it had at the checkpoint (rows
+  // written after it are dropped), then appended to. io_error when it is missing or shorter.
+  void reopen_series(const std::string& file, std::vector<std::string> columns, std::uint64_t bytes) {
+    if (!writes()) return;
+    create_directories();
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path(file), ec);
+    if (ec || size < bytes)
+      throw io_error("cannot resume '" + path(file) + "': " + (ec ? "missing" : "shorter than at the checkpoint"));
+    std::filesystem::resize_file(path(file), bytes);
+    series_ = std::make_unique<io::csv_writer>(path(file), std::move(columns), io::csv_writer::mode::append);
+  }
+  // The series flushed, and its length in bytes (0 without a series), for a checkpoint.
+  std::uint64_t flush_series() {
+    if (!series_) return 0;
+    series_->flush();
+    return std::filesystem::file_size(series_->path());
+  }
   void row(const std::vector<double>& values) {
     if (series_) timed([&] { series_->row(values); });
   }
@@ -73,6 +97,13 @@ class recorder {
     });
   }
   std::size_t frames() const noexcept { return pvd_.size(); }
+  // The frames written so far (time, file) and the output seconds, for a checkpoint; a resumed run
+  // restores them, and numbers its frames on.
+  const std::vector<std::pair<double, std::string>>& frame_list() const noexcept { return pvd_.frames(); }
+  void restore_frames(std::vector<std::pair<double, std::string>> frames, double seconds) {
+    pvd_ = io::pvd_collection(std::move(frames));
+    seconds_ = seconds;
+  }
 
   // A whole table at once.
   void table(const std::string& file, const std::vector<std::string>& columns,
@@ -97,7 +128,7 @@ class recorder {
     timed([&] {
       create_directories();
       if (series_) {
-        series_->flush();
+        series_->close();
         files_.insert(files_.begin(), series_->path());
       }
       if (!pvd_name.empty()) {

@@ -5,6 +5,7 @@
 // stresses and the strains (axial, lateral, volumetric; compression positive) against a reference
 // size. The biaxial test, the oedometer example and user protocols are loading paths on it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <initializer_list>
@@ -51,6 +52,16 @@ struct settle_params {
 struct settle_result {
   std::size_t steps = 0;  // at the last check
   bool settled = false;
+  std::size_t done = 0;   // steps done (a stopped settle continues after these)
+  bool stopped = false;   // the step hook stopped it before it settled
+};
+
+// What a checkpoint keeps of a cell beside its simulation: the PI servo's integral terms, the
+// reference size of the strains and the lineage of the fragments.
+struct cell_state {
+  std::array<double, 4> integral{};
+  double reference_width = 0, reference_height = 0;
+  lineage lin;
 };
 
 // One contact's stiffness of the mean grain under the area-penalty law, k_A d_mean^2 with
@@ -124,6 +135,13 @@ class rectangular_cell {
       }
     }
   }
+  cell_state state() const { return {integral_, w0_, h0_, *lineage_}; }
+  void restore(const cell_state& s) {
+    integral_ = s.integral;
+    w0_ = s.reference_width;
+    h0_ = s.reference_height;
+    *lineage_ = s.lin;
+  }
   void reset_servo() {
     for (double& i : integral_) i = 0;
   }
@@ -131,14 +149,30 @@ class rectangular_cell {
   // until settled (settle_params); on_check(stress_error, kinetic_ratio) at every check.
   template <class OnCheck>
   settle_result settle(std::initializer_list<side> sides, double target, const settle_params& sp, OnCheck on_check) {
+    settle_result r;
+    settle(sides, target, sp, r, on_check, [] { return false; });
+    return r;
+  }
+  // The same, continuing `r` (from its r.done steps), with `on_step()` called after every step
+  // that does not settle: when it returns true the settle stops there (r.stopped).
+  template <class OnCheck, class OnStep>
+  void settle(std::initializer_list<side> sides, double target, const settle_params& sp, settle_result& r,
+              OnCheck on_check, OnStep on_step) {
     if (sp.check_every == 0 || !(sp.stress_tolerance > 0) || !(sp.kinetic_tolerance > 0)) {
       throw invalid_parameter("cell.settle: check_every must be >= 1 and both tolerances > 0");
     }
-    settle_result r;
-    for (std::size_t n = 1; n <= sp.max_steps; ++n) {
+    r.stopped = false;
+    for (std::size_t n = r.done + 1; n <= sp.max_steps; ++n) {
       servo(sides, target, sp.max_speed);
       sim_.step();
-      if (n % sp.check_every) continue;
+      r.done = n;
+      if (n % sp.check_every) {
+        if (on_step()) {
+          r.stopped = true;
+          return;
+        }
+        continue;
+      }
       check_finite_state(sim_, sim_.stats().steps);  // a NaN stress error would never settle (a hang)
       const double err = stress_error(sides, target);
       const double ke = kinetic_ratio();
@@ -146,10 +180,13 @@ class rectangular_cell {
       r.steps = n;
       if (err <= sp.stress_tolerance && ke <= sp.kinetic_tolerance) {
         r.settled = true;
-        break;
+        return;
+      }
+      if (on_step()) {
+        r.stopped = true;
+        return;
       }
     }
-    return r;
   }
   settle_result settle(std::initializer_list<side> sides, double target, const settle_params& sp) {
     return settle(sides, target, sp, [](double, double) {});
@@ -266,7 +303,7 @@ class rectangular_cell {
   std::shared_ptr<lineage> lineage_;
   dem::wall_id walls_[4] = {0, 0, 0, 0};
   double ref_stiffness_ = 0;  // one contact of the mean grain, for a wall without contacts
-  double integral_[4] = {0, 0, 0, 0};  // the PI servo's integral term by wall [m/s]
+  std::array<double, 4> integral_{};  // the PI servo's integral term by wall [m/s]
   double w0_ = 0, h0_ = 0;
 };
 

@@ -93,6 +93,8 @@ class run_report {
 
   void warn(std::string w) { warnings_.push_back(std::move(w)); }
   const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+  // The warnings of a resumed run's earlier part.
+  void restore_warnings(std::vector<std::string> w) { warnings_ = std::move(w); }
 
   // The work split of `run_seconds` of loading (output excluded), output seconds apart.
   template <class Simulation>

@@ -27,7 +27,9 @@ inline std::vector<std::string> breakage_log_columns() {
 // the cut passes through (point_x, point_y) along (cut_dx, cut_dy).
 class breakage_log {
  public:
-  explicit breakage_log(const std::string& path) : csv_(path, breakage_log_columns()) {}
+  // A new log, or (mode append) rows added to the log of a resumed run.
+  explicit breakage_log(const std::string& path, csv_writer::mode m = csv_writer::mode::create)
+      : csv_(path, breakage_log_columns(), m) {}
 
   // One row for event `e` of `sim` (which must still hold the children, i.e. called from the
   // model's observer).
@@ -48,6 +50,8 @@ class breakage_log {
   std::size_t rows() const noexcept { return rows_; }
   const std::string& path() const noexcept { return csv_.path(); }
   void flush() { csv_.flush(); }
+  // Flushes and closes the log (throws io_error when the last rows cannot be written).
+  void close() { csv_.close(); }
 
  private:
   csv_writer csv_;

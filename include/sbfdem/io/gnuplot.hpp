@@ -69,8 +69,10 @@ inline std::string run_gnuplot(const std::string& dir, const std::string& script
                                const std::vector<plot>& plots) {
   {
     std::ofstream out(dir + "/" + script_name);
-    if (!out) throw error("cannot open '" + dir + "/" + script_name + "' for writing");
+    if (!out) throw io_error("cannot open '" + dir + "/" + script_name + "' for writing");
     out << gnuplot_script(plots);
+    out.close();
+    if (!out) throw io_error("failed writing '" + dir + "/" + script_name + "' (disk full or file system error)");
   }
   if (!gnuplot_available()) {
     return "gnuplot not found: no PNG plots (install gnuplot-nox and run 'gnuplot " + script_name + "' in " + dir + ")";

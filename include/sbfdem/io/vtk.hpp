@@ -61,7 +61,7 @@ inline void check_fields(const vtk_polydata& d, const std::string& path) {
 inline void write_vtp(const std::string& path, const vtk_polydata& d) {
   detail::check_fields(d, path);
   std::ofstream out(path);
-  if (!out) throw error("cannot open '" + path + "' for writing");
+  if (!out) throw io_error("cannot open '" + path + "' for writing");
   out.precision(12);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
          "header_type=\"UInt64\">\n  <PolyData>\n    <Piece NumberOfPoints=\""
@@ -84,25 +84,32 @@ inline void write_vtp(const std::string& path, const vtk_polydata& d) {
     out << "        </DataArray>\n";
   }
   out << "      </CellData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  if (!out) throw error("failed writing '" + path + "'");
+  out.close();
+  if (!out) throw io_error("failed writing '" + path + "' (disk full or file system error)");
 }
 
 // A ParaView collection: the frames of a run with their times.
 class pvd_collection {
  public:
+  pvd_collection() = default;
+  // A collection continued from its frames so far (a resumed run).
+  explicit pvd_collection(std::vector<std::pair<double, std::string>> frames) : frames_(std::move(frames)) {}
+  const std::vector<std::pair<double, std::string>>& frames() const noexcept { return frames_; }
   // Records a frame file (a path relative to the .pvd's directory) at time t [s].
   void add(double t, std::string file) { frames_.emplace_back(t, std::move(file)); }
   std::size_t size() const noexcept { return frames_.size(); }
 
   void write(const std::string& path) const {
     std::ofstream out(path);
-    if (!out) throw error("cannot open '" + path + "' for writing");
+    if (!out) throw io_error("cannot open '" + path + "' for writing");
     out.precision(12);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";
     for (const auto& [t, f] : frames_) {
       out << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << f << "\"/>\n";
     }
     out << "  </Collection>\n</VTKFile>\n";
+    out.close();
+    if (!out) throw io_error("failed writing '" + path + "' (disk full or file system error)");
   }
 
  private:

@@ -60,6 +60,46 @@ class grain_store {
     S radius = 0;
   };
 
+  // What a checkpoint keeps (io/checkpoint.hpp): the grains in storage order, their Verlet
+  // references, the next id and the most vertices seen; the rest is derived from these.
+  struct state {
+    std::vector<grain_type> grains;
+    std::vector<vector_type> reference_positions;
+    std::vector<S> reference_angles;
+    grain_id next_id = 0;
+    std::size_t max_vertices = 0;
+  };
+  state save() const { return {grains_, ref_pos_, ref_angle_, next_id_, max_vertices_}; }
+  // Replaces the whole store by `s` (world vertices and boxes recomputed, bit for bit those of the
+  // saved store); throws invalid_parameter, leaving the store unchanged, when `s` is inconsistent.
+  void restore(state s) {
+    const auto refuse = [](const std::string& why) { throw invalid_parameter("grain store state: " + why); };
+    if (s.reference_positions.size() != s.grains.size() || s.reference_angles.size() != s.grains.size())
+      refuse("reference poses do not match the grains");
+    std::vector<std::uint32_t> index_of(s.next_id, npos);
+    for (std::size_t i = 0; i < s.grains.size(); ++i) {
+      const grain_type& g = s.grains[i];
+      if (g.id >= s.next_id || index_of[g.id] != npos)
+        refuse("grain id " + std::to_string(g.id) + " repeated or not below the next id " + std::to_string(s.next_id));
+      if (g.body_shape.size() < 3 || g.body_shape.size() > s.max_vertices)
+        refuse("grain " + std::to_string(g.id) + " has " + std::to_string(g.body_shape.size()) + " vertices");
+      index_of[g.id] = static_cast<std::uint32_t>(i);
+    }
+    grains_ = std::move(s.grains);
+    ref_pos_ = std::move(s.reference_positions);
+    ref_angle_ = std::move(s.reference_angles);
+    index_of_ = std::move(index_of);
+    next_id_ = s.next_id;
+    max_vertices_ = s.max_vertices;
+    world_.assign(grains_.size(), {});
+    views_.assign(grains_.size(), {});
+    circles_.assign(grains_.size(), {});
+    for (std::size_t i = 0; i < grains_.size(); ++i) {
+      world_[i].resize(grains_[i].body_shape.size());
+      update_world(i);
+    }
+  }
+
   // The id the next added grain gets.
   grain_id next_id() const noexcept { return next_id_; }
 

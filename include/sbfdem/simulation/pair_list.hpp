@@ -8,8 +8,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
 #include "sbfdem/dem/grain.hpp"
@@ -38,6 +40,38 @@ class pair_list {
     std::uint32_t wall = 0, grain = 0;
     history_type history{};
   };
+
+  // A touching grain–wall pair's history, by key, kept from one step to the next.
+  struct keyed_history {
+    std::uint64_t key = 0;
+    history_type history{};
+  };
+  // What a checkpoint keeps (io/checkpoint.hpp): the candidate pairs with their histories, the
+  // touching wall histories, the skin and whether a rebuild is due. The rest is per-step scratch.
+  struct state {
+    std::vector<grain_pair> grain_pairs;
+    std::vector<keyed_history> wall_histories;
+    S skin = 0;
+    bool stale = true;
+  };
+  state save() const { return {pairs_, touching_walls_, skin_, stale_}; }
+  // Replaces the list by `s`, whose dense indices refer to a store of `grains` grains; throws
+  // invalid_parameter, leaving the list unchanged, when `s` is inconsistent.
+  void restore(state s, std::size_t grains) {
+    for (const grain_pair& p : s.grain_pairs)
+      if (p.first >= grains || p.second >= grains)
+        throw invalid_parameter("pair list state: a pair refers to grain index " +
+                                std::to_string(std::max(p.first, p.second)) + " of " + std::to_string(grains));
+    if (!std::is_sorted(s.grain_pairs.begin(), s.grain_pairs.end(), by_key<grain_pair>) ||
+        !std::is_sorted(s.wall_histories.begin(), s.wall_histories.end(), by_key<keyed_history>))
+      throw invalid_parameter("pair list state: pairs not sorted by key");
+    pairs_ = std::move(s.grain_pairs);
+    touching_walls_ = std::move(s.wall_histories);
+    skin_ = s.skin;
+    stale_ = s.stale;
+    wall_pairs_.clear();
+    wall_begin_.assign(1, 0);
+  }
 
   // Grains were added or removed: the next update rebuilds.
   void invalidate() noexcept { stale_ = true; }
@@ -154,11 +188,6 @@ class pair_list {
   }
 
  private:
-  struct keyed_history {
-    std::uint64_t key = 0;
-    history_type history{};
-  };
-
   static std::uint64_t pair_key(grain_id a, grain_id b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
   }

@@ -44,6 +44,7 @@
 #include "sbfdem/simulation/observers.hpp"
 #include "sbfdem/simulation/pair_list.hpp"
 #include "sbfdem/simulation/params.hpp"
+#include "sbfdem/simulation/state.hpp"
 #include "sbfdem/simulation/time_step.hpp"
 #include "sbfdem/simulation/traits.hpp"
 #include "sbfdem/simulation/wall_set.hpp"
@@ -238,6 +239,41 @@ class basic_simulation {
   // Sets Δt before a step: the limit when auto_time_step is set; else throws numerical_error naming
   // the limiting grain when the fixed Δt exceeds the limit.
   void check_time_step() { time_step_.before_step(params_, store_.grains()); }
+
+  // ---- checkpoint (simulation/state.hpp; files: io/checkpoint.hpp) ------------------------
+  using state_type = simulation_state<S, params_type, model_state_t<breakage_model>>;
+  // Everything a resumed run needs to continue bit for bit.
+  state_type save_state() const {
+    state_type s{params_, time_, max_moved_, forces_valid_, stats_, energy_, store_.save(), walls_.all(),
+                 pairs_.save(), contacts_, {}};
+    if constexpr (has_model_state_v<breakage_model>) s.breakage = breakage_.save_state();
+    return s;
+  }
+  // Replaces the whole state by `s`, all or nothing: every part is checked and built aside first
+  // (invalid_parameter for an inconsistent state, this simulation unchanged). The breakage model
+  // keeps its configuration (criterion, split rule, parameters) and takes the saved counters.
+  void restore_state(state_type s) {
+    grain_store<S> store;
+    store.restore(std::move(s.grains));
+    pair_list<S> pairs;
+    pairs.restore(std::move(s.pairs), store.size());
+    wall_set<S> walls;
+    walls.restore(std::move(s.walls));
+    // The model checks its state before it changes anything (and the parts above are aside).
+    if constexpr (has_model_state_v<breakage_model>) breakage_.restore_state(std::move(s.breakage));
+    params_ = std::move(s.params);
+    store_ = std::move(store);
+    pairs_ = std::move(pairs);
+    walls_ = std::move(walls);
+    contacts_ = std::move(s.contacts);
+    stats_ = s.stats;
+    energy_ = s.energy;
+    time_ = s.time;
+    max_moved_ = s.max_moved;
+    forces_valid_ = s.forces_valid;
+    time_step_.invalidate();
+    scratch_.reserve(2 * store_.max_vertices());
+  }
 
   // ---- stepping -------------------------------------------------------------------------
   void step() {

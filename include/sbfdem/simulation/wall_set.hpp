@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sbfdem/core/error.hpp"
@@ -30,6 +31,16 @@ class wall_set {
     w.velocity = velocity;
     walls_.push_back(w);
     return id;
+  }
+  // Replaces every wall by `walls` (a checkpoint, io/checkpoint.hpp); throws invalid_parameter,
+  // leaving the set unchanged, unless wall k has id k and finite, distinct end points.
+  void restore(std::vector<wall_type> walls) {
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      if (walls[k].id != k) throw invalid_parameter("wall state: wall " + std::to_string(k) + " has id " + std::to_string(walls[k].id));
+      check_points(walls[k].a, walls[k].b, "wall state (wall " + std::to_string(k) + ")");
+    }
+    walls_ = std::move(walls);
+    force_before_.clear();
   }
   std::vector<wall_type>& all() noexcept { return walls_; }
   const std::vector<wall_type>& all() const noexcept { return walls_; }
