@@ -138,7 +138,7 @@ inline int run_biaxial_command(int argc, char** argv) {
                        std::to_string(stresses.size()) + " (run one sigma3 per call)");
   std::filesystem::create_directories(o.out_dir);
   if (o.checkpoint.resume.empty()) write_config(o.out_dir + "/config.json", c);
-  install_stop_handlers();
+  if (stresses.size() == 1) install_stop_handlers();  // a study's runs are not resumable one by one
   std::vector<experiments::biaxial_result> results;
   json summary = json::array();
   for (double s3 : stresses) {
