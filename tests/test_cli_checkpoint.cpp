@@ -201,3 +201,30 @@ TEST_CASE("a full disk (/dev/full) ends the run with status 1 naming the file") 
   CHECK(r.status == 1);
   CHECK(r.output.find("failed writing '" + (bx / "series.csv").string() + "'") != std::string::npos);
 }
+
+TEST_CASE("crush --resume: continued from its last checkpoint to the same curve, fragments and state hash") {
+  const scratch_dir dir;
+  const fs::path config = source_root() / "tests" / "regression" / "crush_short.json";
+  const fs::path whole = dir.path / "whole", stopped = dir.path / "stopped";
+  cli_result r = sbfdem("crush " + q(config) + " --out " + q(whole) + " --quiet");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  // Checkpoints every 100 000 steps of the 155 471; the run ends, and is then resumed from its last
+  // checkpoint (before the last splits, near step 114 000) as if it had been killed after it: the
+  // rows written since are cut off and written again.
+  r = sbfdem("crush " + q(config) + " --out " + q(stopped) + " --quiet --checkpoint-every 100000");
+  REQUIRE(r.status == 0);
+  REQUIRE(fs::exists(stopped / "checkpoint.sbfck"));
+  r = sbfdem("crush --resume " + q(stopped) + " --quiet");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const json a = json_of(whole / "summary.json"), b = json_of(stopped / "summary.json");
+  CHECK(a.at("state_hash") == b.at("state_hash"));
+  CHECK(a.at("steps") == b.at("steps"));
+  CHECK(a.at("breakage_load_N_per_m") == b.at("breakage_load_N_per_m"));
+  CHECK(a.at("fragments") == b.at("fragments"));
+  for (const char* f : {"force_displacement.csv", "fragment_psd.csv", "crush.pvd"}) {
+    CAPTURE(f);
+    CHECK(text_of(whole / f) == text_of(stopped / f));
+  }
+}
