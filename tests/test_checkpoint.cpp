@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/strength.hpp"
@@ -371,8 +372,12 @@ TEST_CASE("biaxial test resumed bit for bit: stopped in the consolidation and in
   REQUIRE(whole.breakage_events > 0);
   const unsigned long long in_consolidation = whole.consolidation_steps / 2;
   const unsigned long long in_shearing = whole.consolidation_steps + whole.shearing_steps / 2;
-  for (const auto& [name, at] : {std::pair<const char*, unsigned long long>{"consolidation", in_consolidation},
-                                 {"shearing", in_shearing}}) {
+  std::vector<std::pair<const char*, unsigned long long>> stops = {{"consolidation", in_consolidation},
+                                                                    {"shearing", in_shearing}};
+  // Under the sanitizers (about 25x slower) only the stop in the shearing (2 of the 3 runs): the
+  // same save/restore code; the stop in the consolidation is asserted by the Release build.
+  if (sbfdem_test::sanitized) stops.erase(stops.begin());
+  for (const auto& [name, at] : stops) {
     CAPTURE(name);
     const fs::path d = dir.path / name;
     const ex::biaxial_result r = stop_and_resume(d, at, 40);

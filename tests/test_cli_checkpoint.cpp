@@ -30,20 +30,6 @@ namespace {
 
 fs::path source_root() { return fs::path(__FILE__).parent_path().parent_path(); }
 
-// A unique scratch directory, removed at the end of the test.
-struct scratch_dir {
-  fs::path path;
-  scratch_dir() {
-    std::string t = (fs::temp_directory_path() / "sbfdem_test_cli_checkpoint_XXXXXX").string();
-    REQUIRE(mkdtemp(t.data()) != nullptr);
-    path = t;
-  }
-  ~scratch_dir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-};
-
 std::string text_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   REQUIRE(in.good());
@@ -87,21 +73,21 @@ json short_biaxial() {
 }  // namespace
 
 TEST_CASE("run --resume: a run continued from its last checkpoint ends in the same files and state") {
-  const scratch_dir dir;
+  const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
   for (const char* name : {"servo_column.json", "brazilian_disc.json"}) {
     CAPTURE(name);
     const fs::path scene = source_root() / "examples" / "scenes" / name;
-    const fs::path whole = dir.path / (std::string(name) + ".whole"), stopped = dir.path / (std::string(name) + ".b");
-    cli_result r = sbfdem("run " + q(scene) + " --out " + q(whole));
+    const fs::path whole = dir.path() / (std::string(name) + ".whole"), stopped = dir.path() / (std::string(name) + ".b");
+    cli_result r = cli("run " + q(scene) + " --out " + q(whole));
     REQUIRE(r.status == 0);
     // A run that checkpoints every 150 steps, then "crashes" after its last checkpoint: its files
     // hold rows past the checkpoint, which the resumed run cuts off before appending.
-    r = sbfdem("run " + q(scene) + " --out " + q(stopped) + " --checkpoint-every 150");
+    r = cli("run " + q(scene) + " --out " + q(stopped) + " --checkpoint-every 150");
     INFO(r.output);
     REQUIRE(r.status == 0);
     REQUIRE(fs::exists(stopped / "checkpoint.sbfck"));
     fs::remove(stopped / "summary.json");
-    r = sbfdem("run " + q(scene) + " --out " + q(stopped) + " --resume " + q(stopped / "checkpoint.sbfck"));
+    r = cli("run " + q(scene) + " --out " + q(stopped) + " --resume " + q(stopped / "checkpoint.sbfck"));
     INFO(r.output);
     REQUIRE(r.status == 0);
     const json a = json_of(whole / "summary.json"), b = json_of(stopped / "summary.json");
@@ -118,19 +104,19 @@ TEST_CASE("run --resume: a run continued from its last checkpoint ends in the sa
 }
 
 TEST_CASE("run: SIGTERM ends the run after its step with a checkpoint and says how to resume") {
-  const scratch_dir dir;
+  const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
   json scene = json_of(source_root() / "examples" / "scenes" / "servo_column.json");
   scene["duration"] = 1000.0;  // far longer than the test waits
   scene["output"] = {{"interval", 0.05}};
-  std::ofstream(dir.path / "long.json") << scene.dump(1);
-  const fs::path out = dir.path / "out";
-  const pid_t pid = start_sbfdem("run " + q(dir.path / "long.json") + " --out " + q(out) + " --checkpoint-interval 1000",
-                                 dir.path / "log.txt");
+  std::ofstream(dir.path() / "long.json") << scene.dump(1);
+  const fs::path out = dir.path() / "out";
+  const pid_t pid = start_sbfdem("run " + q(dir.path() / "long.json") + " --out " + q(out) + " --checkpoint-interval 1000",
+                                 dir.path() / "log.txt");
   REQUIRE(wait_for_file(out / "walls.csv", pid));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGTERM);
   CHECK(wait_status(pid) == 128 + SIGTERM);
-  const std::string log = text_of(dir.path / "log.txt");
+  const std::string log = text_of(dir.path() / "log.txt");
   INFO(log);
   CHECK(log.find("stopped by SIGTERM after step") != std::string::npos);
   CHECK(log.find("resume with: sbfdem run") != std::string::npos);
@@ -143,20 +129,20 @@ TEST_CASE("run: SIGTERM ends the run after its step with a checkpoint and says h
 }
 
 TEST_CASE("biaxial --resume: stopped by SIGTERM, continued to the same series, frames and state hash") {
-  const scratch_dir dir;
-  std::ofstream(dir.path / "short.json") << short_biaxial().dump(1);
-  const fs::path whole = dir.path / "whole", stopped = dir.path / "stopped";
-  cli_result r = sbfdem("biaxial " + q(dir.path / "short.json") + " --out " + q(whole) + " --quiet");
+  const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
+  std::ofstream(dir.path() / "short.json") << short_biaxial().dump(1);
+  const fs::path whole = dir.path() / "whole", stopped = dir.path() / "stopped";
+  cli_result r = cli("biaxial " + q(dir.path() / "short.json") + " --out " + q(whole) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  const pid_t pid = start_sbfdem("biaxial " + q(dir.path / "short.json") + " --out " + q(stopped) +
+  const pid_t pid = start_sbfdem("biaxial " + q(dir.path() / "short.json") + " --out " + q(stopped) +
                                      " --quiet --checkpoint-every 300",
-                                 dir.path / "log.txt");
+                                 dir.path() / "log.txt");
   const bool checkpointed = wait_for_file(stopped / "checkpoint.sbfck", pid);
   if (checkpointed) {
     kill(pid, SIGTERM);
     const int status = wait_status(pid);
-    const std::string log = text_of(dir.path / "log.txt");
+    const std::string log = text_of(dir.path() / "log.txt");
     INFO(log);
     if (status != 0) {  // stopped before its end (else it had finished: still resumable from the checkpoint)
       CHECK(status == 128 + SIGTERM);
@@ -165,7 +151,7 @@ TEST_CASE("biaxial --resume: stopped by SIGTERM, continued to the same series, f
     }
   }
   REQUIRE(fs::exists(stopped / "checkpoint.sbfck"));
-  r = sbfdem("biaxial --resume " + q(stopped) + " --quiet");
+  r = cli("biaxial --resume " + q(stopped) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK(json_of(whole / "summary.json").at("state_hash") == json_of(stopped / "summary.json").at("state_hash"));
@@ -174,48 +160,48 @@ TEST_CASE("biaxial --resume: stopped by SIGTERM, continued to the same series, f
     CHECK(text_of(whole / f) == text_of(stopped / f));
   }
   // A configuration together with --resume, or a parametric study with checkpoints, is refused.
-  r = sbfdem("biaxial " + q(dir.path / "short.json") + " --resume " + q(stopped));
+  r = cli("biaxial " + q(dir.path() / "short.json") + " --resume " + q(stopped));
   CHECK(r.status == 1);
   CHECK(r.output.find("give no CONFIG.json") != std::string::npos);
-  r = sbfdem("biaxial " + q(dir.path / "short.json") + " --checkpoint-every 0");
+  r = cli("biaxial " + q(dir.path() / "short.json") + " --checkpoint-every 0");
   CHECK(r.status == 1);
   CHECK(r.output.find("--checkpoint-every: expected a whole number of steps >= 1, got '0'") != std::string::npos);
 }
 
 TEST_CASE("a full disk (/dev/full) ends the run with status 1 naming the file") {
   if (!fs::exists("/dev/full")) return;
-  const scratch_dir dir;
+  const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
   const fs::path scene = source_root() / "examples" / "scenes" / "servo_column.json";
-  const fs::path out = dir.path / "run";
+  const fs::path out = dir.path() / "run";
   fs::create_directories(out);
   fs::create_symlink("/dev/full", out / "walls.csv");
-  cli_result r = sbfdem("run " + q(scene) + " --out " + q(out));
+  cli_result r = cli("run " + q(scene) + " --out " + q(out));
   CHECK(r.status == 1);
   CHECK(r.output.find("failed writing '" + (out / "walls.csv").string() + "'") != std::string::npos);
 
-  std::ofstream(dir.path / "short.json") << short_biaxial().dump(1);
-  const fs::path bx = dir.path / "biaxial";
+  std::ofstream(dir.path() / "short.json") << short_biaxial().dump(1);
+  const fs::path bx = dir.path() / "biaxial";
   fs::create_directories(bx);
   fs::create_symlink("/dev/full", bx / "series.csv");
-  r = sbfdem("biaxial " + q(dir.path / "short.json") + " --out " + q(bx) + " --quiet");
+  r = cli("biaxial " + q(dir.path() / "short.json") + " --out " + q(bx) + " --quiet");
   CHECK(r.status == 1);
   CHECK(r.output.find("failed writing '" + (bx / "series.csv").string() + "'") != std::string::npos);
 }
 
 TEST_CASE("crush --resume: continued from its last checkpoint to the same curve, fragments and state hash") {
-  const scratch_dir dir;
+  const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
   const fs::path config = source_root() / "tests" / "regression" / "crush_short.json";
-  const fs::path whole = dir.path / "whole", stopped = dir.path / "stopped";
-  cli_result r = sbfdem("crush " + q(config) + " --out " + q(whole) + " --quiet");
+  const fs::path whole = dir.path() / "whole", stopped = dir.path() / "stopped";
+  cli_result r = cli("crush " + q(config) + " --out " + q(whole) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   // Checkpoints every 100 000 steps of the 155 471; the run ends, and is then resumed from its last
   // checkpoint (before the last splits, near step 114 000) as if it had been killed after it: the
   // rows written since are cut off and written again.
-  r = sbfdem("crush " + q(config) + " --out " + q(stopped) + " --quiet --checkpoint-every 100000");
+  r = cli("crush " + q(config) + " --out " + q(stopped) + " --quiet --checkpoint-every 100000");
   REQUIRE(r.status == 0);
   REQUIRE(fs::exists(stopped / "checkpoint.sbfck"));
-  r = sbfdem("crush --resume " + q(stopped) + " --quiet");
+  r = cli("crush --resume " + q(stopped) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
   const json a = json_of(whole / "summary.json"), b = json_of(stopped / "summary.json");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 #include "sbfdem/testing/dense_packing.hpp"
@@ -289,6 +290,33 @@ TEST_CASE("walls: prescribed velocity, reported force equals the contact forces,
   CHECK(sim.grain(on).position.y() > 0.49);
 }
 
+TEST_CASE("a wall moved or turned between steps finds every grain it reaches (its candidates follow it)") {
+  sbfdem::simulation_params<> p = soft_params();
+  p.gravity = vec2::Zero();
+  sbfdem::simulation sim(p);
+  // Ten unit squares in a row, bottoms at y = -0.5; the skin is 0.1 x 0.707 m.
+  for (int i = 0; i < 10; ++i) sim.add_grain(rectangle({1.5 * i, 0.0}, 0.5, 0.5), 1000.0);
+  const auto floor = sim.add_half_plane({0, -0.6}, {1, -0.6});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 0);
+  // Turned about a by 0.02 rad: b moves 0.02 m (under half the skin), but far along the wall the
+  // face rises above y = -0.5 for x > 5 m: grains 4 to 9 are reached, grain 3 just touches.
+  sim.set_wall_position(floor, {0, -0.6}, {1, -0.58});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 6);
+  // Moved 0.5 m up at once, far beyond the skin: every grain.
+  sim.set_wall_position(floor, {0, -0.1}, {1, -0.1});
+  sim.update_forces();
+  CHECK(sim.wall(floor).contacts == 10);
+  // And at speed: 3 skins in one step.
+  sim.set_wall_position(floor, {0, -0.7}, {1, -0.7});
+  const double skin = 0.1 * std::sqrt(0.5), dt = 2e-4;
+  sim.set_wall_velocity(floor, vec2(0, 3 * skin / dt));
+  sim.step();  // the face at -0.7 + 3 skins = -0.488: into every grain at once
+  CHECK(sim.wall(floor).a.y() == rel(-0.7 + 3 * skin, 1e-12));
+  CHECK(sim.wall(floor).contacts == 10);
+}
+
 namespace {
 struct quiet_traits : sbfdem::default_traits<> {
   using damping = dem::local_damping;
@@ -435,20 +463,9 @@ TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {
 // benchmark) blows up. The other packings are stable well above 1.5x (the estimate is conservative
 // for them: benchmarks/RESULTS.md), so only this one can show the blow-up.
 namespace {
-#if defined(__SANITIZE_ADDRESS__)
-#define SBFDEM_TEST_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SBFDEM_TEST_SANITIZED 1
-#endif
-#endif
-#ifdef SBFDEM_TEST_SANITIZED
 // ASan + UBSan at -O1 ran 1e4 steps of the three packings in 54 s of CPU (about 50x Release per
 // step): 3000 there (the hexagons at 1.5x blow up within 2000 steps), 1e5 in Release.
-constexpr std::size_t stability_steps = 3000;
-#else
-constexpr std::size_t stability_steps = 100000;
-#endif
+constexpr std::size_t stability_steps = sbfdem_test::sanitized ? 3000 : 100000;
 
 struct stability_traits : sbfdem::default_traits<> {
   using damping = dem::viscous_and_local_damping;

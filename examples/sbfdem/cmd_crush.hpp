@@ -12,6 +12,7 @@
 #include "experiment_checkpoint.hpp"
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
 
@@ -71,9 +72,10 @@ inline int run_crush_command(int argc, char** argv) {
   std::shared_ptr<io::progress_bar> bar;
   auto progress = progress_for(o, bar);
   const std::optional<experiments::crush_result> result =
-      c.breakage.enabled ? detail::run_crush_test<experiments::breakable_crush_traits>(
-                               c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress, o)
-                         : detail::run_crush_test<experiments::crush_traits>(c.test, no_breakage{}, progress, o);
+      c.breakage.enabled
+          ? detail::run_crush_test<with_threads<experiments::breakable_crush_traits>>(
+                c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress, o)
+          : detail::run_crush_test<with_threads<experiments::crush_traits>>(c.test, no_breakage{}, progress, o);
   bar->finish();
   if (!result) return stopped_status();
   const experiments::crush_result& r = *result;
@@ -93,6 +95,7 @@ inline int run_crush_command(int argc, char** argv) {
               {"breakage", breakage_counts_json(r.breakage_counts)}, {"fragments", r.fragments},
               {"fragment_sizes", sizes}, {"grain_area_initial_m2", r.area_initial},
               {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"seconds", r.seconds},
+              {"threads", threads_in_use()},
               {"seconds_by_work", {{"dem", r.work.dem}, {"stress_checks", r.work.stress_checks},
                                    {"breakage", r.work.breakage}, {"output", r.work.output}, {"other", r.work.other}}},
               {"state_hash", hex_hash(r.state_hash)},

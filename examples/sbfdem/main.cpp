@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "threads_option.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/reproducible.hpp"
 #include "sbfdem/version.hpp"
@@ -23,7 +24,7 @@ struct command {
 
 // One row per subcommand (add yours here).
 const command commands[] = {
-    {"run", "run SCENE.json [--out DIR] [--check] [--checkpoint-every N | --checkpoint-interval S] [--resume FILE]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
+    {"run", "run SCENE.json [--out DIR] [--check] [--print-default-config] [--print-fields] [--checkpoint-every N | --checkpoint-interval S] [--resume FILE]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
     {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem_cli::biaxial_command},
     {"element", "element [--check] [--print-default-config] [--print-fields] < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element_command},
     {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
@@ -37,7 +38,10 @@ void print_help(std::ostream& out) {
   for (const command& c : commands) {
     if (c.name) out << "  " << c.usage << "\n      " << c.summary << "\n";
   }
-  out << "  --help, -h\n      this text\n  --version\n      the library version\n"
+  out << "  --help, -h\n      this text\n  --version\n      the library version\n\n"
+         "options of every command:\n"
+         "  --threads N\n      threads of the simulation (default: one per core, or OMP_NUM_THREADS); "
+         "the results are the same for any N\n"
          "\nrun, biaxial and crush write DIR/checkpoint.sbfck with --checkpoint-every N or --checkpoint-interval S,\n"
          "and on SIGINT/SIGTERM, where they stop after the current step and print the command that resumes them\n"
          "(--resume; README: Checkpoints and resuming).\n";
@@ -63,7 +67,9 @@ int main(int argc, char** argv) {
   for (const command& c : commands) {
     if (!c.name || name != c.name) continue;
     try {
-      return c.run(argc - 1, argv + 1);
+      int args = argc - 1;
+      sbfdem::cli::take_threads_option(args, argv + 1);
+      return c.run(args, argv + 1);
     } catch (const std::exception& e) {
       std::cerr << "sbfdem " << name << ": " << e.what() << "\n";
       return 1;

@@ -390,6 +390,14 @@ std::vector<unsigned char> encode_state(const State& s) {
     w.u64(h.key);
     put_history(w, h.history);
   });
+  w.list(s.pairs.wall_candidates, [&](std::uint32_t i) { w.u32(i); });
+  w.list(s.pairs.wall_candidate_begin, [&](std::size_t k) { w.u64(k); });
+  w.list(s.pairs.wall_poses, [&](const auto& p) {
+    put_point(w, p.a);
+    put_point(w, p.b);
+    put_point(w, p.normal);
+    w.real(p.reach);
+  });
   w.real(s.pairs.skin);
   w.boolean(s.pairs.stale);
   w.list(s.contacts, [&](const dem::contact<S>& c) { put_contact(w, c); });
@@ -429,6 +437,17 @@ State decode_state(const std::vector<unsigned char>& bytes, const std::string& s
     h.key = r.u64();
     h.history = get_history<S>(r);
     return h;
+  });
+  s.pairs.wall_candidates = r.template list<std::uint32_t>(4, [&] { return r.u32(); });
+  s.pairs.wall_candidate_begin = r.template list<std::size_t>(8, [&] { return static_cast<std::size_t>(r.u64()); });
+  using wall_pose = typename decltype(pairs_type::wall_poses)::value_type;
+  s.pairs.wall_poses = r.template list<wall_pose>(7 * sizeof(S), [&] {
+    wall_pose p;
+    p.a = get_point<S>(r);
+    p.b = get_point<S>(r);
+    p.normal = get_point<S>(r);
+    p.reach = r.real<S>();
+    return p;
   });
   s.pairs.skin = r.real<S>();
   s.pairs.stale = r.boolean();
