@@ -10,8 +10,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
 #include "sbfdem/dem/grain.hpp"
@@ -40,6 +42,54 @@ class pair_list {
     std::uint32_t wall = 0, grain = 0;
     history_type history{};
   };
+
+  // A touching grain–wall pair's history, by key, kept from one step to the next.
+  struct keyed_history {
+    std::uint64_t key = 0;
+    history_type history{};
+  };
+  // A wall's pose at the rebuild, and the farthest grain centre from its ends then.
+  struct wall_pose {
+    point2<S> a, b, normal;
+    S reach = 0;
+  };
+  // What a checkpoint keeps (io/checkpoint.hpp): the candidate pairs with their histories, the
+  // touching wall histories, the walls' candidates and poses of the last rebuild (a resumed run
+  // rebuilds when the original did), the skin and whether a rebuild is due. The rest is per-step
+  // scratch.
+  struct state {
+    std::vector<grain_pair> grain_pairs;
+    std::vector<keyed_history> wall_histories;
+    std::vector<std::uint32_t> wall_candidates;            // wall k's: [candidate_begin[k], candidate_begin[k + 1])
+    std::vector<std::size_t> wall_candidate_begin{0};
+    std::vector<wall_pose> wall_poses;                     // one per wall of the rebuild
+    S skin = 0;
+    bool stale = true;
+  };
+  state save() const {
+    return {pairs_, touching_walls_, candidates_of_walls_, candidate_begin_, wall_poses_, skin_, stale_};
+  }
+  // Replaces the list by `s`, whose dense indices refer to a store of `grains` grains; throws
+  // invalid_parameter, leaving the list unchanged, when `s` is inconsistent.
+  void restore(state s, std::size_t grains) {
+    for (const grain_pair& p : s.grain_pairs)
+      if (p.first >= grains || p.second >= grains)
+        throw invalid_parameter("pair list state: a pair refers to grain index " +
+                                std::to_string(std::max(p.first, p.second)) + " of " + std::to_string(grains));
+    if (!std::is_sorted(s.grain_pairs.begin(), s.grain_pairs.end(), by_key<grain_pair>) ||
+        !std::is_sorted(s.wall_histories.begin(), s.wall_histories.end(), by_key<keyed_history>))
+      throw invalid_parameter("pair list state: pairs not sorted by key");
+    check_wall_candidates(s, grains);
+    pairs_ = std::move(s.grain_pairs);
+    touching_walls_ = std::move(s.wall_histories);
+    candidates_of_walls_ = std::move(s.wall_candidates);
+    candidate_begin_ = std::move(s.wall_candidate_begin);
+    wall_poses_ = std::move(s.wall_poses);
+    skin_ = s.skin;
+    stale_ = s.stale;
+    wall_pairs_.clear();
+    wall_begin_.assign(1, 0);
+  }
 
   // Grains were added or removed: the next update rebuilds.
   void invalidate() noexcept { stale_ = true; }
@@ -156,11 +206,6 @@ class pair_list {
   }
 
  private:
-  struct keyed_history {
-    std::uint64_t key = 0;
-    history_type history{};
-  };
-
   static std::uint64_t pair_key(grain_id a, grain_id b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
   }
@@ -170,6 +215,19 @@ class pair_list {
   template <class T>
   static bool by_key(const T& a, const T& b) {
     return a.key < b.key;
+  }
+
+  // Refuses wall candidates that are not ranges of grain indices, one per wall pose.
+  static void check_wall_candidates(const state& s, std::size_t grains) {
+    const std::vector<std::size_t>& b = s.wall_candidate_begin;
+    if (b.size() != s.wall_poses.size() + 1 || b.front() != 0 || b.back() != s.wall_candidates.size() ||
+        !std::is_sorted(b.begin(), b.end()))
+      throw invalid_parameter("pair list state: wall candidate ranges do not match the " +
+                              std::to_string(s.wall_poses.size()) + " walls of the rebuild");
+    for (const std::uint32_t i : s.wall_candidates)
+      if (i >= grains)
+        throw invalid_parameter("pair list state: a wall candidate refers to grain index " + std::to_string(i) +
+                                " of " + std::to_string(grains));
   }
 
   // Whether a circle reaches within `margin` of the wall's solid.
@@ -228,11 +286,6 @@ class pair_list {
   std::vector<grain_pair> pairs_, buffer_;  // buffers swap
   std::vector<wall_pair> wall_pairs_;
   std::vector<std::size_t> wall_begin_;
-  // A wall's pose at the rebuild, and the farthest grain centre from its ends then.
-  struct wall_pose {
-    point2<S> a, b, normal;
-    S reach = 0;
-  };
   std::vector<wall_pose> wall_poses_;
   std::vector<std::uint32_t> candidates_of_walls_;  // wall k's: [candidate_begin_[k], candidate_begin_[k + 1])
   std::vector<std::size_t> candidate_begin_{0};
