@@ -66,6 +66,9 @@ crush_traits::breakage_model crush_model() {
   mp.guards.min_size = 0.003;
   mp.check_interval = 3;  // the check counter is state too
   mp.on_unstable_fragments = b::time_step_rule::reduce_time_step;
+  // The checkpoint is under test, not the stress: one linear element per edge keeps the S-element
+  // builds cheap (the resolved default made this file 20x slower).
+  mp.discretisation = b::grain_discretisation::uniform();
   return crush_traits::breakage_model(b::tensile_at_centre<double>{2e3, {0.01, 3.0, true, 5}}, {}, mp);
 }
 
@@ -325,6 +328,7 @@ ex::biaxial_params short_biaxial(const std::string& directory) {
 ex::breakable_biaxial_traits::breakage_model short_model() {
   ex::breakage_settings b;
   b.check_interval = 10;
+  b.discretisation = sbfdem::breakage::grain_discretisation::rule::uniform;  // as crush_model()
   return ex::make_breakage_model(b, ex::biaxial_params{}.size_cut);
 }
 

@@ -63,10 +63,12 @@ bool wait_for_file(const fs::path& file, pid_t pid) {
   return fs::exists(file);
 }
 
-// tests/regression/biaxial_short.json sheared to 1.5 %.
+// tests/regression/biaxial_short.json sheared to 1.5 %, with one linear element per edge (the
+// checkpoint is under test, not the stress; the resolved default costs 25x the CPU here).
 json short_biaxial() {
   json c = json_of(source_root() / "tests" / "regression" / "biaxial_short.json");
   c["biaxial"]["target_axial_strain"] = 0.015;
+  c["breakage"]["discretisation"] = "uniform";
   return c;
 }
 
