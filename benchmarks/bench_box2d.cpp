@@ -52,8 +52,7 @@ box2d_pile& settled(std::size_t n) {
     def.position.Set(float(c.x()), float(c.y()));
     b2Body* body = p.world->CreateBody(&def);
     b2Vec2 local[b2_maxPolygonVertices];
-    for (std::size_t k = 0; k < g.size(); ++k)
-      local[k].Set(float(g[k].x() - c.x()), float(g[k].y() - c.y()));
+    for (std::size_t k = 0; k < g.size(); ++k) local[k].Set(float(g[k].x() - c.x()), float(g[k].y() - c.y()));
     b2PolygonShape shape;
     shape.Set(local, int(g.size()));
     b2FixtureDef fixture;
@@ -66,9 +65,7 @@ box2d_pile& settled(std::size_t n) {
   return p;
 }
 
-std::size_t steps_for(std::size_t n) {
-  return n <= 100 ? 1000 : n <= 1000 ? 200 : n <= 10000 ? 40 : 10;
-}
+std::size_t steps_for(std::size_t n) { return n <= 100 ? 1000 : n <= 1000 ? 200 : n <= 10000 ? 40 : 10; }
 
 void step(benchmark::State& state, std::size_t n) {
   box2d_pile& p = settled(n);
@@ -77,8 +74,7 @@ void step(benchmark::State& state, std::size_t n) {
   state.counters["grains"] = double(n);
   state.counters["contacts"] = double(p.touching());
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
-  state.counters["grain_steps_per_s"] =
-      benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
+  state.counters["grain_steps_per_s"] = benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
   state.counters["dt"] = time_step;
 }
 

@@ -186,12 +186,18 @@ void crushing_by_stage() {
   const stage_clock& d = sim.profiler();
   const stage_clock& s = sim.breakage().profiler();
   const auto& st = sim.breakage().stats();
-  const char* names[] = {"DEM broad phase", "DEM grain contacts", "DEM wall contacts", "DEM integration",
-                         "stress: contact gather", "stress: S-element builds", "stress: loads + solve + criterion",
+  const char* names[] = {"DEM broad phase",
+                         "DEM grain contacts",
+                         "DEM wall contacts",
+                         "DEM integration",
+                         "stress: contact gather",
+                         "stress: S-element builds",
+                         "stress: loads + solve + criterion",
                          "split (fragments + replace)"};
   double listed = 0;
-  std::printf("\ncrushing run: 4800 steps, %llu events, %llu S-elements, %llu stress evaluations, %zu grains at the end\n",
-              st.events, st.elements_built, st.stress_evaluations, sim.grain_count());
+  std::printf(
+      "\ncrushing run: 4800 steps, %llu events, %llu S-elements, %llu stress evaluations, %zu grains at the end\n",
+      st.events, st.elements_built, st.stress_evaluations, sim.grain_count());
   std::printf("| stage | s | share |\n|---|---|---|\n");
   for (std::size_t i = 0; i < 8; ++i) {
     const double v = i < 4 ? d.seconds[i] : s.seconds[i];

@@ -103,8 +103,7 @@ void element_rebuild(benchmark::State& state) {
   const bench::pile pile = bench::make_pile(1);
   std::vector<vec2> v;
   for (const vec2& p : pile.grains[0]) v.push_back(0.02 * p);
-  const sbfdem::geometry::polygon shape =
-      sbfdem::grain_at_rest(sbfdem::geometry::polygon(v), pile.density).body_shape;
+  const sbfdem::geometry::polygon shape = sbfdem::grain_at_rest(sbfdem::geometry::polygon(v), pile.density).body_shape;
   const sbfdem::sbfem::material m{70e9, 0.25, pile.density, sbfdem::sbfem::plane::stress};
   // 0: the breakage model's default discretisation; 1: corner-graded cubic elements.
   const sbfdem::breakage::grain_discretisation d = state.range(0) == 0

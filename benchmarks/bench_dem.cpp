@@ -76,8 +76,7 @@ pile_simulation& settled(std::size_t n) {
   if (sim) return *sim;
   const bench::pile p = bench::make_pile(n);
   sim = std::make_unique<pile_simulation>(pile_params());
-  for (const std::vector<vec2>& g : p.grains)
-    sim->add_grain(sbfdem::geometry::polygon(g), p.density);
+  for (const std::vector<vec2>& g : p.grains) sim->add_grain(sbfdem::geometry::polygon(g), p.density);
   sim->add_half_plane(vec2(0, 0), vec2(1, 0));
   sim->add_half_plane(vec2(0, 1), vec2(0, 0));
   sim->add_half_plane(vec2(p.width, 0), vec2(p.width, 1));
@@ -90,9 +89,7 @@ pile_simulation& settled(std::size_t n) {
 }
 
 // Steps per measured repetition: a few seconds at most per N.
-std::size_t steps_for(std::size_t n) {
-  return n <= 100 ? 4000 : n <= 1000 ? 1000 : n <= 10000 ? 200 : 40;
-}
+std::size_t steps_for(std::size_t n) { return n <= 100 ? 4000 : n <= 1000 ? 1000 : n <= 10000 ? 200 : 40; }
 
 void step(benchmark::State& state, std::size_t n) {
   pile_simulation& sim = settled(n);
@@ -108,8 +105,7 @@ void step(benchmark::State& state, std::size_t n) {
   state.counters["rebuilds_per_step"] =
       double(sim.stats().broad_phase_rebuilds - rebuilds0) / double(sim.stats().steps - steps0);
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
-  state.counters["grain_steps_per_s"] =
-      benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
+  state.counters["grain_steps_per_s"] = benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
   state.counters["contacts_per_s"] = benchmark::Counter(contacts, benchmark::Counter::kIsRate);
   state.counters["dt"] = sim.params().time_step;
 }
@@ -138,8 +134,7 @@ void step_stages(benchmark::State& state, std::size_t n) {
   }
   clock.enabled = false;
   const double per_step = 1e6 / double(state.iterations());
-  const char* names[] = {"broad_phase_us", "grain_contacts_us", "wall_contacts_us",
-                         "integration_us"};
+  const char* names[] = {"broad_phase_us", "grain_contacts_us", "wall_contacts_us", "integration_us"};
   double staged = 0;
   for (std::size_t s = 0; s < stage_clock::count; ++s) {
     state.counters[names[s]] = clock.seconds[s] * per_step;
@@ -206,11 +201,9 @@ void narrow_phase(benchmark::State& state, std::size_t n) {
       dem::overlap<double> ov;
       if (!dem::overlap_polygons(s.views[p.first], s.views[p.second], s.scratch, ov)) continue;
       if constexpr (Forces) {
-        const dem::normal_response<double> r =
-            law.grain_grain(ov, s.views[p.first], s.views[p.second]);
+        const dem::normal_response<double> r = law.grain_grain(ov, s.views[p.first], s.views[p.second]);
         const vec2 normal = r.force.normalized();
-        const dem::tangential_response<double> t =
-            friction.apply(springs[k], normal, vec2(1e-9, 0), r.force.norm());
+        const dem::tangential_response<double> t = friction.apply(springs[k], normal, vec2(1e-9, 0), r.force.norm());
         benchmark::DoNotOptimize(t.force.data());
       }
       benchmark::DoNotOptimize(ov.area);
@@ -226,29 +219,26 @@ void stage_clip_only(benchmark::State& state, std::size_t n) {
     for (const dem::index_pair& p : s.candidates) {
       const dem::polygon_view<double>&a = s.views[p.first], &b = s.views[p.second];
       if (!dem::overlaps(a.box, b.box)) continue;
-      benchmark::DoNotOptimize(sbfdem::geometry::intersection_ring(
-          a.vertices, a.size, b.vertices, b.size, s.scratch.ring0.data(), s.scratch.ring1.data(),
-          s.scratch.ring0.size()));
+      benchmark::DoNotOptimize(sbfdem::geometry::intersection_ring(a.vertices, a.size, b.vertices, b.size,
+                                                                   s.scratch.ring0.data(), s.scratch.ring1.data(),
+                                                                   s.scratch.ring0.size()));
     }
   s.report(state);
 }
 void stage_narrow_phase(benchmark::State& state, std::size_t n) { narrow_phase<false>(state, n); }
-void stage_narrow_and_forces(benchmark::State& state, std::size_t n) {
-  narrow_phase<true>(state, n);
-}
+void stage_narrow_and_forces(benchmark::State& state, std::size_t n) { narrow_phase<true>(state, n); }
 
 }  // namespace
 
 // Registered by hand: the iteration count (steps) differs per N.
 int main(int argc, char** argv) {
   using fn = void (*)(benchmark::State&, std::size_t);
-  const std::pair<const char*, fn> benches[] = {
-      {"step", step},
-      {"step_stages", step_stages},
-      {"stage_broad_phase", stage_broad_phase},
-      {"stage_clip_only", stage_clip_only},
-      {"stage_narrow_phase", stage_narrow_phase},
-      {"stage_narrow_and_forces", stage_narrow_and_forces}};
+  const std::pair<const char*, fn> benches[] = {{"step", step},
+                                                {"step_stages", step_stages},
+                                                {"stage_broad_phase", stage_broad_phase},
+                                                {"stage_clip_only", stage_clip_only},
+                                                {"stage_narrow_phase", stage_narrow_phase},
+                                                {"stage_narrow_and_forces", stage_narrow_and_forces}};
   for (const auto& [name, f] : benches)
     for (std::size_t n : {100, 1000, 10000, 100000})
       benchmark::RegisterBenchmark((std::string(name) + "/" + std::to_string(n)).c_str(), f, n)

@@ -78,8 +78,9 @@ std::vector<polygon_case> polygons() {
   // Fragment-like shapes: a slender obtuse triangle (loaded on its long edge) and a hexagon cut off-centre.
   out.push_back({"slender-triangle", sbfdem::geometry::polygon({{0, 0}, {3, 0}, {0.5, 1}})});
   const sbfdem::geometry::polygon hex = sbfdem::testing::regular_polygon<double>(6, 1.0, pi / 2);
-  out.push_back({"hexagon-piece",
-                 sbfdem::geometry::split(hex, sbfdem::geometry::line<double>{{0.2, 0}, {std::cos(1.2), std::sin(1.2)}}).left});
+  out.push_back(
+      {"hexagon-piece",
+       sbfdem::geometry::split(hex, sbfdem::geometry::line<double>{{0.2, 0}, {std::cos(1.2), std::sin(1.2)}}).left});
   return out;
 }
 
@@ -219,7 +220,8 @@ std::vector<std::array<voigt3<double>, 4>> references(const std::vector<polygon_
     for (int k = 0; k < 4; ++k) {
       const load_pair l = loads_at(polys[i].poly, k);
       const voigt3<double> sa = centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 0)), l, f);
-      ref[i][static_cast<std::size_t>(k)] = centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 1)), l, f);
+      ref[i][static_cast<std::size_t>(k)] =
+          centre_stress(build(polys[i].poly, reference_disc(polys[i].poly, l, 1)), l, f);
       unc[i][static_cast<std::size_t>(k)] = rel(sa, ref[i][static_cast<std::size_t>(k)]);
     }
   }
@@ -253,9 +255,12 @@ int main(int argc, char** argv) {
   std::string dir = "benchmarks/results", only, cache;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--only" && a + 1 < argc) only = argv[++a];
-    else if (arg == "--reference-cache" && a + 1 < argc) cache = argv[++a];
-    else dir = arg;
+    if (arg == "--only" && a + 1 < argc)
+      only = argv[++a];
+    else if (arg == "--reference-cache" && a + 1 < argc)
+      cache = argv[++a];
+    else
+      dir = arg;
   }
   const std::vector<polygon_case> polys = polygons();
   std::vector<option> opts;
@@ -268,15 +273,17 @@ int main(int argc, char** argv) {
   const voigt3<double> r2_square(0.3151628, -0.9625046, 0), r2_hex(0.3282614, -1.0052688, 0),
       r1_16(0.3191625, -0.9579551, 0);
   const std::size_t square = 1, hexagon = 3, sixteen = 13;
-  std::printf("\nworst |A-B|/|B| = %.1e; reference B against docs/reference-values.md: R2 square mid-edge %.1e, "
-              "R2 hexagon vertex %.1e, R1 16-gon vertex %.1e\n",
-              worst_ref, rel(ref[square][0], r2_square), rel(ref[hexagon][3], r2_hex), rel(ref[sixteen][3], r1_16));
+  std::printf(
+      "\nworst |A-B|/|B| = %.1e; reference B against docs/reference-values.md: R2 square mid-edge %.1e, "
+      "R2 hexagon vertex %.1e, R1 16-gon vertex %.1e\n",
+      worst_ref, rel(ref[square][0], r2_square), rel(ref[hexagon][3], r2_hex), rel(ref[sixteen][3], r1_16));
 
   const std::string csv_path = dir + (only.empty() ? "/load_mapping.csv" : "/load_mapping_selected.csv");
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (csv) std::fprintf(csv, "option,polygon,dof,build_us,check_us,err_mid,err_0.3,err_corner5,err_vertex\n");
-  std::printf("\n| option | hexagon DOF | hexagon build [us] | hexagon check [us] | worst mid-edge | worst 0.3 | "
-              "worst 5 %% from corner | worst vertex | worst of all (polygon) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| option | hexagon DOF | hexagon build [us] | hexagon check [us] | worst mid-edge | worst 0.3 | "
+      "worst 5 %% from corner | worst vertex | worst of all (polygon) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const option& o : opts) {
     std::array<double, 4> worst{};
     double worst_all = 0, hex_build = 0, hex_check = 0;
@@ -287,8 +294,10 @@ int main(int argc, char** argv) {
       std::array<double, 4> err{};
       for (int k = 0; k < 4; ++k) {
         const load_pair l = loads_at(poly, k);
-        err[static_cast<std::size_t>(k)] = rel(centre_stress(o.make(poly, l), l, f), ref[i][static_cast<std::size_t>(k)]);
-        worst[static_cast<std::size_t>(k)] = std::max(worst[static_cast<std::size_t>(k)], err[static_cast<std::size_t>(k)]);
+        err[static_cast<std::size_t>(k)] =
+            rel(centre_stress(o.make(poly, l), l, f), ref[i][static_cast<std::size_t>(k)]);
+        worst[static_cast<std::size_t>(k)] =
+            std::max(worst[static_cast<std::size_t>(k)], err[static_cast<std::size_t>(k)]);
         if (err[static_cast<std::size_t>(k)] > worst_all) {
           worst_all = err[static_cast<std::size_t>(k)];
           worst_poly = polys[i].name + ", " + position_names[k];
@@ -296,10 +305,20 @@ int main(int argc, char** argv) {
       }
       const load_pair l = loads_at(poly, 1);
       const b::stress_element e = o.make(poly, l);
-      const double build_s = min_seconds([&] { const b::stress_element x = o.make(poly, l); (void)x; }, 7);
+      const double build_s = min_seconds(
+          [&] {
+            const b::stress_element x = o.make(poly, l);
+            (void)x;
+          },
+          7);
       voigt3<double> sink = voigt3<double>::Zero();
       const int evals = 2000;
-      double check_s = min_seconds([&] { for (int r = 0; r < evals; ++r) sink += centre_stress(e, l, f); }, 7) / evals;
+      double check_s = min_seconds(
+                           [&] {
+                             for (int r = 0; r < evals; ++r) sink += centre_stress(e, l, f);
+                           },
+                           7) /
+                       evals;
       if (o.per_check) check_s += build_s;
       if (!sink.allFinite()) std::printf("non-finite stress\n");
       if (polys[i].name == "6-gon") {
@@ -313,7 +332,8 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("| %s | %d | %.0f | %.3f | %.1e | %.1e | %.1e | %.1e | %.1e (%s) |\n", o.name.c_str(), hex_dof,
-                1e6 * hex_build, 1e6 * hex_check, worst[0], worst[1], worst[2], worst[3], worst_all, worst_poly.c_str());
+                1e6 * hex_build, 1e6 * hex_check, worst[0], worst[1], worst[2], worst[3], worst_all,
+                worst_poly.c_str());
     std::fflush(stdout);
   }
   if (csv) std::fclose(csv);

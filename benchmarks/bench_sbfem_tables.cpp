@@ -18,8 +18,8 @@
 #include "sbfdem/sbfem/sbfem.hpp"
 
 namespace sb = sbfdem::sbfem;
-using sbfdem::vec2;
 using Eigen::VectorXd;
+using sbfdem::vec2;
 
 namespace {
 using sbfdem::pi;
@@ -51,8 +51,11 @@ struct row {
 };
 
 void print(const std::string& title, const std::vector<row>& rows, const std::string& csv) {
-  std::printf("\n%s\n\n| order | elements/edge | boundary DOF | build [ms] | solve [us] | centre-stress error | energy error |\n"
-              "|---|---|---|---|---|---|---|\n", title.c_str());
+  std::printf(
+      "\n%s\n\n| order | elements/edge | boundary DOF | build [ms] | solve [us] | centre-stress error | energy error "
+      "|\n"
+      "|---|---|---|---|---|---|---|\n",
+      title.c_str());
   std::ofstream out(csv);
   out << "order,elements_per_edge,dofs,build_ms,solve_us,centre_stress_error,energy_error\n";
   for (const row& r : rows) {
@@ -98,9 +101,7 @@ struct cantilever {
     return sbfdem::voigt3<double>(-p * (l - x.x()) * x.y() / i, 0.0, p / (2 * i) * (d * d / 4 - x.y() * x.y()));
   }
   // Exact strain energy: W = integral of (sxx^2/E + txy^2/G)/2 = P^2 L^3/(6 E I) + P^2 L 6(1+nu)/(5 E D).
-  double energy() const {
-    return p * p * l * l * l / (6 * e * inertia()) + p * p * l * 6 * (1 + nu) / (5 * e * d);
-  }
+  double energy() const { return p * p * l * l * l / (6 * e * inertia()) + p * p * l * 6 * (1 + nu) / (5 * e * d); }
 };
 
 row beam(int order, int k) {
@@ -121,7 +122,12 @@ row beam(int order, int k) {
     w = 0.5 * u.dot(el.stiffness() * u);
   });
   const sbfdem::voigt3<double> se = cb.sigma(el.scaling_centre());
-  return {order, k, el.dof_count(), 1e3 * tb, 1e6 * ts, (s - se).norm() / se.norm(),
+  return {order,
+          k,
+          el.dof_count(),
+          1e3 * tb,
+          1e6 * ts,
+          (s - se).norm() / se.norm(),
           std::abs(w - cb.energy()) / cb.energy()};
 }
 
@@ -154,8 +160,9 @@ int main(int argc, char** argv) {
   print("Timoshenko cantilever, p-refinement (one element per edge)", bp, dir + "/sbfem_cantilever_p.csv");
 
   // Build time against boundary nodes (regular polygons, one linear element per edge).
-  std::printf("\nBuild time of one S-element (K, M, centre-stress map, K^+) against boundary nodes\n\n"
-              "| nodes | eigen [ms] | schur [ms] | schur / eigen |\n|---|---|---|---|\n");
+  std::printf(
+      "\nBuild time of one S-element (K, M, centre-stress map, K^+) against boundary nodes\n\n"
+      "| nodes | eigen [ms] | schur [ms] | schur / eigen |\n|---|---|---|---|\n");
   std::ofstream out(dir + "/sbfem_build_time.csv");
   out << "nodes,eigen_ms,schur_ms\n";
   std::vector<double> ln, ls, lne, le;
@@ -167,8 +174,7 @@ int main(int argc, char** argv) {
     double te = std::nan("");
     try {
       te = median_time([&] { sb::make_element(p, mat, sb::linear_edges{}, sb::eigen_decomposition{}); });
-    } catch (const sbfdem::numerical_error&) {
-    }
+    } catch (const sbfdem::numerical_error&) {}
     const double tsch = median_time([&] { sb::make_element(p, mat, sb::linear_edges{}, sb::schur_decomposition{}); });
     std::printf("| %d | %.4f | %.4f | %.2f |\n", n, 1e3 * te, 1e3 * tsch, tsch / te);
     out << n << "," << 1e3 * te << "," << 1e3 * tsch << "\n";

@@ -33,8 +33,7 @@ inline pile make_pile(std::size_t n, std::uint64_t seed = 1) {
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t c = k % columns, row = k / columns;
     // Pointed at the top and bottom; odd rows shifted by half a cell.
-    const sbfdem::vec2 centre(w / 2 + w * double(c) + (row % 2 ? w / 2 : 0.0),
-                              r + 1.5 * r * double(row));
+    const sbfdem::vec2 centre(w / 2 + w * double(c) + (row % 2 ? w / 2 : 0.0), r + 1.5 * r * double(row));
     std::vector<sbfdem::vec2> v;
     for (int i = 0; i < 6; ++i) {
       const double a = (2 * i + 1) * sbfdem::pi / 6;

@@ -13,7 +13,11 @@
 #include "sbfdem/dem/narrow_phase.hpp"
 namespace dem = sbfdem::dem;
 using sbfdem::vec2;
-static double cpu() { timespec t{}; clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+static double cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 int main() {
   const bench::pile p = bench::make_pile(10000);
   std::vector<dem::polygon_view<double>> views;
@@ -35,9 +39,13 @@ int main() {
     touching = 0;
     for (const auto& q : pairs) {
       dem::overlap<double> ov;
-      if (dem::overlap_polygons(views[q.first], views[q.second], s, ov, false)) { ++touching; chord += ov.chord.norm(); }
+      if (dem::overlap_polygons(views[q.first], views[q.second], s, ov, false)) {
+        ++touching;
+        chord += ov.chord.norm();
+      }
     }
     best = std::min(best, cpu() - t0);
   }
-  std::printf("pairs %zu touching %zu: best %.1f ns per pair (chord sum %.6g)\n", pairs.size(), touching, 1e9 * best / pairs.size(), chord / 15);
+  std::printf("pairs %zu touching %zu: best %.1f ns per pair (chord sum %.6g)\n", pairs.size(), touching,
+              1e9 * best / pairs.size(), chord / 15);
 }

@@ -14,12 +14,14 @@ int main(int argc, char** argv) {
   p.test.specimen.width = p.test.specimen.height = argc > 1 ? std::atof(argv[1]) : 0.1;
   p.test.specimen.initial_porosity = 0.3;
   p.settle.max_speed = 1.0;
-  const auto model = sbfdem::experiments::make_breakage_model(sbfdem::experiments::breakage_settings{}, p.test.size_cut);
+  const auto model =
+      sbfdem::experiments::make_breakage_model(sbfdem::experiments::breakage_settings{}, p.test.size_cut);
   const oedometer::result r = oedometer::run<sbfdem::experiments::breakable_experiment_traits>(p, model);
   bool ok = r.lateral_strain == 0.0;
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
     const oedometer::stage& s = r.stages[k];
-    std::printf("sigma_v %9.0f Pa  sigma_h %9.0f Pa  K0 %.3f  eps_a %.4f\n", s.sigma_v, s.sigma_h, s.k0, s.axial_strain);
+    std::printf("sigma_v %9.0f Pa  sigma_h %9.0f Pa  K0 %.3f  eps_a %.4f\n", s.sigma_v, s.sigma_h, s.k0,
+                s.axial_strain);
     ok = ok && std::abs(s.sigma_v - p.vertical_stresses[k]) <= p.settle.stress_tolerance * p.vertical_stresses[k] &&
          s.k0 > 0 && s.k0 < 1;
   }

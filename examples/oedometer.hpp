@@ -4,7 +4,7 @@
 // of each stage, sigma_v, sigma_h, K0 = sigma_h / sigma_v and the axial strain, and the particle
 // size distribution (by area) before and after, the lateral strain (exactly 0 when the side walls
 // stay where they were) and the breakage counts.
-// User code: 38 lines (every non-blank, non-comment line of this file; count them with
+// User code: 39 lines (every non-blank, non-comment line of this file; count them with
 //   grep -v '^ *//' examples/oedometer.hpp | grep -cv '^ *$').
 #pragma once
 #include <vector>
@@ -24,13 +24,17 @@ struct params {
   double seating_stress = 100e3;                           // [Pa]
   std::vector<double> vertical_stresses{0.5e6, 1e6, 2e6};  // [Pa]
 };
+// The two result records stay on one line each.
+// clang-format off
 struct stage { double sigma_v, sigma_h, k0, axial_strain; bool settled; };
 struct result { std::vector<stage> stages; ex::grading psd_initial, psd_final; double lateral_strain; sbfdem::breakage::breakage_stats breakage; };
+// clang-format on
 
 template <class Traits>
 result run(const params& p, typename Traits::breakage_model model = {}) {
   const ex::specimen sp = ex::generate_voronoi_specimen(p.test.specimen);
-  ex::rectangular_cell<Traits> cell(ex::host_params<Traits>(p.test.contact), std::move(model), sp.grains, {sp.width, sp.height, p.test.density});
+  ex::rectangular_cell<Traits> cell(ex::host_params<Traits>(p.test.contact), std::move(model), sp.grains,
+                                    {sp.width, sp.height, p.test.density});
   ex::set_time_step(cell.sim(), p.test.time_step_fraction);
   const std::vector<double> sieves = ex::log_sieves(p.test.size_cut, p.test.specimen.target.sizes.back(), 20);
   result r{{}, ex::psd_by_area(cell.samples(), sieves), {}, 0.0, {}};

@@ -57,8 +57,7 @@ TEST_CASE("principal stresses recover a rotated diagonal stress to 1e-14") {
   CHECK(p.sigma1 == doctest::Approx(2.0).epsilon(1e-14));
   CHECK(p.sigma2 == doctest::Approx(-5.0).epsilon(1e-14));
   CHECK(p.theta == doctest::Approx(0.3).epsilon(1e-14));
-  CHECK(p.compression_direction().dot(vec2(-std::sin(0.3), std::cos(0.3))) ==
-        doctest::Approx(1.0).epsilon(1e-15));
+  CHECK(p.compression_direction().dot(vec2(-std::sin(0.3), std::cos(0.3))) == doctest::Approx(1.0).epsilon(1e-15));
 }
 
 TEST_CASE("tensile criterion: value = sigma_1 / sigma_t, plane strain sigma_z can govern") {
@@ -128,8 +127,7 @@ TEST_CASE("octahedral shear: pure shear tau gives tau_oct = tau sqrt(6)/3") {
   // Equal biaxial compression: sigma_z = 0 (plane stress) gives sqrt(2) p / 3, sigma_z = p gives 0.
   CHECK(crit.evaluate(grain_stub(unit_square(), stress(-3e6, -3e6, 0))).value ==
         doctest::Approx(std::sqrt(2.0)).epsilon(1e-14));
-  CHECK(crit.evaluate(grain_stub(unit_square(), stress(-3e6, -3e6, 0), 0, std::optional<double>(-3e6))).value <
-        1e-15);
+  CHECK(crit.evaluate(grain_stub(unit_square(), stress(-3e6, -3e6, 0), 0, std::optional<double>(-3e6))).value < 1e-15);
 }
 
 TEST_CASE("Hoek–Brown shear angle: pi/4 - phi_i/2 from the envelope's slope at the failure state") {
@@ -284,7 +282,8 @@ TEST_CASE("fragments: areas sum to the parent's, guards refuse what they should"
   comminution.min_size = 2.1;  // d_eq of the 32-gon is about 1.99
   CHECK(b::make_fragments(disc, g::line<double>{vec2(0, 0), vec2(0, 1)}, comminution).status ==
         b::fragment_status::below_comminution_limit);
-  CHECK(b::make_fragments(disc, g::line<double>{vec2(0.99, 0), vec2(0, 1)}, guards).status == b::fragment_status::sliver);
+  CHECK(b::make_fragments(disc, g::line<double>{vec2(0.99, 0), vec2(0, 1)}, guards).status ==
+        b::fragment_status::sliver);
   CHECK(b::make_fragments(disc, g::line<double>{vec2(2, 0), vec2(0, 1)}, guards).status == b::fragment_status::misses);
   // A cut a hair (1e-9) off a square's corner snaps onto it: no edge of length 1e-9 appears.
   const g::polygon sq = unit_square();
@@ -294,7 +293,8 @@ TEST_CASE("fragments: areas sum to the parent's, guards refuse what they should"
   CHECK(diag.children[1].size() == 3);
   b::fragment_guards<double> sharp = guards;
   sharp.min_angle = 50 * pi / 180;  // the diagonal cut makes 45° corners
-  CHECK(b::make_fragments(sq, g::line<double>{vec2(0, 0), vec2(1, 1)}, sharp).status == b::fragment_status::sharp_angle);
+  CHECK(b::make_fragments(sq, g::line<double>{vec2(0, 0), vec2(1, 1)}, sharp).status ==
+        b::fragment_status::sharp_angle);
   b::fragment_guards<double> edge = guards;
   edge.min_edge_length = 0.6;
   CHECK(b::make_fragments(sq, g::line<double>{vec2(0, 0), vec2(0, 1)}, edge).status == b::fragment_status::short_edge);
@@ -337,7 +337,7 @@ TEST_CASE("sampled tensile criterion: the most stressed sample decides, and wher
   CHECK(d.value == doctest::Approx(1.5).epsilon(1e-15));
   CHECK(d.point == vec2(0.2, 0.1));
   CHECK(d.stress.theta == doctest::Approx(pi / 2).epsilon(1e-15));  // sigma_1 along y there
-  grain.samples.clear();  // without samples it is the centre criterion
+  grain.samples.clear();                                            // without samples it is the centre criterion
   CHECK(b::tensile_sampled<double>{2e6}.evaluate(grain).value == doctest::Approx(0.5).epsilon(1e-15));
 }
 

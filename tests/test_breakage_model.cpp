@@ -39,8 +39,9 @@ struct breakage_traits : sbfdem::default_traits<> {
 // polygon's own S-element with the breakage model's default discretisation (the "centre-stress factor"
 // the prediction uses).
 sbfdem::voigt3<double> centre_stress_per_unit_load(const g::polygon& p, const vec2& top, const vec2& bottom) {
-  const b::stress_element e = b::make_stress_element(b::make_grain_element(
-      p, sbfdem::sbfem::material{70e9, 0.25, 2650, sbfdem::sbfem::plane::stress}, b::default_model_params().discretisation));
+  const b::stress_element e = b::make_stress_element(
+      b::make_grain_element(p, sbfdem::sbfem::material{70e9, 0.25, 2650, sbfdem::sbfem::plane::stress},
+                            b::default_model_params().discretisation));
   const vec2 c = g::centroid(p);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(e.element.dof_count());
   b::add_point_load(e.element.mesh(), top - c, vec2(0, -1), f, 0);
@@ -70,14 +71,14 @@ TEST_CASE("Brazilian 32-gon between platens breaks at the predicted load along t
   const double r = 0.01, st = 1e6;
   const g::polygon disc = sbfdem::testing::regular_polygon<double>(32, r, pi / 2);
   const double per_force = centre_stress_per_unit_load(disc, vec2(0, r), vec2(0, -r))[0];
-  const double predicted = st / per_force;  // platen force at which sigma_xx(centre) = sigma_t
+  const double predicted = st / per_force;                         // platen force at which sigma_xx(centre) = sigma_t
   CHECK(predicted == doctest::Approx(pi * r * st).epsilon(0.03));  // the disc's 2F/(pi D)
 
   using traits = breakage_traits<b::tensile_at_centre<double>>;
   sbfdem::simulation_params_for<traits> p;
   p.contact.law.area_stiffness = 1e15;
   p.contact.damping.coefficient = 0.7;
-  p.time_step = 3e-7;  // the half discs need < 4.9e-7 s (with 5e-7 the time-step rule refuses the split)
+  p.time_step = 3e-7;        // the half discs need < 4.9e-7 s (with 5e-7 the time-step rule refuses the split)
   p.time_step_safety = 0.5;  // the limit these few-grain runs were set for (dense packings: 0.2, docs/method.md §2.6)
   sbfdem::basic_simulation<traits> sim(p, traits::breakage_model{{st}});
   sim.add_grain(disc, 2650.0);
@@ -354,9 +355,8 @@ TEST_CASE("fallback cuts: the conjugate plane splits where the guards refuse the
   // A unit square turned by 77°: shear plane 0 (30° from the vertical compression) runs 2° off its
   // diagonal, 0.025 from two corners; with edges of at least 0.2 the guards refuse it.
   const double phi = 30 * pi / 180;
-  const b::loaded_grain<double> sq =
-      sbfdem::testing::grain_stub(sbfdem::testing::rectangle<double>(vec2::Zero(), 0.5, 0.5, 77 * pi / 180),
-                                  sbfdem::voigt3<double>(0, -5e6, 0));
+  const b::loaded_grain<double> sq = sbfdem::testing::grain_stub(
+      sbfdem::testing::rectangle<double>(vec2::Zero(), 0.5, 0.5, 77 * pi / 180), sbfdem::voigt3<double>(0, -5e6, 0));
   const b::decision<double> d = b::mohr_coulomb<double>{1e6, phi, 1e9}.evaluate(sq);
   REQUIRE(d.breaks);
   b::fragment_guards<double> guards{};
@@ -450,8 +450,9 @@ TEST_CASE("fallback cuts in the model: a sliver refused, the cut through the cen
   CHECK(o.stats.splits_by_cut[static_cast<std::size_t>(b::cut_origin::through_centroid)] == 1);
   CHECK(o.stats.refusals() == 0);
   CHECK(o.left_area == doctest::Approx(o.right_area).epsilon(1e-9));  // the loaded diameter
-  CHECK(o.summary == "breakage: 1 criterion hits, 1 splits (through_centroid 1), 0 refused, 0 S-elements not built, "
-                     "0 grains unbreakable");
+  CHECK(o.summary ==
+        "breakage: 1 criterion hits, 1 splits (through_centroid 1), 0 refused, 0 S-elements not built, "
+        "0 grains unbreakable");
   // Without the guard the rule's own chord splits: caps of 22.4 % and 77.6 %.
   const brazilian_outcome plain = brazilian(offset_cut{0.45 * r}, b::fragment_guards<double>{}, r);
   REQUIRE(plain.events.size() == 1);

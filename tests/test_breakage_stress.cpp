@@ -72,7 +72,8 @@ voigt3<double> default_centre_stress(const sbfdem::geometry::polygon& unit, doub
 // An independent, refined solve of the same pair: element ends at both load points with a
 // geometric patch of ends around them and corner grading, order 5 (the level-A reference of
 // benchmarks/bench_load_mapping.cpp, within 1e-4 of order 7 there).
-voigt3<double> refined_centre_stress(const sbfdem::geometry::polygon& poly, const vec2& a, const vec2& b_, const vec2& fa) {
+voigt3<double> refined_centre_stress(const sbfdem::geometry::polygon& poly, const vec2& a, const vec2& b_,
+                                     const vec2& fa) {
   const s::point_refined_edges d{5, 1, {a, b_}, 2, 0.1, 0.3, 1e-9, 1, 0.2};
   return centre_stress_of_pair(b::make_stress_element(s::make_element(poly, unit_material, d)), a, b_, fa);
 }
@@ -94,8 +95,10 @@ TEST_CASE("default breakage discretisation: R2 square mid-edge and hexagon verte
       CAPTURE(scale);
       CAPTURE(shift.x());
       // Measured errors (benchmarks/RESULTS.md, load mapping): 2.4e-4 and 1.2e-3.
-      CHECK(relative_error(default_centre_stress(square, scale, shift, vec2(0, -1), vec2(0, 1)) * scale, r2_square) < 5e-4);
-      CHECK(relative_error(default_centre_stress(hexagon, scale, shift, vec2(0, 1), vec2(0, -1)) * scale, r2_hexagon) < 2.5e-3);
+      CHECK(relative_error(default_centre_stress(square, scale, shift, vec2(0, -1), vec2(0, 1)) * scale, r2_square) <
+            5e-4);
+      CHECK(relative_error(default_centre_stress(hexagon, scale, shift, vec2(0, 1), vec2(0, -1)) * scale, r2_hexagon) <
+            2.5e-3);
     }
   }
   // Measured 3.3e-4.
@@ -122,8 +125,8 @@ TEST_CASE("default breakage discretisation: loads off the nodes against a refine
     double tol;  // about twice the measured error
   };
   // Measured: 7.0e-4, 1.8e-3, 1.7e-3.
-  for (const load_case& lc : {load_case{&triangle, 0.3, 1.5e-3}, load_case{&triangle, 0.05, 4e-3},
-                              load_case{&pentagon, 0.3, 3.5e-3}}) {
+  for (const load_case& lc :
+       {load_case{&triangle, 0.3, 1.5e-3}, load_case{&triangle, 0.05, 4e-3}, load_case{&pentagon, 0.3, 3.5e-3}}) {
     const sbfdem::geometry::polygon& poly = *lc.poly;
     const vec2 a = poly[0] + lc.t * (poly[1] - poly[0]), c = sbfdem::geometry::centroid(poly);
     // The other force where the line from a through the centroid leaves the polygon.
@@ -197,8 +200,10 @@ TEST_CASE("d'Alembert load: a single force gives a = F/m and alpha = T/I and bal
   // ... and sbfem's quasi-static solve of it gives the same centre stress, with no residual.
   const s::quasi_static_result q = s::quasi_static_solve(e.element, contact_only, acc, true);
   const b::stress_pair st = b::stress_from_loads(e, f);
-  for (int k = 0; k < 3; ++k) CHECK(st.centre[k] == doctest::Approx(q.centre_stress[k]).epsilon(1e-9).scale(q.centre_stress.norm()));
-  for (int k = 0; k < 3; ++k) CHECK(st.average[k] == doctest::Approx(q.average_stress[k]).epsilon(1e-9).scale(q.average_stress.norm()));
+  for (int k = 0; k < 3; ++k)
+    CHECK(st.centre[k] == doctest::Approx(q.centre_stress[k]).epsilon(1e-9).scale(q.centre_stress.norm()));
+  for (int k = 0; k < 3; ++k)
+    CHECK(st.average[k] == doctest::Approx(q.average_stress[k]).epsilon(1e-9).scale(q.average_stress.norm()));
 }
 
 TEST_CASE("rotate_stress turns the principal directions by the frame angle") {

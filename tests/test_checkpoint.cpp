@@ -346,11 +346,12 @@ ex::biaxial_result stop_and_resume(const fs::path& dir, unsigned long long at, u
     biaxial t(short_biaxial(dir.string()), short_model());
     auto& sim = t.cell().sim();
     t.set_step_hook([&] {
-      if (sim.stats().steps == at) io::save_checkpoint(sim, ck, [&] {
-        io::checkpoint_sections s;
-        s.add("biaxial", t.save_progress());
-        return s;
-      }());
+      if (sim.stats().steps == at)
+        io::save_checkpoint(sim, ck, [&] {
+          io::checkpoint_sections s;
+          s.add("biaxial", t.save_progress());
+          return s;
+        }());
       return sim.stats().steps == at + more;
     });
     t.run();
@@ -377,7 +378,7 @@ TEST_CASE("biaxial test resumed bit for bit: stopped in the consolidation and in
   const unsigned long long in_consolidation = whole.consolidation_steps / 2;
   const unsigned long long in_shearing = whole.consolidation_steps + whole.shearing_steps / 2;
   std::vector<std::pair<const char*, unsigned long long>> stops = {{"consolidation", in_consolidation},
-                                                                    {"shearing", in_shearing}};
+                                                                   {"shearing", in_shearing}};
   // Under the sanitizers (about 25x slower) only the stop in the shearing (2 of the 3 runs): the
   // same save/restore code; the stop in the consolidation is asserted by the Release build.
   if (sbfdem_test::sanitized) stops.erase(stops.begin());

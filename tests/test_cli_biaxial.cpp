@@ -32,7 +32,8 @@ TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
   CHECK(o.output.find("peak q = ") != std::string::npos);
   CHECK(o.output.find("breakage events = ") != std::string::npos);
   CHECK(o.output.find("wrote:") != std::string::npos);
-  for (const char* f : {"series.csv", "psd.csv", "biaxial.pvd", "frames/frame_0000.vtp", "config.json", "summary.json"}) {
+  for (const char* f :
+       {"series.csv", "psd.csv", "biaxial.pvd", "frames/frame_0000.vtp", "config.json", "summary.json"}) {
     CHECK_MESSAGE(fs::exists(d / "out" / f), f);
   }
   // The breakage counts: splits are the breakage events, hits = splits + refusals.
@@ -42,7 +43,8 @@ TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
   CHECK(b.at("splits").get<int>() == j.at("breakage_events").get<int>());
   CHECK(b.at("criterion_hits").get<int>() == b.at("splits").get<int>() + b.at("refused").get<int>());
   CHECK(j.at("grains_final").get<int>() == j.at("grains_initial").get<int>() + b.at("splits").get<int>());
-  for (const char* k : {"below_comminution_limit", "misses", "sliver", "sharp_angle", "short_edge", "no_cut", "time_step"}) {
+  for (const char* k :
+       {"below_comminution_limit", "misses", "sliver", "sharp_angle", "short_edge", "no_cut", "time_step"}) {
     CHECK_MESSAGE(b.at("refused_by_reason").contains(k), k);
   }
   CHECK(o.output.find("criterion hits") != std::string::npos);
@@ -52,7 +54,8 @@ TEST_CASE("sbfdem biaxial --print-default-config prints the embedded defaults") 
   const cli_result o = cli("biaxial --print-default-config");
   CHECK(o.status == 0);
   CHECK(o.output.rfind("{", 0) == 0);
-  for (const char* k : {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0", "\"width\": 0.25"}) {
+  for (const char* k :
+       {"\"specimen\"", "\"biaxial\"", "\"breakage\"", "\"confining_stress\": 500000.0", "\"width\": 0.25"}) {
     CHECK_MESSAGE(o.output.find(k) != std::string::npos, k);
   }
 }
@@ -67,10 +70,12 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
       {R"({"biaxial": {"strain_rat": 1}})", "biaxial.strain_rat: unknown field (did you mean 'strain_rate'?)"},
       {R"({"biaxial": {"strain_rate": "fast"}})", "biaxial.strain_rate: must be a number, got a string"},
       {R"({"biaxial": {"strain_rate": -1}})", "biaxial.strain_rate: must be in (0, 1000] [1/s], got -1"},
-      {R"({"biaxial": {"specimen": {"tessellation": "hex"}}})", "biaxial.specimen.tessellation: must be one of \"laguerre\", \"voronoi\", got \"hex\""},
+      {R"({"biaxial": {"specimen": {"tessellation": "hex"}}})",
+       "biaxial.specimen.tessellation: must be one of \"laguerre\", \"voronoi\", got \"hex\""},
       {R"({"biaxial": {"specimen": {"target": {"sizes": [0.02, 0.01]}}}})", "specimen.target point 1"},
       {R"({"breakage": {"cohesion": 0}})", "breakage.cohesion: must be in (0, 1e+12] [Pa], got 0"},
-      {R"({"biaxial": {"output": {"vtk_frames": -2}}})", "biaxial.output.vtk_frames: must be an integer in [0, 10000], got -2"},
+      {R"({"biaxial": {"output": {"vtk_frames": -2}}})",
+       "biaxial.output.vtk_frames: must be an integer in [0, 10000], got -2"},
       {R"({"biaxial": )", "not valid JSON at byte 13"},
   };
   int k = 0;

@@ -79,7 +79,8 @@ TEST_CASE("run --resume: a run continued from its last checkpoint ends in the sa
   for (const char* name : {"servo_column.json", "brazilian_disc.json"}) {
     CAPTURE(name);
     const fs::path scene = source_root() / "examples" / "scenes" / name;
-    const fs::path whole = dir.path() / (std::string(name) + ".whole"), stopped = dir.path() / (std::string(name) + ".b");
+    const fs::path whole = dir.path() / (std::string(name) + ".whole"),
+                   stopped = dir.path() / (std::string(name) + ".b");
     cli_result r = cli("run " + q(scene) + " --out " + q(whole));
     REQUIRE(r.status == 0);
     // A run that checkpoints every 150 steps, then "crashes" after its last checkpoint: its files
@@ -112,8 +113,9 @@ TEST_CASE("run: SIGTERM ends the run after its step with a checkpoint and says h
   scene["output"] = {{"interval", 0.05}};
   std::ofstream(dir.path() / "long.json") << scene.dump(1);
   const fs::path out = dir.path() / "out";
-  const pid_t pid = start_sbfdem("run " + q(dir.path() / "long.json") + " --out " + q(out) + " --checkpoint-interval 1000",
-                                 dir.path() / "log.txt");
+  const pid_t pid =
+      start_sbfdem("run " + q(dir.path() / "long.json") + " --out " + q(out) + " --checkpoint-interval 1000",
+                   dir.path() / "log.txt");
   REQUIRE(wait_for_file(out / "walls.csv", pid));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGTERM);
@@ -137,9 +139,9 @@ TEST_CASE("biaxial --resume: stopped by SIGTERM, continued to the same series, f
   cli_result r = cli("biaxial " + q(dir.path() / "short.json") + " --out " + q(whole) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  const pid_t pid = start_sbfdem("biaxial " + q(dir.path() / "short.json") + " --out " + q(stopped) +
-                                     " --quiet --checkpoint-every 300",
-                                 dir.path() / "log.txt");
+  const pid_t pid = start_sbfdem(
+      "biaxial " + q(dir.path() / "short.json") + " --out " + q(stopped) + " --quiet --checkpoint-every 300",
+      dir.path() / "log.txt");
   const bool checkpointed = wait_for_file(stopped / "checkpoint.sbfck", pid);
   if (checkpointed) {
     kill(pid, SIGTERM);

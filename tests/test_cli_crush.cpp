@@ -36,5 +36,7 @@ TEST_CASE("sbfdem crush breaks one grain and reports its breakage load and fragm
   CHECK(bad.status == 1);
   CHECK(bad.output.find("crush.vertices[1]: must be a point [x, y], got an array") != std::string::npos);
   std::ofstream(d / "bad2.json") << R"({"crush": {"platen_speed": 0}})";
-  CHECK(cli("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be in (0, 1000] [m/s], got 0") != std::string::npos);
+  CHECK(
+      cli("crush " + (d / "bad2.json").string()).output.find("crush.platen_speed: must be in (0, 1000] [m/s], got 0") !=
+      std::string::npos);
 }

@@ -115,8 +115,10 @@ TEST_CASE("sbfdem element: each class of bad input is refused with a one-line me
   refused("{" + sq + R"(, "colour": "red"})", "colour: unknown field (known: polygon, material,");
   refused(R"({"polygon": [[0,0],[2,0],[1,0.2],[2,2],[0,2]], "material": {"E": 1, "nu": 0, "density": 1}})",
           "not convex");
-  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0.5, "density": 1}})", "material.nu: must be in (-1, 0.5), got 0.5");
-  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": -1, "nu": 0, "density": 1}})", "material.E: must be in [1e-06, 1e+15] [Pa], got -1");
+  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0.5, "density": 1}})",
+          "material.nu: must be in (-1, 0.5), got 0.5");
+  refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": -1, "nu": 0, "density": 1}})",
+          "material.E: must be in [1e-06, 1e+15] [Pa], got -1");
   refused(R"({"polygon": [[0,0],[1,0],[1,1]], "material": {"E": 1, "nu": 0, "density": 1, "plane": "shell"}})",
           "material.plane");
   refused(R"({"polygon": [[0,0],[1,0],["a",1]], "material": {"E": 1, "nu": 0, "density": 1}})",
@@ -128,7 +130,8 @@ TEST_CASE("sbfdem element: each class of bad input is refused with a one-line me
   refused("{" + sq + R"(, "displacements": [1, 2, 3]})", "displacements: expected 8 values");
   refused("{" + sq + R"(, "forces": [1, 0, 0, 0, 0, 0, 0, 0]})", "not self-equilibrated");
   refused("{" + sq + R"(, "points": [[0, 0]]})", "stresses need displacements, forces or point_loads");
-  refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})", "points[0]: S-element: the point (5, 0) lies outside the element");
+  refused("{" + sq + R"(, "displacements": [0,0,0,0,0,0,0,0], "points": [[5, 0]]})",
+          "points[0]: S-element: the point (5, 0) lies outside the element");
 }
 
 // docs/reference-values.md R2: the square of side 2 pressed at the midpoints of two opposite edges.
@@ -136,7 +139,8 @@ const char* r2_square = R"("polygon": [[-1,-1],[1,-1],[1,1],[-1,1]],
   "material": {"E": 1, "nu": 0.25, "density": 1, "plane": "stress"})";
 
 TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 square, mid-edge loads)") {
-  const std::string loads = R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 1], "force": [0, -1]}])";
+  const std::string loads =
+      R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 1], "force": [0, -1]}])";
   const json reference = {0.3151628, -0.9625046, 0.0};
   const auto error = [&](const json& s) {
     double d = 0, n = 0;
@@ -176,13 +180,15 @@ TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 sq
 
 TEST_CASE("sbfdem element: point loads off the boundary or out of equilibrium are refused") {
   const std::string sq(r2_square);
-  refused("{" + sq + R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 0.9], "force": [0, -1]}]})",
-          "point_loads[1].point");
+  refused(
+      "{" + sq + R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 0.9], "force": [0, -1]}]})",
+      "point_loads[1].point");
   refused("{" + sq + R"(, "point_loads": [{"point": [0, -1], "force": [0, 1]}, {"point": [0, 1], "force": [0, -2]}]})",
           "net force (0, -1)");
   refused("{" + sq + R"(, "point_loads": [{"point": [-1, -1], "force": [0, 1]}, {"point": [1, 1], "force": [0, -1]}]})",
           "net moment -2");
   refused("{" + sq + R"(, "point_loads": [{"point": [0, -1]}]})", "point_loads[0]: needs \"point\" and \"force\"");
   refused("{" + sq + R"(, "point_loads": [], "discretisation": "fine"})", "discretisation:");
-  refused("{" + sq + R"(, "point_loads": [], "discretisation": "breakage", "order": 2})", "discretisation: \"breakage\" sets order");
+  refused("{" + sq + R"(, "point_loads": [], "discretisation": "breakage", "order": 2})",
+          "discretisation: \"breakage\" sets order");
 }

@@ -107,7 +107,8 @@ Params read_printed_default(const std::string& command, const std::string& secti
 // The README's table between the markers of `command`.
 std::string readme_table(const std::string& command) {
   const std::string readme = read_text(source_root / "README.md");
-  const std::string begin = "<!-- fields of sbfdem " + command + " (generated: sbfdem " + command + " --print-fields) -->\n";
+  const std::string begin =
+      "<!-- fields of sbfdem " + command + " (generated: sbfdem " + command + " --print-fields) -->\n";
   const std::size_t a = readme.find(begin);
   REQUIRE_MESSAGE(a != std::string::npos, begin);
   const std::size_t b = readme.find("<!-- end of fields -->", a);
@@ -135,7 +136,8 @@ TEST_CASE("integers that do not fit are refused, never wrapped") {
   refused("element", "{" + triangle + ", " + material + R"(, "order": 2.5})", "order: must be an integer, got 2.5");
   refused("biaxial", R"({"biaxial": {"specimen": {"max_passes": 4294967297}}})",
           "biaxial.specimen.max_passes: must be an integer in [0, 1000], got 4294967297");
-  refused("biaxial", R"({"breakage": {"seed": -1}})", "breakage.seed: must be an integer in [0, 18446744073709551615], got -1");
+  refused("biaxial", R"({"breakage": {"seed": -1}})",
+          "breakage.seed: must be an integer in [0, 18446744073709551615], got -1");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["material"] = 4294967297ULL; }),
           "grains[0].material: must be an integer in [0, 1e+06], got 4294967297");
   refused("run", scene_with([](nlohmann::json& s) { s.erase("duration"), s["steps"] = 1e5; }),
@@ -145,31 +147,38 @@ TEST_CASE("integers that do not fit are refused, never wrapped") {
 TEST_CASE("magnitudes that overflow in a check or the first step are refused with the field") {
   std::string forces = R"("forces": [1e308)";
   for (int i = 1; i < 6; ++i) forces += ", 0";
-  refused("element", "{" + triangle + ", " + material + ", " + forces + "]}", "forces[0]: must be in [-1e+30, 1e+30] [N/m], got 1e+308");
+  refused("element", "{" + triangle + ", " + material + ", " + forces + "]}",
+          "forces[0]: must be in [-1e+30, 1e+30] [N/m], got 1e+308");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][1]["angular_velocity"] = 1e308; }),
           "grains[1].angular_velocity: must be in [-1e+08, 1e+08] [rad/s], got 1e+308");
-  refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["velocity"] = {1e308, 0}; }),
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["grains"][0]["velocity"] = {1e308, 0};
+          }),
           "grains[0].velocity[0]: must be in [-1e+06, 1e+06] [m/s], got 1e+308");
   refused("crush", R"({"crush": {"contact": {"law": {"area_stiffness": 1e308}}}})",
-          "crush.contact.law.area_stiffness: must be <= 1e+20 [N/m^4] (the first step's forces would overflow), got 1e+308");
+          "crush.contact.law.area_stiffness: must be <= 1e+20 [N/m^4] (the first step's forces would overflow), got "
+          "1e+308");
   refused("element", "{" + triangle + R"(, "material": {"E": 1e400, "nu": 0, "density": 1}})",
           "material.E: the number 1e400 is out of the range of a double");
 }
 
 TEST_CASE("unbounded counts are refused before anything runs, with the bound") {
-  refused("crush", R"({"crush": {"sides": 2147483647}})", "crush.sides: must be an integer in [3, 256], got 2147483647");
+  refused("crush", R"({"crush": {"sides": 2147483647}})",
+          "crush.sides: must be an integer in [3, 256], got 2147483647");
   refused("biaxial", R"({"biaxial": {"output": {"sieves": 2147483648}}})",
           "biaxial.output.sieves: must be an integer in [2, 1000], got 2147483648");
   refused("biaxial", R"({"biaxial": {"output": {"vtk_frames": 100000}}})",
           "biaxial.output.vtk_frames: must be an integer in [0, 10000], got 100000");
   refused("element", "{" + triangle + ", " + material + R"(, "elements_per_edge": 64, "order": 10})",
-          "elements_per_edge: the element would have 3840 degrees of freedom (2 x 3 edges x 64 elements x order 10); the bound is 256");
+          "elements_per_edge: the element would have 3840 degrees of freedom (2 x 3 edges x 64 elements x order 10); "
+          "the bound is 256");
   refused("biaxial", R"({"biaxial": {"specimen": {"width": 900, "height": 900}}})",
           "biaxial.specimen: width x height / d_min^2 = 8.1e+09 grains at most; the bound is 1e6");
 }
 
 TEST_CASE("a density that makes a grain's mass or inertia underflow is refused before the run, naming it") {
-  refused("biaxial", R"({"biaxial": {"density": 5e-324}})", "biaxial.density: with grains of 0.01 m the rotational inertia");
+  refused("biaxial", R"({"biaxial": {"density": 5e-324}})",
+          "biaxial.density: with grains of 0.01 m the rotational inertia");
   refused("crush", R"({"crush": {"density": 1e-300}})", "crush.density: with a grain of 0.02 m the rotational inertia");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["density"] = 1e-300; }),
           "grains[0].density: with this grain's area the mass");
@@ -191,7 +200,8 @@ TEST_CASE("every refusal names the field and the reason") {
           "material.E: must be in [1e-06, 1e+15] [Pa], got -1");
   refused("element", "{" + triangle + R"(, "material": {"E": 5e-324, "nu": 0, "density": 1}})",
           "material.E: must be in [1e-06, 1e+15] [Pa], got 4.94066e-324");
-  refused("element", "{" + triangle + ", " + material + R"(, "displacements": [0,0,0,0,0,0], "points": [[0.2,0.2],[5,5]]})",
+  refused("element",
+          "{" + triangle + ", " + material + R"(, "displacements": [0,0,0,0,0,0], "points": [[0.2,0.2],[5,5]]})",
           "points[1]: S-element: the point (5, 5) lies outside the element");
 }
 
@@ -222,7 +232,8 @@ TEST_CASE("an input larger than the limit is refused without being parsed") {
 TEST_CASE("--check reads and checks the whole input, prints ok and runs nothing") {
   for (const char* scene : {"two_squares", "settling_box", "servo_column", "brazilian_disc"}) {
     CAPTURE(scene);
-    const cli_result r = cli("run \"" + (source_root / "examples" / "scenes" / (std::string(scene) + ".json")).string() + "\" --check");
+    const cli_result r =
+        cli("run \"" + (source_root / "examples" / "scenes" / (std::string(scene) + ".json")).string() + "\" --check");
     CHECK(r.status == 0);
     CHECK(r.output == "ok\n");
   }
@@ -253,8 +264,10 @@ TEST_CASE("--print-default-config prints every field: read back, it gives the li
   // And each printed default passes its own check.
   for (const char* command : {"run", "biaxial", "crush", "element"}) {
     CAPTURE(command);
-    const std::string file = write(std::string(command) + "_default.json", cli(std::string(command) + " --print-default-config").output);
-    const cli_result r = cli(std::string(command) == "element" ? "element --check < " + file : std::string(command) + " " + file + " --check");
+    const std::string file =
+        write(std::string(command) + "_default.json", cli(std::string(command) + " --print-default-config").output);
+    const cli_result r = cli(std::string(command) == "element" ? "element --check < " + file
+                                                               : std::string(command) + " " + file + " --check");
     CHECK(r.output == "ok\n");
   }
 }
@@ -285,12 +298,17 @@ TEST_CASE("the rules between a scene's fields are checked before anything runs")
           "duration: 1e+300 s at the time step 2e-05 s is 5e+304 steps; the bound is 1e+09");
   refused("run", scene_with([](nlohmann::json& s) { s["damping"]["coefficient"] = 0.5; }),
           "damping.coefficient: only used by model \"local\"");
-  refused("run", scene_with([](nlohmann::json& s) { s["damping"] = {{"model", "local"}}; }),
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["damping"] = {{"model", "local"}};
+          }),
           "damping.coefficient: missing (model \"local\" needs alpha in [0, 1))");
   refused("run", scene_with([](nlohmann::json& s) { s["output"]["interval"] = 0.01; }),
           "output.interval: give either every (steps) or interval (s), not both");
   refused("run", scene_with([](nlohmann::json& s) {
-            s["walls"] = {{{"type", "segment"}, {"a", {0, -3}}, {"b", {1, -3}}, {"velocity", {0, 1}},
+            s["walls"] = {{{"type", "segment"},
+                           {"a", {0, -3}},
+                           {"b", {1, -3}},
+                           {"velocity", {0, 1}},
                            {"servo", {{"target_stress", 1e5}, {"gain", 1e-7}, {"length", 1}}}}};
           }),
           "walls[0].servo: a wall has either velocity or servo, not both");
@@ -309,9 +327,13 @@ TEST_CASE("a scene's magnitudes that would overflow in the first step are refuse
           "contact.area_stiffness: must be <= 1e+20 [N/m^4] (the first step's forces would overflow), got 1e+300");
   refused("run", scene_with([](nlohmann::json& s) { s["grains"][0]["density"] = 1e300; }),
           "grains[0].density: must be in (0, 1e+08] [kg/m^3], got 1e+300");
-  refused("run", scene_with([](nlohmann::json& s) { s["walls"] = {{{"type", "half_plane"}, {"a", {-1e300, -3}}, {"b", {1, -3}}}}; }),
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["walls"] = {{{"type", "half_plane"}, {"a", {-1e300, -3}}, {"b", {1, -3}}}};
+          }),
           "walls[0].a[0]: must be in [-1e+10, 1e+10] [m], got -1e+300");
-  refused("run", scene_with([](nlohmann::json& s) { s["gravity"] = {0, -1e300}; }),
+  refused("run", scene_with([](nlohmann::json& s) {
+            s["gravity"] = {0, -1e300};
+          }),
           "gravity[1]: must be in [-1e+06, 1e+06] [m/s^2], got -1e+300");
 }
 

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sanitizer.hpp"
 #include "cli_runner.hpp"
+#include "sanitizer.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -52,7 +52,8 @@ TEST_CASE("the example scenes end in their recorded state hashes") {
 
 // Under the sanitizers (tests/sanitizer.hpp) this run is skipped: with the resolved S-elements it
 // costs 8.6 s of CPU in Release, minutes there; its hash is asserted by the Release build.
-TEST_CASE("a short biaxial test with breakage ends in its recorded state hash" * doctest::skip(sbfdem_test::sanitized)) {
+TEST_CASE("a short biaxial test with breakage ends in its recorded state hash" *
+          doctest::skip(sbfdem_test::sanitized)) {
   CHECK(final_hash("biaxial", source_root / "tests" / "regression" / "biaxial_short.json", "biaxial") ==
         recorded().at("biaxial_short").get<std::string>());
 }

@@ -63,7 +63,6 @@ std::vector<std::vector<double>> csv_rows(const fs::path& csv, std::string& head
   return rows;
 }
 
-
 // The rows of the last output time of states.csv, as {id -> columns}.
 std::vector<std::vector<double>> last_states(const fs::path& csv) {
   std::string header;
@@ -86,9 +85,7 @@ double shoelace(const json& vertices) {
   return std::abs(a) / 2;
 }
 
-doctest::Approx rel(double expected, double tol) {
-  return doctest::Approx(expected).epsilon(tol).scale(0);
-}
+doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
 
 }  // namespace
 
@@ -96,8 +93,7 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
   std::ifstream in(fs::path(__FILE__).parent_path().parent_path() / "README.md");
   REQUIRE(in.good());
   const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t marker =
-      readme.find("<!-- scene: examples/scenes/two_squares.json -->\n```json\n");
+  const std::size_t marker = readme.find("<!-- scene: examples/scenes/two_squares.json -->\n```json\n");
   REQUIRE(marker != std::string::npos);
   const std::size_t begin = readme.find('{', marker), end = readme.find("\n```", begin);
   REQUIRE(end != std::string::npos);
@@ -106,8 +102,7 @@ TEST_CASE("the README's example scene is examples/scenes/two_squares.json") {
 
 TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^2, momentum kept") {
   const fs::path out = out_dir("two_squares");
-  const cli_result r = cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
-                          out.string() + "\"");
+  const cli_result r = cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + out.string() + "\"");
   REQUIRE(r.status == 0);
   const json summary = read_json(out / "summary.json");
   CHECK(json::parse(r.output) == summary);  // the summary printed is the one written
@@ -127,9 +122,7 @@ TEST_CASE("two_squares.json (README example): restitution 0.5, kinetic energy e^
   CHECK(std::abs(summary["linear_momentum"][0].get<double>()) < 1e-12 * 500);
   // Determinism: the same scene gives the same state hash.
   const fs::path again = out_dir("two_squares_again");
-  REQUIRE(cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" +
-                 again.string() + "\"")
-              .status == 0);
+  REQUIRE(cli("run \"" + (scenes() / "two_squares.json").string() + "\" --out \"" + again.string() + "\"").status == 0);
   CHECK(read_json(again / "summary.json")["state_hash"] == summary["state_hash"]);
 }
 
@@ -138,11 +131,9 @@ TEST_CASE(
     "friction") {
   const json scene = read_json(scenes() / "settling_box.json");
   double weight = 0;
-  for (const json& g : scene["grains"])
-    weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
+  for (const json& g : scene["grains"]) weight += shoelace(g["vertices"]) * g["density"].get<double>() * 9.81;
   const fs::path out = out_dir("settling_box");
-  const cli_result r = cli("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" +
-                          out.string() + "\"");
+  const cli_result r = cli("run \"" + (scenes() / "settling_box.json").string() + "\" --out \"" + out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
   REQUIRE(s["walls"].size() == 3);
@@ -158,23 +149,19 @@ TEST_CASE(
     "servo_column.json: the servo lid holds its stress; the column compresses as four linear "
     "springs") {
   const fs::path out = out_dir("servo_column");
-  const cli_result r = cli("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" +
-                          out.string() + "\"");
+  const cli_result r = cli("run \"" + (scenes() / "servo_column.json").string() + "\" --out \"" + out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
   const double sigma = 1e5, length = 0.01, mg = 2650 * length * length * 9.81;
   const json& lid = s["walls"][1];
   CHECK(lid["normal_force"].get<double>() / length == rel(sigma, 1e-6));
-  CHECK(s["walls"][0]["normal_force"].get<double>() ==
-        rel(sigma * length + 3 * mg, 1e-6));  // 1007.799 N/m
+  CHECK(s["walls"][0]["normal_force"].get<double>() == rel(sigma * length + 3 * mg, 1e-6));  // 1007.799 N/m
   // A flat contact of length L is a spring k L^2 (area penalty): the gaps close and the four
   // contacts (lid, two between squares, floor) shorten the 3 cm column by sum F_i / (k L^2).
   double shortening = 0;
   for (int i = 0; i < 4; ++i) shortening += (sigma * length + i * mg) / (1e12 * length * length);
-  CHECK(std::abs(lid["a"][1].get<double>() - (0.03 - shortening)) <
-        1e-3 * shortening);  // 0.02995984
+  CHECK(std::abs(lid["a"][1].get<double>() - (0.03 - shortening)) < 1e-3 * shortening);  // 0.02995984
 }
-
 
 TEST_CASE("\"law\": \"munjiza\": a block resting on the floor sinks to the depth of Munjiza's closed form") {
   // A square of half-width h at depth d in a floor: the floor's potential d/h on the square's
@@ -198,7 +185,7 @@ TEST_CASE("\"law\": \"munjiza\": a block resting on the floor sinks to the depth
   const std::vector<std::vector<double>> last = last_states(out / "states.csv");
   REQUIRE(last.size() == 1);
   MESSAGE("depth " << h - last[0][4] << " (relative error " << (h - last[0][4]) / depth - 1 << "), linear W/(4p) "
-                    << weight / (4 * p));
+                   << weight / (4 * p));
   CHECK(h - last[0][4] == rel(depth, 2e-10));  // measured 9.5e-11 (states.csv has 12 digits)
 }
 
@@ -224,15 +211,15 @@ TEST_CASE(
     "brazilian_disc.json: the disc splits once along the loaded diameter at the tensile strength, "
     "logged in breakage.csv") {
   const fs::path out = out_dir("brazilian_disc");
-  const cli_result r = cli("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" +
-                          out.string() + "\"");
+  const cli_result r =
+      cli("run \"" + (scenes() / "brazilian_disc.json").string() + "\" --out \"" + out.string() + "\"");
   REQUIRE(r.status == 0);
   const json s = read_json(out / "summary.json");
   const json& b = s["breakage"];
   CHECK(b["events"] == 1);
   CHECK(s["grains"] == 2);
-  CHECK(b["elements_built"] == 3);  // the disc, then each half once it is checked
-  CHECK(b["time_step_reductions"] == 1);  // "reduce_time_step": the halves are stiffer
+  CHECK(b["elements_built"] == 3);                     // the disc, then each half once it is checked
+  CHECK(b["time_step_reductions"] == 1);               // "reduce_time_step": the halves are stiffer
   CHECK(s["time"].get<double>() == rel(0.003, 1e-3));  // the duration, at the lowered step
   // The breakage counts behind the split, and the host's time-step decisions ("time_step": "auto").
   CHECK(b["criterion_hits"] == 1);
@@ -256,12 +243,12 @@ TEST_CASE(
   const std::vector<double>& e = log[0];
   // Columns: sigma1 (14), sigma2 (15), criterion (16), mode (17), cut direction (20, 21).
   CHECK(e[16] >= 1.0);
-  CHECK(e[16] < 1.001);                 // checked every step while loading slowly
-  CHECK(e[14] == rel(1e6, 1e-3));       // sigma_1 = sigma_t
-  CHECK(e[15] / e[14] == rel(-3.0, 0.05));  // Hondros: sigma_y / sigma_x = -3 at a disc's centre
-  CHECK(e[17] == 1);                    // tensile
+  CHECK(e[16] < 1.001);                                      // checked every step while loading slowly
+  CHECK(e[14] == rel(1e6, 1e-3));                            // sigma_1 = sigma_t
+  CHECK(e[15] / e[14] == rel(-3.0, 0.05));                   // Hondros: sigma_y / sigma_x = -3 at a disc's centre
+  CHECK(e[17] == 1);                                         // tensile
   CHECK(std::abs(e[20]) < std::sin(std::acos(-1.0) / 180));  // the cut is the loaded diameter (within 1 deg)
-  CHECK(e[9] == rel(e[10], 1e-9));      // mirror halves
+  CHECK(e[9] == rel(e[10], 1e-9));                           // mirror halves
   CHECK(e[9] + e[10] == rel(e[8], 1e-12));
 }
 
@@ -300,8 +287,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                 "gravty: unknown field (did you mean 'gravity'?)");
   check_refused(refused("unknown_grain", [](json& s) { s["grains"][0]["colour"] = "red"; }),
                 "grains[0].colour: unknown field");
-  check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }),
-                "grains[0].density: missing");
+  check_refused(refused("no_density", [](json& s) { s["grains"][0].erase("density"); }), "grains[0].density: missing");
   check_refused(refused("bad_density", [](json& s) { s["grains"][1]["density"] = -1; }),
                 "grains[1].density: must be in (0, 1e+08] [kg/m^3], got -1");
   check_refused(refused("velocity", [](json& s) { s["grains"][0]["velocity"] = "fast"; }),
@@ -342,8 +328,7 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
                 "contact.penalty: must be > 0 [Pa], got -1");
   check_refused(refused("steps_and_duration", [](json& s) { s["steps"] = 10; }),
                 "steps: give exactly one of duration (s) and steps");
-  check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }),
-                "time_step: missing");
+  check_refused(refused("no_time_step", [](json& s) { s.erase("time_step"); }), "time_step: missing");
   check_refused(refused("no_grains", [](json& s) { s["grains"] = json::array(); }),
                 "grains: must hold 1 to 1000000 values, got 0");
 }
@@ -351,35 +336,33 @@ TEST_CASE("malformed scenes are refused with a message naming the field") {
 TEST_CASE("malformed breakage blocks are refused with a message naming the field") {
   const json tensile = {{"type", "tensile"}, {"tensile_strength", 1e6}};
   const auto with = [&](json b) { return [b](json& s) { s["breakage"] = b; }; };
-  check_refused(refused("br_not_object", with("rankine")),
-                "breakage: must be an object {...}, got a string");
+  check_refused(refused("br_not_object", with("rankine")), "breakage: must be an object {...}, got a string");
   check_refused(refused("br_no_criterion", with(json::object())), "breakage.criterion: missing");
-  check_refused(refused("br_type", with({{"criterion", {{"type", "rankine"}}}})),
-                "breakage.criterion.type: must be one of \"tensile\", \"tensile_sampled\", \"mohr_coulomb\", \"hoek_brown\", "
-                "\"octahedral_shear\", got \"rankine\"");
+  check_refused(
+      refused("br_type", with({{"criterion", {{"type", "rankine"}}}})),
+      "breakage.criterion.type: must be one of \"tensile\", \"tensile_sampled\", \"mohr_coulomb\", \"hoek_brown\", "
+      "\"octahedral_shear\", got \"rankine\"");
   check_refused(refused("br_strength", with({{"criterion", {{"type", "tensile"}}}})),
                 "breakage.criterion.tensile_strength: missing");
-  check_refused(refused("br_negative",
-                        with({{"criterion", {{"type", "octahedral_shear"}, {"shear_strength", -1}}}})),
+  check_refused(refused("br_negative", with({{"criterion", {{"type", "octahedral_shear"}, {"shear_strength", -1}}}})),
                 "breakage.criterion.shear_strength: must be > 0");
+  check_refused(refused("br_foreign_key",
+                        with({{"criterion", {{"type", "tensile"}, {"tensile_strength", 1e6}, {"cohesion", 1e6}}}})),
+                "breakage.criterion.cohesion: unknown field");
   check_refused(
-      refused("br_foreign_key",
-              with({{"criterion", {{"type", "tensile"}, {"tensile_strength", 1e6}, {"cohesion", 1e6}}}})),
-      "breakage.criterion.cohesion: unknown field");
-  check_refused(refused("br_phi", with({{"criterion",
-                                         {{"type", "mohr_coulomb"},
-                                          {"cohesion", 1e6},
-                                          {"friction_angle_deg", 95},
-                                          {"tensile_cutoff", 1e6}}}})),
-                "breakage.criterion.friction_angle_deg: must be in [0, 90) [deg]");
-  check_refused(refused("br_weibull",
-                        with({{"criterion",
-                               {{"type", "tensile"}, {"tensile_strength", 1e6}, {"weibull", {{"random", true}}}}}})),
-                "breakage.criterion.weibull.modulus: missing");
+      refused(
+          "br_phi",
+          with({{"criterion",
+                 {{"type", "mohr_coulomb"}, {"cohesion", 1e6}, {"friction_angle_deg", 95}, {"tensile_cutoff", 1e6}}}})),
+      "breakage.criterion.friction_angle_deg: must be in [0, 90) [deg]");
+  check_refused(
+      refused("br_weibull",
+              with({{"criterion", {{"type", "tensile"}, {"tensile_strength", 1e6}, {"weibull", {{"random", true}}}}}})),
+      "breakage.criterion.weibull.modulus: missing");
   check_refused(refused("br_rule", with({{"criterion", tensile}, {"split_rule", "zigzag"}})),
-                "breakage.split_rule: must be one of \"failure_mode\", \"major_compression\", \"shear_angle\", \"loaded_contacts\", got \"zigzag\"");
-  check_refused(refused("br_fraction",
-                        with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
+                "breakage.split_rule: must be one of \"failure_mode\", \"major_compression\", \"shear_angle\", "
+                "\"loaded_contacts\", got \"zigzag\"");
+  check_refused(refused("br_fraction", with({{"criterion", tensile}, {"guards", {{"min_area_fraction", 0.7}}}})),
                 "breakage.guards.min_area_fraction: must be in [0, 0.5)");
   check_refused(refused("br_interval", with({{"criterion", tensile}, {"check_interval", 0}})),
                 "breakage.check_interval: must be an integer in [1, 1e+06], got 0");
@@ -415,26 +398,24 @@ TEST_CASE("a run whose state is not finite stops with exit status 1 naming the g
   CHECK(r.status == 1);
   INFO("output: " << r.output);
   const bool by_reader = r.output.find("sbfdem run: grains[1].angular_velocity") != std::string::npos;
-  const bool by_state = r.output.find("sbfdem run: step 0 (t = 0 s): grain 1: kinetic energy is not finite (inf)") !=
-                        std::string::npos;
+  const bool by_state =
+      r.output.find("sbfdem run: step 0 (t = 0 s): grain 1: kinetic energy is not finite (inf)") != std::string::npos;
   CHECK((by_reader || by_state));
 }
 
 TEST_CASE("scenes that would blow up are refused before they start") {
   check_refused(refused("time_step", [](json& s) { s["time_step"] = 0.05; }),
                 "time_step: time step 0.05 s exceeds the stable limit");
-  check_refused(
-      refused("overlap",
-              [](json& s) {
-                s["grains"][1]["vertices"] = {{-0.2, -0.5}, {0.8, -0.5}, {0.8, 0.5}, {-0.2, 0.5}};
-              }),
-      "grains[0]: overlaps grains[1] by 19.9 % of the smaller grain's area");
-  check_refused(
-      refused("wall_overlap",
-              [](json& s) {
-                s["walls"] = {{{"type", "half_plane"}, {"a", {0, -0.4}}, {"b", {1, -0.4}}}};
-              }),
-      "grains[0]: overlaps walls[0] by 10 % of its area");
+  check_refused(refused("overlap",
+                        [](json& s) {
+                          s["grains"][1]["vertices"] = {{-0.2, -0.5}, {0.8, -0.5}, {0.8, 0.5}, {-0.2, 0.5}};
+                        }),
+                "grains[0]: overlaps grains[1] by 19.9 % of the smaller grain's area");
+  check_refused(refused("wall_overlap",
+                        [](json& s) {
+                          s["walls"] = {{{"type", "half_plane"}, {"a", {0, -0.4}}, {"b", {1, -0.4}}}};
+                        }),
+                "grains[0]: overlaps walls[0] by 10 % of its area");
 }
 
 TEST_CASE("files that are not scenes are refused") {
@@ -443,8 +424,7 @@ TEST_CASE("files that are not scenes are refused") {
   std::ofstream(dir / "scene.json") << "{\"grains\": [";
   check_refused(cli("run \"" + (dir / "scene.json").string() + "\""),
                 (dir / "scene.json").string() + ": not valid JSON");
-  check_refused(cli("run \"" + (dir / "missing.json").string() + "\""),
-                "cannot read the scene file");
+  check_refused(cli("run \"" + (dir / "missing.json").string() + "\""), "cannot read the scene file");
   CHECK(cli("run").status == 2);
   CHECK(cli("run --help").status == 0);
 }
@@ -466,8 +446,8 @@ TEST_CASE("--threads N: the same state hash on 1 and 2 threads, reported in the 
   CHECK(hashes[0] == hashes[1]);
   for (const std::string bad : {"0", "-1", "abc", "2x", "99999", ""}) {
     CAPTURE(bad);
-    const cli_result r = cli("run \"" + scene.string() + "\" --out \"" + out_dir("threads_bad").string() +
-                                "\" --threads '" + bad + "'");
+    const cli_result r =
+        cli("run \"" + scene.string() + "\" --out \"" + out_dir("threads_bad").string() + "\" --threads '" + bad + "'");
     CHECK(r.status != 0);
     CHECK(r.output.find("--threads: expected a positive integer (1..1024), got '" + bad + "'") != std::string::npos);
   }

@@ -72,8 +72,7 @@ TEST_CASE("broad phase on degenerate input: empty, one box, all boxes identical"
   dem::cell_grid grid;
   dem::hierarchical_grid levels;
   std::vector<dem::index_pair> p;
-  levels.find_pairs(std::vector<dem::aabb<double>>(5, dem::aabb<double>{vec2(0, 0), vec2(1, 1)}),
-                    p);
+  levels.find_pairs(std::vector<dem::aabb<double>>(5, dem::aabb<double>{vec2(0, 0), vec2(1, 1)}), p);
   CHECK(p.size() == 10);
   grid.find_pairs(std::vector<dem::aabb<double>>{}, p);
   CHECK(p.empty());
@@ -113,15 +112,12 @@ std::size_t run_gas(Sim& sim) {
   // 15 x 15 sites 0.6 apart, radii 0.01 .. 0.29: no overlap at the start.
   for (int i = 0; i < 225; ++i) {
     const vec2 c(0.8 + 0.6 * (i % 15), 0.8 + 0.6 * (i / 15));
-    sim.add_grain(hexagon(c, 0.01 + 0.28 * r() * r(), r()), 1000.0, 0,
-                  vec2(2 * r() - 1, 2 * r() - 1), 4 * r() - 2);
+    sim.add_grain(hexagon(c, 0.01 + 0.28 * r() * r(), r()), 1000.0, 0, vec2(2 * r() - 1, 2 * r() - 1), 4 * r() - 2);
   }
   for (int round = 0; round < 5; ++round) {
     sim.run(400);
-    for (int k = 0; k < 10; ++k)
-      sim.remove_grain(sim.grains()[(37 * k + round) % sim.grain_count()].id);
-    for (int k = 0; k < 10; ++k)
-      sim.add_grain(hexagon(vec2(0.5 + 0.3 * k, 9.75 - 0.05 * round), 0.01, 0), 1000.0);
+    for (int k = 0; k < 10; ++k) sim.remove_grain(sim.grains()[(37 * k + round) % sim.grain_count()].id);
+    for (int k = 0; k < 10; ++k) sim.add_grain(hexagon(vec2(0.5 + 0.3 * k, 9.75 - 0.05 * round), 0.01, 0), 1000.0);
   }
   sim.run(400);
   sim.observers().step.clear();

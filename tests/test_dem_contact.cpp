@@ -22,9 +22,7 @@ namespace {
 
 using sbfdem::pi;
 
-doctest::Approx rel(double expected, double tol) {
-  return doctest::Approx(expected).epsilon(tol).scale(0);
-}
+doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
 
 std::vector<vec2> square(vec2 c, double h, double angle = 0) {
   std::vector<vec2> v = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
@@ -94,12 +92,9 @@ void check_gradient(const body& a, const body& b, double tol) {
   dem::normal_response<double> r;
   REQUIRE(respond<Law>(a, b, r));
   const double h = 1e-6;
-  const double fx =
-      -(energy<Law>(a.moved({h, 0}, 0), b) - energy<Law>(a.moved({-h, 0}, 0), b)) / (2 * h);
-  const double fy =
-      -(energy<Law>(a.moved({0, h}, 0), b) - energy<Law>(a.moved({0, -h}, 0), b)) / (2 * h);
-  const double t =
-      -(energy<Law>(a.moved({0, 0}, h), b) - energy<Law>(a.moved({0, 0}, -h), b)) / (2 * h);
+  const double fx = -(energy<Law>(a.moved({h, 0}, 0), b) - energy<Law>(a.moved({-h, 0}, 0), b)) / (2 * h);
+  const double fy = -(energy<Law>(a.moved({0, h}, 0), b) - energy<Law>(a.moved({0, -h}, 0), b)) / (2 * h);
+  const double t = -(energy<Law>(a.moved({0, 0}, h), b) - energy<Law>(a.moved({0, 0}, -h), b)) / (2 * h);
   const double scale = r.force.norm();
   CHECK(std::abs(r.force.x() - fx) <= tol * scale);
   CHECK(std::abs(r.force.y() - fy) <= tol * scale);
@@ -121,14 +116,13 @@ TEST_CASE("overlap of two offset squares: area, centroid and contact chord exact
   vec2 chord = vec2::Zero();
   for (std::size_t i = 0; i < ov.a_count; ++i) chord += ov.a_pieces[i].q - ov.a_pieces[i].p;
   CHECK((chord - vec2(-0.1, 0.8)).norm() < 1e-14);  // from (1, 0.2) up the edge, left to (0.9, 1)
-  CHECK((ov.chord - chord).norm() == 0);              // the narrow phase sums the same pieces
+  CHECK((ov.chord - chord).norm() == 0);            // the narrow phase sums the same pieces
   // Area penalty (Feng 2012): F = k A perp(chord).
   const auto r = law<dem::overlap_area_penalty>().grain_grain(ov, a.view(), b.view());
   CHECK((r.force - 3.0 * 0.08 * vec2(-0.8, -0.1)).norm() < 1e-14);
   // Separated and touching-at-a-point pairs are no contact.
   CHECK_FALSE(dem::overlap_polygons(a.view(), body{square({3, 3}, 0.5)}.view(), s, ov));
-  CHECK_FALSE(
-      dem::overlap_polygons(a.view(), body{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}}.view(), s, ov));
+  CHECK_FALSE(dem::overlap_polygons(a.view(), body{{{1, 1}, {2, 1}, {2, 2}, {1, 2}}}.view(), s, ov));
 }
 
 TEST_CASE("both laws are conservative: force and torque are minus the potential's gradient") {
@@ -157,24 +151,22 @@ TEST_CASE("grain–wall forces are minus the gradient of the potential, both law
     wall_energy(law, g, w, &r);
     REQUIRE(r.force.norm() > 0);
     const double h = 1e-6;
-    const double fx = -(wall_energy(law, g.moved({h, 0}, 0), w, nullptr) -
-                        wall_energy(law, g.moved({-h, 0}, 0), w, nullptr)) /
-                      (2 * h);
-    const double fy = -(wall_energy(law, g.moved({0, h}, 0), w, nullptr) -
-                        wall_energy(law, g.moved({0, -h}, 0), w, nullptr)) /
-                      (2 * h);
-    const double t = -(wall_energy(law, g.moved({0, 0}, h), w, nullptr) -
-                       wall_energy(law, g.moved({0, 0}, -h), w, nullptr)) /
-                     (2 * h);
+    const double fx =
+        -(wall_energy(law, g.moved({h, 0}, 0), w, nullptr) - wall_energy(law, g.moved({-h, 0}, 0), w, nullptr)) /
+        (2 * h);
+    const double fy =
+        -(wall_energy(law, g.moved({0, h}, 0), w, nullptr) - wall_energy(law, g.moved({0, -h}, 0), w, nullptr)) /
+        (2 * h);
+    const double t =
+        -(wall_energy(law, g.moved({0, 0}, h), w, nullptr) - wall_energy(law, g.moved({0, 0}, -h), w, nullptr)) /
+        (2 * h);
     CHECK(std::abs(r.force.x() - fx) <= 1e-6 * r.force.norm());
     CHECK(std::abs(r.force.y() - fy) <= 1e-6 * r.force.norm());
     CHECK(std::abs(r.torque - t) <= 1e-6 * r.force.norm());
   };
   const vec2 d = vec2(1, 0.2).normalized();
-  const dem::wall_view<double> floor{
-      {-2, -0.9}, vec2(vec2(-2, -0.9) + d), d, sbfdem::perp(d), false};
-  const dem::wall_view<double> seg{
-      {-0.3, -0.9}, vec2(vec2(-0.3, -0.9) + 0.8 * d), d, sbfdem::perp(d), true};
+  const dem::wall_view<double> floor{{-2, -0.9}, vec2(vec2(-2, -0.9) + d), d, sbfdem::perp(d), false};
+  const dem::wall_view<double> seg{{-0.3, -0.9}, vec2(vec2(-0.3, -0.9) + 0.8 * d), d, sbfdem::perp(d), true};
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const body g{ngon({0, 0}, 1.0, 5 + seed, seed)};
     check(law<dem::overlap_area_penalty>(), g, floor);
@@ -230,8 +222,8 @@ void set_stiffness(dem::munjiza_potential& l) { l.penalty = 1e6; }
 // Runs a two-grain encounter and watches every step: forces finite, no flip of a pair's normal,
 // no jump of the total energy above `jump` x the largest kinetic energy of the run.
 template <class Traits>
-void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec2>& b, vec2 vb,
-           double dt, std::size_t steps, double jump, bool expect_contact = true) {
+void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec2>& b, vec2 vb, double dt,
+           std::size_t steps, double jump, bool expect_contact = true) {
   sbfdem::simulation_params_for<Traits> p;
   set_stiffness(p.contact.law);
   sbfdem::basic_simulation<Traits> sim(p);
@@ -250,8 +242,7 @@ void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec
     worst = std::max(worst, std::abs(e - e_prev));
     k0 = std::max(k0, sim.energy().kinetic());
     e_prev = e;
-    for (const auto& g : sim.grains())
-      finite = finite && g.force.allFinite() && std::isfinite(g.torque);
+    for (const auto& g : sim.grains()) finite = finite && g.force.allFinite() && std::isfinite(g.torque);
     if (sim.contacts().empty()) {
       n_prev.setZero();
       continue;
@@ -272,26 +263,22 @@ void watch(const std::vector<vec2>& a, vec2 va, double wa, const std::vector<vec
 }  // namespace
 
 TEST_CASE("hard geometry: edge to edge, parallel") {
-  watch<frictionless_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0},
-                             2e-6, 20000, 1e-6);
-  watch<munjiza_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0}, 2e-6,
-                        20000, 1e-6);
+  watch<frictionless_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0}, 2e-6, 20000, 1e-6);
+  watch<munjiza_traits>(square({-0.51, 0}, 0.5), {1, 0}, 0, square({0.51, 0}, 0.5), {-1, 0}, 2e-6, 20000, 1e-6);
 }
 
 TEST_CASE("hard geometry: vertex on vertex") {
   const double d = std::sqrt(0.5);
-  watch<frictionless_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0,
-                             square({d + 0.01, 0}, 0.5, pi / 4), {-1, 0}, 2e-6, 30000, 1e-6);
-  watch<munjiza_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0,
-                        square({d + 0.01, 0}, 0.5, pi / 4), {-1, 0}, 2e-6, 30000, 1e-6);
+  watch<frictionless_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0, square({d + 0.01, 0}, 0.5, pi / 4),
+                             {-1, 0}, 2e-6, 30000, 1e-6);
+  watch<munjiza_traits>(square({-d - 0.01, 0}, 0.5, pi / 4), {1, 0}, 0, square({d + 0.01, 0}, 0.5, pi / 4), {-1, 0},
+                        2e-6, 30000, 1e-6);
 }
 
 TEST_CASE("hard geometry: a vertex sliding past a corner") {
   // A's top-right corner grazes B's bottom-left corner while moving right.
-  watch<frictionless_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0},
-                             2e-6, 40000, 1e-6);
-  watch<munjiza_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0}, 2e-6,
-                        40000, 1e-6);
+  watch<frictionless_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0}, 2e-6, 40000, 1e-6);
+  watch<munjiza_traits>(square({-1.02, 0}, 0.5), {2, 0}, 0, square({0, 0.98}, 0.5), {0, 0}, 2e-6, 40000, 1e-6);
 }
 
 TEST_CASE("hard geometry: a small fragment deep inside a large grain's overlap") {
@@ -305,10 +292,9 @@ TEST_CASE("hard geometry: a small fragment deep inside a large grain's overlap")
 }
 
 TEST_CASE("hard geometry: grains 1000 times different in size") {
-  watch<frictionless_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5),
-                             {0, 0}, 1e-7, 20000, 1e-6);
-  watch<munjiza_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5), {0, 0},
-                        1e-7, 20000, 1e-6);
+  watch<frictionless_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-7, 20000,
+                             1e-6);
+  watch<munjiza_traits>(square({-0.5011, 0.2}, 1e-3, 0.3), {1, 0}, 0, square({0, 0}, 0.5), {0, 0}, 1e-7, 20000, 1e-6);
 }
 
 TEST_CASE("each policy describes its own parameters: a bad value is refused by its dotted name") {

@@ -18,9 +18,7 @@ namespace {
 using sbfdem::pi;
 
 // Relative comparison: |x - expected| <= tol |expected| (doctest's Approx adds an absolute scale).
-doctest::Approx rel(double expected, double tol) {
-  return doctest::Approx(expected).epsilon(tol).scale(0);
-}
+doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
 
 using sbfdem::testing::rectangle;
 
@@ -129,8 +127,8 @@ namespace {
 // A unit block on a wall inclined at theta under gravity g = 9.81; returns its position along the
 // slope at t1 and t2 (the wall through the origin, the block's lower-left corner at s = 1).
 template <class Sim>
-std::pair<double, double> block_on_incline(double theta, double mu, double t1, double t2,
-                                           double* v1 = nullptr, double* v2 = nullptr) {
+std::pair<double, double> block_on_incline(double theta, double mu, double t1, double t2, double* v1 = nullptr,
+                                           double* v2 = nullptr) {
   typename Sim::params_type p;
   p.contact.law.area_stiffness = 1e8;
   p.contact.friction.tangential_stiffness = 1e8;
@@ -144,9 +142,7 @@ std::pair<double, double> block_on_incline(double theta, double mu, double t1, d
   const vec2 c = 1.5 * d + 0.5 * n;
   const auto id = sim.add_grain(rectangle(c, 0.5, 0.5, theta), 1000.0);
   std::pair<double, double> s;
-  const auto steps = [&](double t) {
-    return static_cast<std::size_t>(std::lround(t / p.time_step));
-  };
+  const auto steps = [&](double t) { return static_cast<std::size_t>(std::lround(t / p.time_step)); };
   sim.run(steps(t1));
   s.first = sim.grain(id).position.dot(d);
   if (v1) *v1 = sim.grain(id).velocity.dot(d);
@@ -164,8 +160,7 @@ struct viscous_traits : sbfdem::default_traits<> {
 }  // namespace
 
 TEST_CASE("block on an incline sticks when tan θ < μ: drift below 1e-6 of its size over 1 s") {
-  const auto s =
-      block_on_incline<sbfdem::basic_simulation<local_traits>>(20 * pi / 180, 0.5, 1.0, 2.0);
+  const auto s = block_on_incline<sbfdem::basic_simulation<local_traits>>(20 * pi / 180, 0.5, 1.0, 2.0);
   CHECK(std::abs(s.second - s.first) < 1e-6);
 }
 
@@ -255,8 +250,8 @@ TEST_CASE("isolated system with friction: linear and angular momentum kept to 1e
   double scale_p = 0, scale_l = 0;
   for (const auto& g : sim.grains()) {
     scale_p += g.mass * g.velocity.norm();
-    scale_l += std::abs(g.mass * sbfdem::cross<double>(g.position, g.velocity)) +
-               std::abs(g.inertia * g.angular_velocity);
+    scale_l +=
+        std::abs(g.mass * sbfdem::cross<double>(g.position, g.velocity)) + std::abs(g.inertia * g.angular_velocity);
   }
   std::size_t max_contacts = 0;
   for (int i = 0; i < 6000; ++i) {

@@ -9,8 +9,8 @@
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
 #include "sbfdem/experiments/granular_measures.hpp"
-#include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/lineage.hpp"
+#include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/recorder.hpp"
 #include "sbfdem/experiments/run_report.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
@@ -25,9 +25,7 @@ using sbfdem::vec2;
 namespace {
 using sbfdem::pi;
 
-g::polygon rect(double w, double h, double x0 = 0) {
-  return g::polygon({{x0, 0}, {x0 + w, 0}, {x0 + w, h}, {x0, h}});
-}
+g::polygon rect(double w, double h, double x0 = 0) { return g::polygon({{x0, 0}, {x0 + w, 0}, {x0 + w, h}, {x0, h}}); }
 
 // The message of the exception `f` throws (empty when it throws none).
 template <class F>
@@ -56,7 +54,8 @@ TEST_CASE("PSD by area of squares and a slab, by equivalent diameter and by siev
   // Squares of side 1, 2, 3 (areas 1, 4, 9) and a 4 x 1 slab (area 4): total 18.
   const std::vector<g::polygon> ps{rect(1, 1), rect(2, 2, 5), rect(3, 3, 10), rect(4, 1, 20)};
   const double k = std::sqrt(4 / pi);  // d_eq of a square / its side
-  const ex::grading eq = ex::psd_by_area(ex::size_samples(ps), {1.01 * k, 2.01 * k, 2.01 * 1.0 * 2 / std::sqrt(pi) + 0.3, 3.01 * k});
+  const ex::grading eq =
+      ex::psd_by_area(ex::size_samples(ps), {1.01 * k, 2.01 * k, 2.01 * 1.0 * 2 / std::sqrt(pi) + 0.3, 3.01 * k});
   // d_eq of the slab is sqrt(16/pi) = 2.257 = 2k: it passes the second sieve (2.01k) too.
   CHECK(eq.passing[0] == doctest::Approx(1.0 / 18).epsilon(1e-15));
   CHECK(eq.passing[1] == doctest::Approx(9.0 / 18).epsilon(1e-15));
@@ -106,11 +105,13 @@ TEST_CASE("Marsal B_g from retained fractions, counted by hand") {
 }
 
 TEST_CASE("bad gradings and index parameters are refused with their name") {
-  CHECK(message_of([] { ex::validate_grading({{0.02, 0.01}, {0, 1}}, "target"); }).find("target point 1") !=
-        std::string::npos);
+  CHECK(message_of([] {
+          ex::validate_grading({{0.02, 0.01}, {0, 1}}, "target");
+        }).find("target point 1") != std::string::npos);
   CHECK(message_of([] { ex::hardin_br(initial, crushed, 0.0); }).find("d_cut") != std::string::npos);
-  CHECK(message_of([] { ex::einav_b(initial, crushed, {0.001, 0.04, 2.5}); }).find("fractal_dimension") !=
-        std::string::npos);
+  CHECK(message_of([] {
+          ex::einav_b(initial, crushed, {0.001, 0.04, 2.5});
+        }).find("fractal_dimension") != std::string::npos);
 }
 
 namespace {
@@ -126,35 +127,36 @@ ex::specimen_params small_specimen(std::uint64_t seed) {
 TEST_CASE("specimen: tiles the box, convex CCW cells, within the grading, reproducible") {
   ex::specimen_params sp = small_specimen(7);
   for (ex::tessellation t : {ex::tessellation::laguerre, ex::tessellation::voronoi}) {
-  sp.tessellation = t;
-  const ex::specimen s = ex::generate_voronoi_specimen(sp);
-  REQUIRE(s.cells.size() > 40);
-  double sum = 0;
-  for (std::size_t i = 0; i < s.cells.size(); ++i) {
-    std::vector<vec2> v(s.cells[i].begin(), s.cells[i].end());
-    CHECK(g::area(s.cells[i]) > 0);
-    CHECK_NOTHROW(g::validate_convex_ring(v, "cell"));
-    sum += g::area(s.cells[i]);
-    const double d = g::equivalent_diameter(s.cells[i]);
-    CHECK(d >= 0.010);
-    CHECK(d <= 0.040);
-  }
-  CHECK(s.out_of_grading == 0);
-  CHECK(std::abs(sum - 0.2 * 0.25) <= 1e-10 * 0.2 * 0.25);
-  double grains = 0;
-  for (const g::polygon& p : s.grains) grains += g::area(p);
-  CHECK(s.grains.size() == s.cells.size());
-  CHECK(s.porosity == doctest::Approx(1 - grains / s.box_area).epsilon(1e-14));
-  CHECK(s.porosity > 0.0);
-  const ex::specimen again = ex::generate_voronoi_specimen(sp);
-  REQUIRE(again.grains.size() == s.grains.size());
-  bool same = true;
-  for (std::size_t i = 0; i < s.grains.size(); ++i) same = same && s.grains[i].vertices() == again.grains[i].vertices();
-  CHECK(same);
-  sp.seed = 8;
-  const ex::specimen other = ex::generate_voronoi_specimen(sp);
-  sp.seed = 7;
-  CHECK(other.grains[0].vertices() != s.grains[0].vertices());
+    sp.tessellation = t;
+    const ex::specimen s = ex::generate_voronoi_specimen(sp);
+    REQUIRE(s.cells.size() > 40);
+    double sum = 0;
+    for (std::size_t i = 0; i < s.cells.size(); ++i) {
+      std::vector<vec2> v(s.cells[i].begin(), s.cells[i].end());
+      CHECK(g::area(s.cells[i]) > 0);
+      CHECK_NOTHROW(g::validate_convex_ring(v, "cell"));
+      sum += g::area(s.cells[i]);
+      const double d = g::equivalent_diameter(s.cells[i]);
+      CHECK(d >= 0.010);
+      CHECK(d <= 0.040);
+    }
+    CHECK(s.out_of_grading == 0);
+    CHECK(std::abs(sum - 0.2 * 0.25) <= 1e-10 * 0.2 * 0.25);
+    double grains = 0;
+    for (const g::polygon& p : s.grains) grains += g::area(p);
+    CHECK(s.grains.size() == s.cells.size());
+    CHECK(s.porosity == doctest::Approx(1 - grains / s.box_area).epsilon(1e-14));
+    CHECK(s.porosity > 0.0);
+    const ex::specimen again = ex::generate_voronoi_specimen(sp);
+    REQUIRE(again.grains.size() == s.grains.size());
+    bool same = true;
+    for (std::size_t i = 0; i < s.grains.size(); ++i)
+      same = same && s.grains[i].vertices() == again.grains[i].vertices();
+    CHECK(same);
+    sp.seed = 8;
+    const ex::specimen other = ex::generate_voronoi_specimen(sp);
+    sp.seed = 7;
+    CHECK(other.grains[0].vertices() != s.grains[0].vertices());
   }
 }
 

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "../examples/oedometer.hpp"
 #include "sanitizer.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/experiments/rectangular_cell.hpp"
-#include "../examples/oedometer.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/testing/grain_stub.hpp"
 
@@ -26,7 +26,7 @@ ex::biaxial_params small_test() {
   p.specimen.width = 0.16;
   p.specimen.height = 0.16;
   p.specimen.seed = 3;
-  p.specimen.initial_porosity = 0;       // dense, with slow servo walls, as this test was tuned
+  p.specimen.initial_porosity = 0;  // dense, with slow servo walls, as this test was tuned
   p.consolidation.max_wall_speed = 0.05;
   p.strain_rate = 2.0;
   p.target_axial_strain = 0.06;
@@ -60,7 +60,7 @@ TEST_CASE("servo walls hold sigma3 within 1 % at the end of a small consolidatio
 
 TEST_CASE("the side-wall servo holds sigma3 within 1 % on every recorded row of the shearing") {
   ex::biaxial_params p = small_test();
-  p.strain_rate = 0.5;  // the default rate
+  p.strain_rate = 0.5;           // the default rate
   if (sbfdem_test::sanitized) {  // to 1.5 % with a row every 0.05 %: a quarter of the steps
     p.target_axial_strain = 0.015;
     p.output.record_strain = 0.0005;
@@ -85,7 +85,8 @@ TEST_CASE("small biaxial test with and without breakage") {
       sbfdem_test::sanitized ? ex::biaxial_result{} : ex::run_biaxial<ex::biaxial_traits>(small_test());
   MESSAGE("grains " << broken.initial_grains << "; peak phi rigid " << peak_phi(rigid) << ", breakable "
                     << peak_phi(broken) << " at " << 100 * rigid.peak_axial_strain << " and "
-                    << 100 * broken.peak_axial_strain << " %; events " << broken.breakage_events << ", B_r " << broken.hardin_br);
+                    << 100 * broken.peak_axial_strain << " %; events " << broken.breakage_events << ", B_r "
+                    << broken.hardin_br);
   REQUIRE(broken.initial_grains >= 60);
   std::vector<const ex::biaxial_result*> runs{&broken};
   if (!sbfdem_test::sanitized) runs.push_back(&rigid);
@@ -142,7 +143,8 @@ TEST_CASE("lineage: a split's children know their parent; a plain removal and ad
 TEST_CASE("bad biaxial parameters are refused with the field's name") {
   ex::biaxial_params p = small_test();
   p.strain_rate = 0;
-  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be in (0, 1000] [1/s], got 0", sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(ex::validate(p), "biaxial.strain_rate: must be in (0, 1000] [1/s], got 0",
+                       sbfdem::invalid_parameter);
   p = small_test();
   p.size_cut = 0.02;
   CHECK_THROWS_AS(ex::validate(p), sbfdem::invalid_parameter);
@@ -158,12 +160,10 @@ TEST_CASE("single-grain crushing: breaks, keeps area, and the load scales with t
   ex::breakage_settings b;
   b.random_strength = false;
   b.check_interval = 1;
-  const ex::crush_result r1 =
-      ex::run_crush<ex::breakable_biaxial_traits>(c, ex::make_breakage_model(b, c.size_cut));
+  const ex::crush_result r1 = ex::run_crush<ex::breakable_biaxial_traits>(c, ex::make_breakage_model(b, c.size_cut));
   b.cohesion *= 2;
   b.tensile_strength *= 2;
-  const ex::crush_result r2 =
-      ex::run_crush<ex::breakable_biaxial_traits>(c, ex::make_breakage_model(b, c.size_cut));
+  const ex::crush_result r2 = ex::run_crush<ex::breakable_biaxial_traits>(c, ex::make_breakage_model(b, c.size_cut));
   MESSAGE("breakage loads " << r1.breakage_load << " and " << r2.breakage_load << " N/m");
   REQUIRE(r1.breakage_events > 0);
   REQUIRE(r2.breakage_events > 0);
@@ -201,12 +201,13 @@ TEST_CASE("single-grain crushing breaks at the load the criterion and the grain'
   // degree 1 in the stress: the grain breaks at F = f / value(f).
   const double value = press.breakage().criterion().evaluate(lg).value;
   const double predicted = f / value;
-  MESSAGE("centre stress per unit force x height: sigma_1 " << ps.sigma1 * h / f << ", sigma_2 " << ps.sigma2 * h / f
+  MESSAGE("centre stress per unit force x height: sigma_1 "
+          << ps.sigma1 * h / f << ", sigma_2 " << ps.sigma2 * h / f
           << " (Brazilian disc: +2/pi = 0.637 and -6/pi); predicted break load " << predicted << " N/m");
   ex::crush_test<traits> test(c, ex::make_breakage_model(b, c.size_cut));
   const ex::crush_result r = test.run();
   MESSAGE("measured break load " << r.breakage_load << " N/m, " << r.fragments << " fragments; "
-          << sbfdem::breakage::summary(r.breakage_counts));
+                                 << sbfdem::breakage::summary(r.breakage_counts));
   REQUIRE(r.breakage_events > 0);
   // The check runs every step, so the load increment between checks is negligible; what remains is
   // the dynamics of the pressed grain (measured 46622 against 46563 N/m, +0.13 %, with the resolved
@@ -265,12 +266,13 @@ TEST_CASE("rectangular cell: held walls stay put, closing walls move inwards, st
   never.check_every = 0;
   CHECK_THROWS_AS(cell.settle({side::top}, 1e5, never), sbfdem::invalid_parameter);
   CHECK_THROWS_AS(cell.servo({side::top}, std::nan(""), 1.0), sbfdem::invalid_parameter);
-  CHECK_THROWS_AS(ex::rectangular_cell<ex::biaxial_traits>(ex::host_params<ex::biaxial_traits>(p.contact), {}, sp.grains,
-                                                           {0.0, sp.height, p.density}),
+  CHECK_THROWS_AS(ex::rectangular_cell<ex::biaxial_traits>(ex::host_params<ex::biaxial_traits>(p.contact), {},
+                                                           sp.grains, {0.0, sp.height, p.density}),
                   sbfdem::invalid_parameter);
 }
 
-TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, K0 within Jaky's range, the PSD ends at 100 %") {
+TEST_CASE(
+    "oedometer example: fixed side walls, sigma_v at each target, K0 within Jaky's range, the PSD ends at 100 %") {
   oedometer::params p;
   p.test.specimen.width = p.test.specimen.height = 0.1;
   p.test.specimen.initial_porosity = 0.3;
@@ -281,7 +283,8 @@ TEST_CASE("oedometer example: fixed side walls, sigma_v at each target, K0 withi
   double eps = 0;
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
     const oedometer::stage& s = r.stages[k];
-    MESSAGE("sigma_v " << s.sigma_v << " Pa, sigma_h " << s.sigma_h << " Pa, K0 " << s.k0 << ", eps_a " << s.axial_strain);
+    MESSAGE("sigma_v " << s.sigma_v << " Pa, sigma_h " << s.sigma_h << " Pa, K0 " << s.k0 << ", eps_a "
+                       << s.axial_strain);
     CHECK(std::abs(s.sigma_v - p.vertical_stresses[k]) <= p.settle.stress_tolerance * p.vertical_stresses[k]);
     // Jaky's K0 = 1 - sin phi' (docs/method.md §4.7) for phi' between the inter-particle friction
     // angle atan(0.5) = 26.6 deg and 60 deg (above the peak of these angular grains, 55 deg in the

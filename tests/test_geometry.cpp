@@ -45,16 +45,13 @@ g::polygon regular(std::size_t n, double r, vec2 c = vec2(0, 0), double phase = 
 
 // Convex hull by Andrew's monotone chain with strict turns (collinear points dropped).
 ring_t hull(ring_t p) {
-  std::sort(p.begin(), p.end(), [](const vec2& a, const vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  std::sort(p.begin(), p.end(),
+            [](const vec2& a, const vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   const std::size_t k = p.size();
   if (k < 3) return {};
   ring_t h(2 * k);
   std::size_t n = 0;
-  const auto turn = [&](const vec2& q) {
-    return sbfdem::cross<double>(h[n - 1] - h[n - 2], q - h[n - 1]);
-  };
+  const auto turn = [&](const vec2& q) { return sbfdem::cross<double>(h[n - 1] - h[n - 2], q - h[n - 1]); };
   for (std::size_t i = 0; i < k; ++i) {
     while (n >= 2 && turn(p[i]) <= 0) --n;
     h[n++] = p[i];
@@ -72,8 +69,7 @@ ring_t hull(ring_t p) {
 g::polygon random_convex(std::mt19937_64& rng, std::size_t k) {
   std::uniform_real_distribution<double> u(0, 1), ang(0, 2 * pi), logs(-2, 1), off(-10, 10);
   const double s = std::pow(10.0, logs(rng)), aspect = 0.2 + 4 * u(rng);
-  const Eigen::Matrix2d m =
-      s * sbfdem::rotation(ang(rng)) * Eigen::Vector2d(1, aspect).asDiagonal();
+  const Eigen::Matrix2d m = s * sbfdem::rotation(ang(rng)) * Eigen::Vector2d(1, aspect).asDiagonal();
   const vec2 t(off(rng), off(rng));
   ring_t p(k);
   for (vec2& q : p) q = t + m * vec2(u(rng), u(rng));
@@ -100,8 +96,7 @@ double brute_overlap_area(const g::polygon& a, const g::polygon& b) {
   }
   const ring_t h = hull(pts);
   double a2 = 0;
-  for (std::size_t i = 1; i + 1 < h.size(); ++i)
-    a2 += sbfdem::cross<double>(h[i] - h[0], h[i + 1] - h[0]);
+  for (std::size_t i = 1; i + 1 < h.size(); ++i) a2 += sbfdem::cross<double>(h[i] - h[0], h[i + 1] - h[0]);
   return a2 / 2;
 }
 
@@ -139,9 +134,7 @@ std::string message_of(const std::function<void()>& f) {
   return {};
 }
 
-bool has(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
@@ -216,8 +209,7 @@ TEST_CASE("regular hexagon of circumradius 1: area, centroid, polar moment, Fere
   CHECK(f.min == doctest::Approx(std::sqrt(3.0)).epsilon(1e-15));  // flat to flat
   CHECK(f.max == doctest::Approx(2.0).epsilon(1e-15));             // vertex to vertex
   CHECK(g::bounding_radius(h) == doctest::Approx(1.0).epsilon(1e-15));
-  CHECK(g::equivalent_diameter(h) ==
-        doctest::Approx(std::sqrt(6 * std::sqrt(3.0) / pi)).epsilon(1e-15));
+  CHECK(g::equivalent_diameter(h) == doctest::Approx(std::sqrt(6 * std::sqrt(3.0) / pi)).epsilon(1e-15));
 }
 
 TEST_CASE("square [-1,1]^2 cut along y = 0 gives two rectangles of area 2") {
@@ -233,8 +225,7 @@ TEST_CASE("square [-1,1]^2 cut along y = 0 gives two rectangles of area 2") {
   CHECK(r.right.size() == 4);
 }
 
-TEST_CASE(
-    "hexagon of circumradius 1 cut along the x-axis (through two vertices) gives two trapezoids") {
+TEST_CASE("hexagon of circumradius 1 cut along the x-axis (through two vertices) gives two trapezoids") {
   const g::polygon h = regular(6, 1.0);
   const auto r = g::split(h, g::line<double>{vec2(0, 0), vec2(1, 0)});
   REQUIRE(r);
@@ -286,8 +277,7 @@ TEST_CASE("clip by a half-plane") {
   const g::polygon none = g::clip(sq, g::line<double>{vec2(0, 2), vec2(1, 0)});
   CHECK(g::area(none) == 0.0);
   CHECK(g::feret(none).max == 0.0);
-  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(none); }),
-            "fewer than 3 vertices"));
+  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(none); }), "fewer than 3 vertices"));
   const g::polygon flat = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {2, 0}});
   CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::centroid(flat); }), "zero area"));
 }
@@ -324,17 +314,14 @@ TEST_CASE("point location and star convexity") {
   CHECK(g::contains(h, vec2(0.5, 0.5)));
   CHECK(!g::contains(h, vec2(1.01, 0)));
   // Inradius sqrt(3)/2: the centroid's clearance from every edge.
-  CHECK(g::min_edge_clearance(h, vec2(0, 0)).distance ==
-        doctest::Approx(std::sqrt(3.0) / 2).epsilon(1e-15));
+  CHECK(g::min_edge_clearance(h, vec2(0, 0)).distance == doctest::Approx(std::sqrt(3.0) / 2).epsilon(1e-15));
   CHECK(g::is_star_convex_about(h, g::centroid(h)));
   // Edge 1 runs from 60 to 120 degrees (the top edge); a point above it is not seen by it.
   const vec2 above(0, 1);
   CHECK(g::min_edge_clearance(h, above).edge == 1);
-  CHECK(g::min_edge_clearance(h, above).distance ==
-        doctest::Approx(std::sqrt(3.0) / 2 - 1).epsilon(1e-15));
+  CHECK(g::min_edge_clearance(h, above).distance == doctest::Approx(std::sqrt(3.0) / 2 - 1).epsilon(1e-15));
   CHECK(!g::is_star_convex_about(h, above));
-  const std::string m =
-      message_of<sbfdem::invalid_polygon>([&] { g::check_star_convex_about(h, above, "grain 4"); });
+  const std::string m = message_of<sbfdem::invalid_polygon>([&] { g::check_star_convex_about(h, above, "grain 4"); });
   CHECK(has(m, "grain 4"));
   CHECK(has(m, "edge 1 (vertex 1 to 2)"));
   // On the boundary: no positive margin.
@@ -379,8 +366,8 @@ TEST_CASE("random convex polygons: split conservation, children, centroids, mome
     const vec2 c = (al * g::centroid(r.left) + ar * g::centroid(r.right)) / (al + ar);
     CHECK((c - g::centroid(p)).norm() < 1e-12 * size);
     // Parallel-axis theorem: J = sum (J_i + A_i |c_i - c|^2).
-    const double j = g::polar_moment(r.left) + al * (g::centroid(r.left) - c).squaredNorm() +
-                     g::polar_moment(r.right) + ar * (g::centroid(r.right) - c).squaredNorm();
+    const double j = g::polar_moment(r.left) + al * (g::centroid(r.left) - c).squaredNorm() + g::polar_moment(r.right) +
+                     ar * (g::centroid(r.right) - c).squaredNorm();
     CHECK(rel(j, g::polar_moment(p)) < 1e-11);
   }
   CHECK(splits > 1500);
@@ -392,18 +379,15 @@ TEST_CASE("random convex polygons: cuts through two vertices and along edges") {
   for (int trial = 0; trial < 1000; ++trial) {
     const g::polygon p = random_convex(rng, k(rng));
     if (p.size() < 4) continue;  // a triangle has no diagonal
-    const std::size_t n = p.size(), i = std::size_t(trial) % n,
-                      j = (i + 2 + std::size_t(trial) % (n - 3)) % n;
+    const std::size_t n = p.size(), i = std::size_t(trial) % n, j = (i + 2 + std::size_t(trial) % (n - 3)) % n;
     const auto r = g::split(p, g::line<double>{p[i], p[j] - p[i]});  // a diagonal
     REQUIRE(r);
     CHECK(rel(g::area(r.left) + g::area(r.right), g::area(p)) < 1e-12);
     CHECK(r.left.size() + r.right.size() == n + 2);  // the two vertices go to both, nothing added
     CHECK_NOTHROW(g::polygon(r.left.vertices()));
     CHECK_NOTHROW(g::polygon(r.right.vertices()));
-    CHECK(g::split(p, g::line<double>{p[i], p.vertex(i + 1) - p[i]}).status ==
-          g::split_status::misses);
-    CHECK(g::split(p, g::line<double>{p[i], p[i] - p.vertex(i + 1)}).status ==
-          g::split_status::misses);
+    CHECK(g::split(p, g::line<double>{p[i], p.vertex(i + 1) - p[i]}).status == g::split_status::misses);
+    CHECK(g::split(p, g::line<double>{p[i], p[i] - p.vertex(i + 1)}).status == g::split_status::misses);
   }
 }
 
@@ -424,8 +408,7 @@ TEST_CASE("random convex polygons: intersection with itself, a disjoint copy, sy
     const double scale = std::min(g::area(a), g::area(b));
     // Round-off of crossing points: eps * |coordinates| * (the smaller polygon's diameter).
     const double m = std::max(magnitude(a), magnitude(b));
-    const double noise = 16 * std::numeric_limits<double>::epsilon() * m *
-                         std::min(g::feret(a).max, g::feret(b).max);
+    const double noise = 16 * std::numeric_limits<double>::epsilon() * m * std::min(g::feret(a).max, g::feret(b).max);
     CHECK(std::abs(ab.area - ba.area) <= 1e-12 * scale + noise);
     CHECK(std::abs(ab.area - brute_overlap_area(a, b)) <= 1e-10 * scale);
     CHECK(std::abs(brute_overlap_area(a, b) - bg_overlap_area(a, b)) <= 1e-10 * scale + noise);
@@ -525,8 +508,7 @@ TEST_CASE("random convex polygons: Feret widths against brute force, Boost area,
     // A point beyond edge i (outward from its midpoint) is outside, and edge i is the culprit.
     const std::size_t i = std::size_t(trial) % p.size();
     const vec2 e = p.vertex(i + 1) - p[i];
-    const vec2 out =
-        0.5 * (p[i] + p.vertex(i + 1)) - 1e-3 * f.min * sbfdem::perp<double>(e.normalized());
+    const vec2 out = 0.5 * (p[i] + p.vertex(i + 1)) - 1e-3 * f.min * sbfdem::perp<double>(e.normalized());
     CHECK(g::locate(p, out) == g::point_location::outside);
   }
 }
@@ -594,8 +576,7 @@ TEST_CASE("hard case: a vertex 1e-12 from an edge") {
   CHECK(rel(g::area(r.left) + g::area(r.right), 1.0) < 1e-15);
   // A cut 1e-11 from an edge snaps onto it (misses); without snapping it leaves a sliver child,
   // which the area fraction rejects.
-  CHECK(g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}).status ==
-        g::split_status::misses);
+  CHECK(g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}).status == g::split_status::misses);
   const auto thin = g::split(sq, g::line<double>{vec2(0, 1e-11), vec2(1, 0)}, 1e-6, 0.0);
   CHECK(thin.status == g::split_status::sliver);
   CHECK(rel(g::area(thin.left) + g::area(thin.right), 1.0) < 1e-15);
@@ -633,8 +614,8 @@ TEST_CASE("hard case: 1000-gon") {
   const g::polygon p = regular(n, 1.0);
   CHECK(rel(g::area(p), 0.5 * double(n) * std::sin(2 * pi / double(n))) < 1e-13);
   // J of a regular n-gon of circumradius R: n R^4 sin(2pi/n) (2 + cos(2pi/n)) / 12.
-  CHECK(rel(g::polar_moment(p), double(n) * std::sin(2 * pi / double(n)) *
-                                    (2 + std::cos(2 * pi / double(n))) / 12) < 1e-13);
+  CHECK(rel(g::polar_moment(p), double(n) * std::sin(2 * pi / double(n)) * (2 + std::cos(2 * pi / double(n))) / 12) <
+        1e-13);
   CHECK(rel(g::feret(p).min, 2 * std::cos(pi / double(n))) < 1e-14);
   CHECK(rel(g::feret(p).max, 2.0) < 1e-15);
   CHECK(g::cleaned(p).size() == n);
@@ -648,20 +629,15 @@ TEST_CASE("hard case: 1000-gon") {
 }
 
 TEST_CASE("cleanup merges near-coincident vertices and rejects what is too thin") {
-  const g::polygon p =
-      g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {1 + 1e-11, 1e-11}, {1, 1}, {0, 1}});
+  const g::polygon p = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {1 + 1e-11, 1e-11}, {1, 1}, {0, 1}});
   const g::polygon c = g::cleaned(p, {}, "fragment");
   CHECK(c.size() == 4);
   CHECK(c[1] == vec2(1, 0));
   CHECK(g::area(c) == doctest::Approx(1.0).epsilon(1e-10));
   const g::polygon needle = g::polygon::from_valid_ccw({{0, 0}, {1, 0}, {0.5, 1e-11}});
-  CHECK(has(
-      message_of<sbfdem::invalid_polygon>([&] { g::cleaned(needle, {}, "fragment of grain 3"); }),
-      "fragment of grain 3: zero area"));
-  CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
-              g::cleaned(p, {-1.0, 1e-9}, "f");
-            }),
-            "cleanup tolerances"));
+  CHECK(has(message_of<sbfdem::invalid_polygon>([&] { g::cleaned(needle, {}, "fragment of grain 3"); }),
+            "fragment of grain 3: zero area"));
+  CHECK(has(message_of<sbfdem::invalid_parameter>([&] { g::cleaned(p, {-1.0, 1e-9}, "f"); }), "cleanup tolerances"));
 }
 
 TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the vertex") {
@@ -669,14 +645,10 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
   const auto msg = [](ring_t v) { return message_of<E>([&] { g::polygon(v, "grain 7"); }); };
   CHECK(msg({{0, 0}, {1, 0}}) == "grain 7: needs at least 3 vertices, got 2");
   CHECK(has(msg({{0, 0}, {1, std::nan("")}, {0, 1}}), "grain 7: vertex 1 (1, nan) is not finite"));
-  CHECK(has(msg({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}),
-            "vertex 1 (inf, 0) is not finite"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {1, 0}, {0, 1}}),
-            "grain 7: vertex 2 (1, 0) coincides with vertex 1"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {1, 1e-12}, {0, 1}}),
-            "vertex 2 (1, 9.9999999999999998e-13) coincides with vertex 1"));
-  CHECK(has(msg({{0, 0}, {1, 0}, {0, 1}, {0, 0}}),
-            "grain 7: vertex 0 (0, 0) coincides with vertex 3"));
+  CHECK(has(msg({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {0, 1}}), "vertex 1 (inf, 0) is not finite"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), "grain 7: vertex 2 (1, 0) coincides with vertex 1"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {1, 1e-12}, {0, 1}}), "vertex 2 (1, 9.9999999999999998e-13) coincides with vertex 1"));
+  CHECK(has(msg({{0, 0}, {1, 0}, {0, 1}, {0, 0}}), "grain 7: vertex 0 (0, 0) coincides with vertex 3"));
   CHECK(has(msg({{0, 0}, {1, 1}, {2, 2}}), "grain 7: zero area"));
   // Bow tie: the lobes cancel (zero area), yet the vertices are not collinear: the crossing is named.
   CHECK(msg({{0, 0}, {1, 1}, {1, 0}, {0, 1}}) ==
@@ -696,18 +668,14 @@ TEST_CASE("every invalid input throws invalid_polygon naming the polygon and the
             "grain 7: vertex 1 (1, 0.5) makes a reflex turn (counter-clockwise in a clockwise ring)"));
   // Pentagram: five left turns, but the boundary winds twice.
   ring_t star;
-  for (int i = 0; i < 5; ++i)
-    star.push_back(vec2(std::cos(4 * pi * i / 5), std::sin(4 * pi * i / 5)));
+  for (int i = 0; i < 5; ++i) star.push_back(vec2(std::cos(4 * pi * i / 5), std::sin(4 * pi * i / 5)));
   CHECK(has(msg(star), "grain 7: the boundary is self-intersecting (it winds 2 times around)"));
-  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0}, {1, 1}}),
-            "grain 7: vertex 1 (2, 0): the boundary folds back"));
-  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0.5}, {2, 1}, {0, 1}}),
-            "grain 7: vertex 2 (1, 0.5) makes a reflex"));
-  CHECK(has(
-      message_of<sbfdem::invalid_parameter>([] {
-        g::polygon({{0, 0}, {1, 0}, {0, 1}}, "grain 8", g::polygon_tolerances<double>{-1.0, 0.0});
-      }),
-      "grain 8: polygon tolerances"));
+  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0}, {1, 1}}), "grain 7: vertex 1 (2, 0): the boundary folds back"));
+  CHECK(has(msg({{0, 0}, {2, 0}, {1, 0.5}, {2, 1}, {0, 1}}), "grain 7: vertex 2 (1, 0.5) makes a reflex"));
+  CHECK(has(message_of<sbfdem::invalid_parameter>([] {
+              g::polygon({{0, 0}, {1, 0}, {0, 1}}, "grain 8", g::polygon_tolerances<double>{-1.0, 0.0});
+            }),
+            "grain 8: polygon tolerances"));
   const g::polygon sq({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
   CHECK(has(message_of<sbfdem::invalid_parameter>([&] {
               g::split(sq, g::line<double>{vec2(0, 0), vec2(0, 0)});
@@ -745,8 +713,7 @@ TEST_CASE("clockwise input is reversed, not rejected; tolerances scale with the 
   // The same shape at scales 1e-6 and 1e6 is valid; a near-duplicate at 1e-11 of the size is not.
   for (const double s : {1e-6, 1.0, 1e6}) {
     CHECK_NOTHROW(g::polygon({{0, 0}, {s, 0}, {s, s}, {0, s}}));
-    CHECK_THROWS_AS(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-11 * s, s}, {0, s}}),
-                    sbfdem::invalid_polygon);
+    CHECK_THROWS_AS(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-11 * s, s}, {0, s}}), sbfdem::invalid_polygon);
     CHECK_NOTHROW(g::polygon({{0, 0}, {s, 0}, {s, s}, {s - 1e-8 * s, s}, {0, s}}));
   }
 }

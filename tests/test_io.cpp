@@ -94,7 +94,8 @@ TEST_CASE("VTK: a frame and a collection that VTK's own reader (or an XML parser
       "  r = vtk.vtkXMLPolyDataReader(); r.SetFileName(f); r.Update(); o = r.GetOutput(); cd = o.GetCellData()\n"
       "  c = [cd.GetArray(i).GetNumberOfComponents() for i in range(cd.GetNumberOfArrays())]\n"
       "  t = [cd.GetArray(i).GetNumberOfTuples() for i in range(cd.GetNumberOfArrays())]\n"
-      "  print('vtk', o.GetNumberOfCells(), o.GetNumberOfPolys(), o.GetNumberOfLines(), cd.GetNumberOfArrays(), c, min(t), n)\n"
+      "  print('vtk', o.GetNumberOfCells(), o.GetNumberOfPolys(), o.GetNumberOfLines(), cd.GetNumberOfArrays(), c, "
+      "min(t), n)\n"
       "except ImportError:\n"
       "  p = ET.parse(f).getroot().find('PolyData').find('Piece')\n"
       "  a = p.find('CellData').findall('DataArray')\n"
@@ -165,15 +166,19 @@ TEST_CASE("a write error (a full disk: /dev/full) throws io_error naming the fil
     return false;
   };
   // Rows are buffered: the error shows at a row once the buffer is full, or at close() at the latest.
-  CHECK(fails_naming([] {
-    io::csv_writer w("/dev/full", {"a", "b"});
-    w.row({1, 2});
-    w.close();
-  }, "/dev/full"));
-  CHECK(fails_naming([] {
-    io::csv_writer w("/dev/full", {"a"});
-    for (int i = 0; i < 100000; ++i) w.row({double(i)});
-  }, "/dev/full"));
+  CHECK(fails_naming(
+      [] {
+        io::csv_writer w("/dev/full", {"a", "b"});
+        w.row({1, 2});
+        w.close();
+      },
+      "/dev/full"));
+  CHECK(fails_naming(
+      [] {
+        io::csv_writer w("/dev/full", {"a"});
+        for (int i = 0; i < 100000; ++i) w.row({double(i)});
+      },
+      "/dev/full"));
   CHECK(fails_naming([] { io::write_csv("/dev/full", {"a"}, {{1.0}}); }, "/dev/full"));
   io::vtk_polydata d;
   d.points = {vec2(0, 0), vec2(1, 0), vec2(0, 1)};

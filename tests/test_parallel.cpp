@@ -108,8 +108,8 @@ run_result crush(std::size_t threads, int cols, int steps) {
   sim.set_wall_friction(side, 0.2);
   sim.add_half_plane(vec2(1, w), vec2(0, w), vec2(0, -1.0));
   sim.run(static_cast<std::size_t>(steps));
-  return {sim.state_hash(), sim.breakage().stats().events, sim.grain_count(), sim.contacts().size(),
-          sim.stats().candidate_pairs, sim.energy().total()};
+  return {sim.state_hash(),      sim.breakage().stats().events, sim.grain_count(),
+          sim.contacts().size(), sim.stats().candidate_pairs,   sim.energy().total()};
 }
 
 }  // namespace
@@ -134,8 +134,8 @@ TEST_CASE("a crushing run with walls and breakage ends in the same bits on 1, 2 
   // 24 x 24 grains: the grain loops (blocks of 512) and the pair loops (blocks of 256) both split.
   const int cols = 24, steps = 250;
   const run_result serial = crush<par::serial_threads>(1, cols, steps);
-  MESSAGE("serial: " << serial.events << " splits, " << serial.grains << " grains, " << serial.contacts
-                     << " contacts, " << serial.candidates << " candidate pairs, hash " << serial.hash);
+  MESSAGE("serial: " << serial.events << " splits, " << serial.grains << " grains, " << serial.contacts << " contacts, "
+                     << serial.candidates << " candidate pairs, hash " << serial.hash);
   REQUIRE(serial.events >= 5);  // the splits are part of what is compared
   REQUIRE(serial.candidates > 2 * 256);
   for (const std::size_t t : {1, 2, 3}) {

@@ -7,8 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <complex>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -133,9 +133,8 @@ void plain_route(const s_element& el, MatrixXd& k, MatrixXd& m, Eigen::VectorXcd
   const Eigen::EigenSolver<MatrixXd> es(iz.z);
   std::vector<Eigen::Index> idx(2 * n);
   for (Eigen::Index i = 0; i < 2 * n; ++i) idx[i] = i;
-  std::sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return es.eigenvalues()(a).real() > es.eigenvalues()(b).real();
-  });
+  std::sort(idx.begin(), idx.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return es.eigenvalues()(a).real() > es.eigenvalues()(b).real(); });
   Eigen::MatrixXcd v(2 * n, n);
   lam.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
@@ -182,9 +181,7 @@ struct cantilever {
       }
     return w * 0.25 * l * d;
   }
-  geometry::polygon shape() const {
-    return poly({vec2(0, -d / 2), vec2(l, -d / 2), vec2(l, d / 2), vec2(0, d / 2)});
-  }
+  geometry::polygon shape() const { return poly({vec2(0, -d / 2), vec2(l, -d / 2), vec2(l, d / 2), vec2(0, d / 2)}); }
 };
 
 double observed_rate(double e1, double e2, double h1, double h2) { return std::log(e1 / e2) / std::log(h1 / h2); }
@@ -204,9 +201,10 @@ TEST_CASE("material: elasticity matrices and validation naming the field") {
   CHECK(dn(2, 2) == doctest::Approx(0.25 * cn).epsilon(1e-15));
   CHECK_THROWS_WITH_AS(validate({0.0, 0.2, 1.0, plane::stress}, "grain 7"),
                        "grain 7: material youngs_modulus must be finite and > 0 [Pa], got 0", invalid_parameter);
-  CHECK_THROWS_WITH_AS(validate({1.0, 0.5, 1.0, plane::stress}), "material.poisson_ratio: must be in (-1, 0.5), got 0.5",
+  CHECK_THROWS_WITH_AS(validate({1.0, 0.5, 1.0, plane::stress}),
+                       "material.poisson_ratio: must be in (-1, 0.5), got 0.5", invalid_parameter);
+  CHECK_THROWS_WITH_AS(validate({1.0, -1.0, 1.0, plane::stress}), doctest::Contains("poisson_ratio"),
                        invalid_parameter);
-  CHECK_THROWS_WITH_AS(validate({1.0, -1.0, 1.0, plane::stress}), doctest::Contains("poisson_ratio"), invalid_parameter);
   CHECK_THROWS_WITH_AS(validate({1.0, 0.2, -1.0, plane::stress}), doctest::Contains("density"), invalid_parameter);
   CHECK_THROWS_WITH_AS(validate({std::nan(""), 0.2, 1.0, plane::stress}), doctest::Contains("youngs_modulus"),
                        invalid_parameter);
@@ -301,12 +299,12 @@ TEST_CASE("Song 2018 Examples 2.5 and 3.1: the square S-element") {
   e0 << 10, 0, 1.67, 0, 0, 0, 3.33, 0, 0, 10, 0, 3.33, 0, 0, 0, 1.67, 1.67, 0, 10, 0, 3.33, 0, 0, 0, 0, 3.33, 0, 10, 0,
       1.67, 0, 0, 0, 0, 3.33, 0, 10, 0, 1.67, 0, 0, 0, 0, 1.67, 0, 10, 0, 3.33, 3.33, 0, 0, 0, 1.67, 0, 10, 0, 0, 1.67,
       0, 0, 0, 3.33, 0, 10;
-  e1 << -2.5, 2.5, 0.83, 0, 0, 0, 1.67, 2.5, 2.5, -2.5, 2.5, 1.67, 0, 0, 0, 0.83, 0.83, 0, -2.5, -2.5, 1.67, -2.5, 0,
-      0, -2.5, 1.67, -2.5, -2.5, 0, 0.83, 0, 0, 0, 0, 1.67, 2.5, -2.5, 2.5, 0.83, 0, 0, 0, 0, 0.83, 2.5, -2.5, 2.5, 1.67,
+  e1 << -2.5, 2.5, 0.83, 0, 0, 0, 1.67, 2.5, 2.5, -2.5, 2.5, 1.67, 0, 0, 0, 0.83, 0.83, 0, -2.5, -2.5, 1.67, -2.5, 0, 0,
+      -2.5, 1.67, -2.5, -2.5, 0, 0.83, 0, 0, 0, 0, 1.67, 2.5, -2.5, 2.5, 0.83, 0, 0, 0, 0, 0.83, 2.5, -2.5, 2.5, 1.67,
       1.67, -2.5, 0, 0, 0.83, 0, -2.5, -2.5, 0, 0.83, 0, 0, -2.5, 1.67, -2.5, -2.5;
   e2 << 10, 0, -5.83, 0, 0, 0, -4.17, 0, 0, 10, 0, -4.17, 0, 0, 0, -5.83, -5.83, 0, 10, 0, -4.17, 0, 0, 0, 0, -4.17, 0,
-      10, 0, -5.83, 0, 0, 0, 0, -4.17, 0, 10, 0, -5.83, 0, 0, 0, 0, -5.83, 0, 10, 0, -4.17, -4.17, 0, 0, 0, -5.83, 0, 10,
-      0, 0, -5.83, 0, 0, 0, -4.17, 0, 10;
+      10, 0, -5.83, 0, 0, 0, 0, -4.17, 0, 10, 0, -5.83, 0, 0, 0, 0, -5.83, 0, 10, 0, -4.17, -4.17, 0, 0, 0, -5.83, 0,
+      10, 0, 0, -5.83, 0, 0, 0, -4.17, 0, 10;
   CHECK((c.e0 - e0).cwiseAbs().maxCoeff() < 0.005);
   CHECK((c.e1 - e1).cwiseAbs().maxCoeff() < 0.005);
   CHECK((c.e2 - e2).cwiseAbs().maxCoeff() < 0.005);
@@ -328,7 +326,8 @@ TEST_CASE("Song 2018 Examples 2.5 and 3.1: the square S-element") {
 
 TEST_CASE("Song 2018 Example 3.2: the regular pentagon against the book's plain eigenvector route") {
   std::vector<vec2> v;
-  for (int i = 0; i < 5; ++i) v.push_back(vec2(std::cos((-126 + 72 * i) * pi / 180), std::sin((-126 + 72 * i) * pi / 180)));
+  for (int i = 0; i < 5; ++i)
+    v.push_back(vec2(std::cos((-126 + 72 * i) * pi / 180), std::sin((-126 + 72 * i) * pi / 180)));
   const geometry::polygon pent(v);
   for (const bool schur : {false, true}) {
     const s_element el = schur ? make_element(pent, book, linear_edges{}, schur_decomposition{}, vec2(0, 0))
@@ -365,7 +364,8 @@ TEST_CASE("a triangle S-element is the constant-strain triangle (K and consisten
     const MatrixXd kcst = a * b.transpose() * elasticity_matrix(mat) * b;
     MatrixXd mcst = MatrixXd::Zero(6, 6);
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) mcst.block<2, 2>(2 * i, 2 * j) = Eigen::Matrix2d::Identity() * 3.0 * a / 12 * (i == j ? 2 : 1);
+      for (int j = 0; j < 3; ++j)
+        mcst.block<2, 2>(2 * i, 2 * j) = Eigen::Matrix2d::Identity() * 3.0 * a / 12 * (i == j ? 2 : 1);
     CHECK(rel(el.stiffness(), kcst) < 1e-12);
     CHECK(rel(el.mass(), mcst) < 1e-12);
     check_identities(tri, el, 1e-12);
@@ -385,8 +385,8 @@ TEST_CASE("eigen and Schur strategies agree; identities and patch test on random
     }
     const geometry::polygon p(v);
     const material mat{3.0, 0.2 + 0.1 * trial / 6, 1.5, trial % 2 ? plane::strain : plane::stress};
-    for (const runtime_edges disc : {runtime_edges{1, 1}, runtime_edges{1, 3}, runtime_edges{2, 1}, runtime_edges{3, 2},
-                                     runtime_edges{5, 1}}) {
+    for (const runtime_edges disc :
+         {runtime_edges{1, 1}, runtime_edges{1, 3}, runtime_edges{2, 1}, runtime_edges{3, 2}, runtime_edges{5, 1}}) {
       CAPTURE(trial);
       CAPTURE(disc.element_order);
       CAPTURE(disc.elements_per_edge);
@@ -466,8 +466,8 @@ TEST_CASE("quasi-static solve: equilibrated loads, d'Alembert loads, residual re
   CHECK(f1(1) == doctest::Approx(-2.0).epsilon(1e-12));  // 1/4 of the edge = 1/2 of its first element
   CHECK(f1(3) == doctest::Approx(-2.0).epsilon(1e-12));
   CHECK(std::abs(f1.sum() + 4.0) < 1e-12);
-  CHECK_THROWS_WITH_AS(point_force_loads(el, vec2(0.2, 0.1), vec2(1, 0)), doctest::Contains("not on the element boundary"),
-                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(point_force_loads(el, vec2(0.2, 0.1), vec2(1, 0)),
+                       doctest::Contains("not on the element boundary"), invalid_parameter);
   // Diametral load: equilibrated, K u = f, centre stress = map * f = stress from u.
   VectorXd f = point_force_loads(el, p.vertex(0), vec2(0, -1)) + point_force_loads(el, p.vertex(4), vec2(0, 1));
   const quasi_static_result r = quasi_static_solve(el, f, {}, true);
@@ -483,7 +483,8 @@ TEST_CASE("quasi-static solve: equilibrated loads, d'Alembert loads, residual re
   const quasi_static_result rg = quasi_static_solve(el, g);
   CHECK(rg.residual(1) == doctest::Approx(-1.0).epsilon(1e-14));
   CHECK(rg.relative_residual > 0.5);
-  CHECK_THROWS_WITH_AS(quasi_static_solve(el, g, {}, true), doctest::Contains("not self-equilibrated"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(quasi_static_solve(el, g, {}, true), doctest::Contains("not self-equilibrated"),
+                       invalid_parameter);
   // The same force balanced by the d'Alembert load of a = F/m: equilibrated.
   const double mass = 2.0 * geometry::area(p);
   rigid_acceleration acc;
@@ -520,12 +521,13 @@ TEST_CASE("quasi-static solve: equilibrated loads, d'Alembert loads, residual re
   CHECK_THROWS_WITH_AS(quasi_static_solve(el, huge_g, {}, true), doctest::Contains("not self-equilibrated"),
                        invalid_parameter);
   const VectorXd huge_f = 1e308 * f;
-  CHECK_THROWS_WITH_AS(quasi_static_solve(el, huge_f, {}, true), doctest::Contains("the displacements or stresses overflow"),
-                       sbfdem::numerical_error);
+  CHECK_THROWS_WITH_AS(quasi_static_solve(el, huge_f, {}, true),
+                       doctest::Contains("the displacements or stresses overflow"), sbfdem::numerical_error);
   rigid_acceleration push;
   push.linear = vec2(-1e300, 0);  // its d'Alembert load, added to the largest double, overflows
-  CHECK_THROWS_WITH_AS(quasi_static_solve(el, std::numeric_limits<double>::max() * VectorXd::Ones(el.dof_count()), push),
-                       "quasi_static_solve: the nodal forces plus the d'Alembert load overflow", invalid_parameter);
+  CHECK_THROWS_WITH_AS(
+      quasi_static_solve(el, std::numeric_limits<double>::max() * VectorXd::Ones(el.dof_count()), push),
+      "quasi_static_solve: the nodal forces plus the d'Alembert load overflow", invalid_parameter);
 }
 
 TEST_CASE("higher-order nodal loads of a point force use the shape functions") {
@@ -548,8 +550,7 @@ TEST_CASE("centre stress of a disc-like N-gon under diametral load converges to 
   const geometry::polygon p = regular(16, 1.0);
   const material mat{1.0, 0.25, 0.0, plane::stress};
   auto error = [&](const s_element& el) {
-    const VectorXd f =
-        point_force_loads(el, p.vertex(0), vec2(0, -1)) + point_force_loads(el, p.vertex(8), vec2(0, 1));
+    const VectorXd f = point_force_loads(el, p.vertex(0), vec2(0, -1)) + point_force_loads(el, p.vertex(8), vec2(0, 1));
     const voigt3<double> s = el.centre_stress_per_force() * f;
     return std::hypot(s(0) - sxx_ref, s(1) - syy_ref) / std::hypot(sxx_ref, syy_ref);
   };
@@ -557,7 +558,7 @@ TEST_CASE("centre stress of a disc-like N-gon under diametral load converges to 
   std::vector<double> eh;
   for (const int k : {1, 2, 4, 8}) eh.push_back(error(make_element(p, mat, linear_edges{k})));
   for (std::size_t i = 1; i < eh.size(); ++i) CHECK(eh[i] < eh[i - 1]);
-  CHECK(eh[0] < 0.05);  // "a few per cent" at one element per edge
+  CHECK(eh[0] < 0.05);                                         // "a few per cent" at one element per edge
   CHECK(observed_rate(eh[1], eh[3], 1.0 / 2, 1.0 / 8) > 1.4);  // measured 1.62
   // p-refinement on one element per edge: falls from order 1 to 3 (measured 2.7e-2, 6.7e-3,
   // 3.3e-4); order 4 (1.3e-3) is not better than order 3: the point loads limit it.
@@ -717,8 +718,12 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
       VectorXd u(n);
       for (Eigen::Index i = 0; i < n / 2; ++i) {
         const vec2 x = el.relative_nodes()[static_cast<std::size_t>(i)];
-        const vec2 v = mode == 0 ? vec2(1, 0) : mode == 1 ? vec2(0, 1) : mode == 2 ? vec2(x.x(), 0)
-                     : mode == 3 ? vec2(0, x.y()) : mode == 4 ? vec2(0.5 * x.y(), 0.5 * x.x()) : vec2(-x.y(), x.x());
+        const vec2 v = mode == 0   ? vec2(1, 0)
+                       : mode == 1 ? vec2(0, 1)
+                       : mode == 2 ? vec2(x.x(), 0)
+                       : mode == 3 ? vec2(0, x.y())
+                       : mode == 4 ? vec2(0.5 * x.y(), 0.5 * x.x())
+                                   : vec2(-x.y(), x.x());
         u.segment<2>(2 * i) = v;
       }
       const double lambda = mode < 2 ? 0.0 : 1.0;
@@ -736,8 +741,10 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
     std::vector<double> re;
     int at_one = 0;
     for (Eigen::Index i = 0; i < 2 * n; ++i) {
-      if (std::abs(es.eigenvalues()(i) - 1.0) < 1e-6) ++at_one;
-      else if (es.eigenvalues()(i).real() > 1.0) re.push_back(es.eigenvalues()(i).real());
+      if (std::abs(es.eigenvalues()(i) - 1.0) < 1e-6)
+        ++at_one;
+      else if (es.eigenvalues()(i).real() > 1.0)
+        re.push_back(es.eigenvalues()(i).real());
     }
     CHECK(at_one == 4);
     std::sort(re.rbegin(), re.rend());
@@ -752,7 +759,8 @@ TEST_CASE("the six known modes satisfy Z phi = lambda phi (lambda = 0 x2, 1 x4) 
   check(make_element(pent, mat, runtime_edges{2, 1}));
   check(make_element(pent, mat, corner_graded_edges{3, 1, 0.2}));
   check(make_element(poly({vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, 1)}), mat, runtime_edges{3, 1}));
-  MESSAGE("known modes: worst relative residual " << worst_residual << ", worst eigenvalue difference " << worst_eigenvalue);
+  MESSAGE("known modes: worst relative residual " << worst_residual << ", worst eigenvalue difference "
+                                                  << worst_eigenvalue);
 }
 
 TEST_CASE("division policies: corner grading, element ends at load points, bad breakpoints refused") {
@@ -767,12 +775,16 @@ TEST_CASE("division policies: corner grading, element ends at load points, bad b
   const s_element e = make_element(sq, mat, at_loads);
   CHECK(e.mesh().element_count() == 6);
   const std::vector<vec2> nodes = e.boundary_nodes();
-  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(-0.4, -1)).norm() < 1e-14; }) == 1);
-  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(0.4, 1)).norm() < 1e-14; }) == 1);
+  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(-0.4, -1)).norm() < 1e-14; }) ==
+        1);
+  CHECK(std::count_if(nodes.begin(), nodes.end(), [](const vec2& x) { return (x - vec2(0.4, 1)).norm() < 1e-14; }) ==
+        1);
   // A point within 1e-3 of a corner merges with the corner (no sliver element).
-  CHECK(make_element(sq, mat, point_refined_edges{1, 1, {vec2(-1 + 1e-4, -1)}, 0, 0.1, 0.3, 1e-9}).mesh().element_count() == 4);
-  CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{2, 1, 1.5}), doctest::Contains("edge 0: the element ends"),
-                       invalid_parameter);
+  CHECK(make_element(sq, mat, point_refined_edges{1, 1, {vec2(-1 + 1e-4, -1)}, 0, 0.1, 0.3, 1e-9})
+            .mesh()
+            .element_count() == 4);
+  CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{2, 1, 1.5}),
+                       doctest::Contains("edge 0: the element ends"), invalid_parameter);
   CHECK_THROWS_WITH_AS(make_element(sq, mat, corner_graded_edges{0, 1, 0.2}), doctest::Contains("element order"),
                        invalid_parameter);
 }
@@ -788,17 +800,20 @@ TEST_CASE("resolved layout: element bound within the tolerance, fewest nodes, ca
     const geometry::polygon p = regular(n, 1.0);
     const edge_layout l = resolved_layout(p, vec2::Zero(), r);
     const double rho = 1.0 / std::tan(pi / (2.0 * n));
-    CHECK(sbfem::detail::near_singularity_ratio(-0.5, 0.5, 0.5 / std::tan(pi / n)) == doctest::Approx(rho).epsilon(1e-12));
+    CHECK(sbfem::detail::near_singularity_ratio(-0.5, 0.5, 0.5 / std::tan(pi / n)) ==
+          doctest::Approx(rho).epsilon(1e-12));
     // Every element of every edge meets the bound, at the element's own rho.
     const double d = 0.5 / std::tan(pi / n);  // centre-to-edge distance over the edge length
     for (const std::vector<double>& t : l.breaks) {
       for (std::size_t k = 0; k + 1 < t.size(); ++k) {
-        CHECK(sbfem::detail::resolves(sbfem::detail::near_singularity_ratio(t[k] - 0.5, t[k + 1] - 0.5, d), l.order, r.tolerance));
+        CHECK(sbfem::detail::resolves(sbfem::detail::near_singularity_ratio(t[k] - 0.5, t[k + 1] - 0.5, d), l.order,
+                                      r.tolerance));
       }
     }
     // No order with one element per edge and fewer nodes meets it.
     const int nodes = l.order * l.element_count();
-    for (int q = r.min_order; q <= r.max_order && q * n < nodes; ++q) CHECK_FALSE(sbfem::detail::resolves(rho, q, r.tolerance));
+    for (int q = r.min_order; q <= r.max_order && q * n < nodes; ++q)
+      CHECK_FALSE(sbfem::detail::resolves(rho, q, r.tolerance));
   }
   // The hexagon: rho = 2 + sqrt(3); p = 4 gives 3.8e-3 > 2e-3, p = 5 gives 1.0e-3: one order-5
   // element per edge. The triangle (rho = sqrt(3)) splits every edge at its middle (the foot).

@@ -37,9 +37,7 @@ std::size_t allocation_count = 0;
 
 namespace {
 
-doctest::Approx rel(double expected, double tol) {
-  return doctest::Approx(expected).epsilon(tol).scale(0);
-}
+doctest::Approx rel(double expected, double tol) { return doctest::Approx(expected).epsilon(tol).scale(0); }
 
 using sbfdem::testing::rectangle;
 
@@ -92,18 +90,15 @@ TEST_CASE("ids are stable and never reused; unknown ids and bad input are refuse
   CHECK_THROWS_WITH_AS(sim.grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
   CHECK_THROWS_WITH_AS(sim.remove_grain(a), "grain 0 does not exist", sbfdem::invalid_parameter);
   CHECK_THROWS_WITH_AS(sim.add_grain(rectangle({0, 5}, 0.5, 0.5), -1.0),
-                       doctest::Contains("grain 4): density must be positive"),
-                       sbfdem::invalid_parameter);
+                       doctest::Contains("grain 4): density must be positive"), sbfdem::invalid_parameter);
   CHECK_THROWS_AS(sim.add_segment({0, 0}, {0, 0}), sbfdem::invalid_parameter);
   CHECK_THROWS_WITH_AS(sim.wall(9), "wall 9 does not exist", sbfdem::invalid_parameter);
-  CHECK_THROWS_WITH_AS(sim.replace_grain(b, {}), doctest::Contains("grain 1): no children"),
-                       sbfdem::invalid_parameter);
+  CHECK_THROWS_WITH_AS(sim.replace_grain(b, {}), doctest::Contains("grain 1): no children"), sbfdem::invalid_parameter);
   CHECK(sim.contains(b));
-  CHECK_THROWS_WITH_AS(sim.set_velocity(c, vec2(std::nan(""), 0), 0),
-                       "set_velocity (grain 2): not finite", sbfdem::invalid_parameter);
-  sim.params().time_step_safety = 0;
-  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("time_step_safety must be positive"),
+  CHECK_THROWS_WITH_AS(sim.set_velocity(c, vec2(std::nan(""), 0), 0), "set_velocity (grain 2): not finite",
                        sbfdem::invalid_parameter);
+  sim.params().time_step_safety = 0;
+  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains("time_step_safety must be positive"), sbfdem::invalid_parameter);
 }
 
 TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fires observers") {
@@ -111,8 +106,7 @@ TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fire
   int added = 0, removed = 0;
   std::vector<dem::grain_id> replaced;  // parent, then children
   sim.observers().grain_added.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++added; });
-  sim.observers().grain_removed.push_back(
-      [&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
+  sim.observers().grain_removed.push_back([&](const sbfdem::simulation&, dem::grain_id) { ++removed; });
   sim.observers().grain_replaced.push_back(
       [&](const sbfdem::simulation&, dem::grain_id parent, const std::vector<dem::grain_id>& children) {
         replaced.push_back(parent);
@@ -124,8 +118,7 @@ TEST_CASE("replace_grain keeps linear and angular momentum to round-off and fire
   const vec2 p0 = sim.linear_momentum();
   const double l0 = sim.angular_momentum();
   const auto& g = sim.grain(id);
-  const auto parts =
-      geo::split(sim.world_polygon(id), geo::line<double>{g.position + vec2(0.1, 0), vec2(0.3, 1)});
+  const auto parts = geo::split(sim.world_polygon(id), geo::line<double>{g.position + vec2(0.1, 0), vec2(0.3, 1)});
   REQUIRE(parts.status == geo::split_status::split);
   const auto kids = sim.replace_grain(id, {parts.left, parts.right});
   REQUIRE(kids.size() == 2);
@@ -190,8 +183,7 @@ TEST_CASE("the time-step guard names the limiting grain; auto adjustment lowers 
   const geo::polygon sliver_elsewhere = rectangle({-7, 2}, 0.25, 0.01, 0.3);
   CHECK(sim.critical_time_step(sliver_elsewhere, 1000.0) == rel(crit, 1e-12));
   CHECK(sim.critical_time_step(rectangle({0, 0}, 0.5, 0.5), 1000.0) > crit);
-  CHECK_THROWS_WITH_AS(sim.step(),
-                       doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
+  CHECK_THROWS_WITH_AS(sim.step(), doctest::Contains(("set by grain " + std::to_string(small)).c_str()),
                        sbfdem::numerical_error);
   CHECK(sim.time_step_limit() == rel(p.time_step_safety * crit, 1e-12));
   sim.params().auto_time_step = true;  // the stable step: the host sets Δt
@@ -261,14 +253,14 @@ TEST_CASE("a non-finite state is refused naming the step, the grain or wall, and
                        sbfdem::numerical_error);
   grains[0].angular_velocity = 0;
   grains[0].force = vec2(1, -std::numeric_limits<double>::infinity());
-  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, none, 7, 0.5), doctest::Contains("grain 5: force is not finite (-inf)"),
-                       sbfdem::numerical_error);
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, none, 7, 0.5),
+                       doctest::Contains("grain 5: force is not finite (-inf)"), sbfdem::numerical_error);
   grains[0].force = vec2::Zero();
   std::vector<dem::wall<double>> walls(1);
   walls[0].id = 2;
   walls[0].b = vec2(std::nan(""), 0);
-  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, walls, 7, 0.5), doctest::Contains("wall 2: end point is not finite (nan)"),
-                       sbfdem::numerical_error);
+  CHECK_THROWS_WITH_AS(sbfdem::check_finite_state(grains, walls, 7, 0.5),
+                       doctest::Contains("wall 2: end point is not finite (nan)"), sbfdem::numerical_error);
 }
 
 TEST_CASE("walls: prescribed velocity, reported force equals the contact forces, segment ends") {
@@ -395,12 +387,10 @@ TEST_CASE("observers and counters; the same scene twice gives a bitwise-identica
     sbfdem::simulation sim(soft_params());
     std::size_t steps = 0, contacts = 0;
     sim.observers().step.push_back([&](const sbfdem::simulation&) { ++steps; });
-    sim.observers().contact.push_back(
-        [&](const sbfdem::simulation&, const dem::contact<double>&) { ++contacts; });
+    sim.observers().contact.push_back([&](const sbfdem::simulation&, const dem::contact<double>&) { ++contacts; });
     sim.add_half_plane({-5, 0}, {5, 0});
     for (int i = 0; i < 8; ++i)
-      sim.add_grain(rectangle({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0,
-                    vec2(0, -1));
+      sim.add_grain(rectangle({0.3 * i, 0.5 + 1.1 * i}, 0.5, 0.5, 0.2 * i + nudge), 1000.0, 0, vec2(0, -1));
     sim.run(3000);
     CHECK(steps == 3000);
     CHECK(sim.stats().steps == 3000);
@@ -502,7 +492,7 @@ TEST_CASE("dense packings at the accepted time-step limit: no energy or kinetic-
         c.packing, stability_params(c.local_damping), 2650, sbfdem::default_time_step_safety, stability_steps, 1.1);
     INFO(std::string(c.name) << ": " << c.packing.grains.size() << " grains");
     MESSAGE(std::string(c.name) << ": " << c.packing.grains.size() << " grains, max energy ratio " << r.max_energy_ratio
-                   << ", kinetic first/last tenth " << r.kinetic_first << " / " << r.kinetic_last);
+                                << ", kinetic first/last tenth " << r.kinetic_first << " / " << r.kinetic_last);
     CHECK_FALSE(r.blew_up);
     CHECK(r.max_energy_ratio <= 1.015);  // measured 1.0071 (hexagons), 1.0018, 1.00003
     CHECK(r.kinetic_last <= 1.5 * r.kinetic_first);
@@ -512,7 +502,6 @@ TEST_CASE("dense packings at the accepted time-step limit: no energy or kinetic-
 TEST_CASE("at 1.5x the accepted time-step limit the hexagon packing with local damping blows up") {
   const stability_case c = stability_cases()[0];
   const sbfdem::testing::stability_result r = sbfdem::testing::stability_run<stability_traits>(
-      c.packing, stability_params(c.local_damping), 2650, 1.5 * sbfdem::default_time_step_safety, stability_steps,
-      1.1);
+      c.packing, stability_params(c.local_damping), 2650, 1.5 * sbfdem::default_time_step_safety, stability_steps, 1.1);
   CHECK(r.blew_up);
 }

@@ -39,7 +39,8 @@ struct weibull_input {
 template <class V>
 void describe(V& v, weibull_input& w) {
   v.field("reference_size", w.reference_size, {"m", interval::non_negative(), "d0 of the size effect (0: none)"});
-  v.field("modulus", w.modulus, {"-", interval::positive(), "Weibull modulus m (required with a size effect or random)"});
+  v.field("modulus", w.modulus,
+          {"-", interval::positive(), "Weibull modulus m (required with a size effect or random)"});
   v.field("random", w.random, {"", interval::any(), "a per-grain Weibull-distributed strength"});
   v.field("seed", w.seed, {"", interval::any(), "seed of the random strengths"});
 }
@@ -70,7 +71,8 @@ void describe(V& v, tensile_input& c) {
 template <class V>
 void describe(V& v, tensile_sampled_input& c) {
   v.field("tensile_strength", c.tensile_strength, {"Pa", interval::positive(), "σ_t on the sampled sector mid-lines"});
-  v.field("levels", c.levels, {"-", interval::open_closed(0, 1), "ξ of the sampled points on each sector mid-line", 1, 64});
+  v.field("levels", c.levels,
+          {"-", interval::open_closed(0, 1), "ξ of the sampled points on each sector mid-line", 1, 64});
 }
 template <class V>
 void describe(V& v, mohr_coulomb_input& c) {
@@ -107,7 +109,8 @@ struct criterion_input {
 template <class V>
 void describe(V& v, criterion_input& c) {
   sbfdem::cli::describe_alternatives(
-      v, "type", c.kind, criterion_names(), [](std::size_t i) { return sbfdem::cli::default_alternative<criterion_kind>(i); },
+      v, "type", c.kind, criterion_names(),
+      [](std::size_t i) { return sbfdem::cli::default_alternative<criterion_kind>(i); },
       "the breakage criterion at the scaling centre; its fields beside it", true);
   v.object("weibull", c.weibull);
 }
@@ -123,7 +126,8 @@ void describe(V& v, grain_material_input& m) {
   v.field("youngs_modulus", m.youngs_modulus, {"Pa", interval::open_closed(0, 1e15), "Young's modulus of the grains"});
   v.field("poisson_ratio", m.poisson_ratio, {"-", interval::open(-1, 0.5), "Poisson's ratio of the grains"});
   v.choice("plane", m.plane,
-           sbfdem::choice_list<sbfdem::sbfem::plane>{{"stress", sbfdem::sbfem::plane::stress}, {"strain", sbfdem::sbfem::plane::strain}},
+           sbfdem::choice_list<sbfdem::sbfem::plane>{{"stress", sbfdem::sbfem::plane::stress},
+                                                     {"strain", sbfdem::sbfem::plane::strain}},
            "plane strain adds σz = ν(σx + σy) to the criteria");
 }
 
@@ -137,8 +141,10 @@ struct guards_input {
 template <class V>
 void describe(V& v, guards_input& g) {
   v.field("min_size", g.min_size, {"m", interval::non_negative(), "comminution limit: smaller grains never split"});
-  v.field("min_area_fraction", g.min_area_fraction, {"-", interval::closed_open(0, 0.5), "smallest child / parent area"});
-  v.field("min_angle_deg", g.min_angle_deg, {"deg", interval::closed_open(0, 60), "smallest interior angle of a child"});
+  v.field("min_area_fraction", g.min_area_fraction,
+          {"-", interval::closed_open(0, 0.5), "smallest child / parent area"});
+  v.field("min_angle_deg", g.min_angle_deg,
+          {"deg", interval::closed_open(0, 60), "smallest interior angle of a child"});
   v.field("min_edge_length", g.min_edge_length, {"m", interval::non_negative(), "shortest edge of a child"});
 }
 
@@ -166,22 +172,28 @@ void describe(V& v, breakage_input& b) {
                                                 {"major_compression", split_rule_kind::major_compression},
                                                 {"shear_angle", split_rule_kind::shear_angle},
                                                 {"loaded_contacts", split_rule_kind::loaded_contacts}},
-           "failure_mode: along the major compression in tension, at the shear angle in shear; loaded_contacts: through the two most loaded contacts");
+           "failure_mode: along the major compression in tension, at the shear angle in shear; loaded_contacts: "
+           "through the two most loaded contacts");
   v.field("check_interval", b.check_interval, {"", interval::closed(1, 1e6), "stresses checked every this many steps"});
   v.object("material", b.material);
   v.choice("discretisation", b.discretisation,
            sbfdem::choice_list<discretisation_rule>{{"resolved", discretisation_rule::resolved},
                                                     {"uniform", discretisation_rule::uniform},
                                                     {"corner_graded", discretisation_rule::corner_graded}},
-           "the S-elements' line elements: resolved (order and element ends per grain shape, docs/method.md §1.8), uniform (elements_per_edge equal elements), or cubic elements graded toward the corners");
-  v.field("element_order", b.element_order, {"", interval::closed(1, 10), "uniform and corner_graded: order of the line elements (null: 1 uniform, 3 corner_graded)"});
-  v.field("elements_per_edge", b.elements_per_edge, {"", interval::closed(1, 64), "uniform only: elements per edge (null: 1)"});
+           "the S-elements' line elements: resolved (order and element ends per grain shape, docs/method.md §1.8), "
+           "uniform (elements_per_edge equal elements), or cubic elements graded toward the corners");
+  v.field("element_order", b.element_order,
+          {"", interval::closed(1, 10),
+           "uniform and corner_graded: order of the line elements (null: 1 uniform, 3 corner_graded)"});
+  v.field("elements_per_edge", b.elements_per_edge,
+          {"", interval::closed(1, 64), "uniform only: elements per edge (null: 1)"});
   v.object("guards", b.guards);
   v.choice("time_step_rule", b.time_step_rule,
            sbfdem::choice_list<br::time_step_rule>{{"refuse_split", br::time_step_rule::refuse_split},
                                                    {"mark_unbreakable", br::time_step_rule::mark_unbreakable},
                                                    {"reduce_time_step", br::time_step_rule::reduce_time_step}},
-           "when the fragments would need a smaller Δt: refuse the split, mark the grain unbreakable, or split and lower Δt");
+           "when the fragments would need a smaller Δt: refuse the split, mark the grain unbreakable, or split and "
+           "lower Δt");
   v.field("log", b.log, {"", interval::any(), "write breakage.csv"});
 }
 
@@ -218,7 +230,8 @@ inline any_criterion make_criterion(const criterion_input& c) {
   const br::weibull_strength<double> w{c.weibull.reference_size, c.weibull.modulus.value_or(0), c.weibull.random,
                                        c.weibull.seed};
   switch (c.kind.index()) {
-    case 0: return {br::tensile_at_centre<>{std::get<0>(c.kind).tensile_strength.value, w}};
+    case 0:
+      return {br::tensile_at_centre<>{std::get<0>(c.kind).tensile_strength.value, w}};
     case 1: {
       br::tensile_sampled<> t;
       t.tensile_strength = std::get<1>(c.kind).tensile_strength.value;
@@ -245,16 +258,21 @@ inline any_criterion make_criterion(const criterion_input& c) {
       h.weibull = w;
       return {h};
     }
-    default: return {br::octahedral_shear<>{std::get<4>(c.kind).shear_strength.value, w}};
+    default:
+      return {br::octahedral_shear<>{std::get<4>(c.kind).shear_strength.value, w}};
   }
 }
 
 inline any_split_rule make_split_rule(split_rule_kind r) {
   switch (r) {
-    case split_rule_kind::major_compression: return {br::split_along_major_compression{}};
-    case split_rule_kind::shear_angle: return {br::split_at_shear_angle{}};
-    case split_rule_kind::loaded_contacts: return {br::split_through_loaded_contacts<>{}};
-    case split_rule_kind::failure_mode: break;
+    case split_rule_kind::major_compression:
+      return {br::split_along_major_compression{}};
+    case split_rule_kind::shear_angle:
+      return {br::split_at_shear_angle{}};
+    case split_rule_kind::loaded_contacts:
+      return {br::split_through_loaded_contacts<>{}};
+    case split_rule_kind::failure_mode:
+      break;
   }
   return {br::split_by_failure_mode{}};
 }
@@ -269,7 +287,8 @@ inline breakage_spec make_breakage_spec(const breakage_input& in) {
   p.material.youngs_modulus = in.material.youngs_modulus;
   p.material.poisson_ratio = in.material.poisson_ratio;
   p.material.condition = in.material.plane;
-  if (in.discretisation == discretisation_rule::corner_graded) p.discretisation = br::grain_discretisation::corner_graded();
+  if (in.discretisation == discretisation_rule::corner_graded)
+    p.discretisation = br::grain_discretisation::corner_graded();
   if (in.discretisation == discretisation_rule::uniform) p.discretisation = br::grain_discretisation::uniform();
   if (in.element_order) p.discretisation.element_order = *in.element_order;
   if (in.elements_per_edge) p.discretisation.elements_per_edge = *in.elements_per_edge;

@@ -31,9 +31,12 @@ inline constexpr const char* checkpoint_usage_dir = "[--checkpoint-every N | --c
 inline std::string checkpoint_help(const std::string& resume_argument, const std::string& resume_note) {
   return "  --checkpoint-every N      write a checkpoint every N steps\n"
          "  --checkpoint-interval S   write a checkpoint every S seconds of wall-clock time\n"
-         "  --resume " + resume_argument + std::string(17 - resume_argument.size(), ' ') +
+         "  --resume " +
+         resume_argument + std::string(17 - resume_argument.size(), ' ') +
          "continue a stopped run bit for bit, appending to its outputs\n"
-         "                            (" + resume_note + ")\n"
+         "                            (" +
+         resume_note +
+         ")\n"
          "  SIGINT or SIGTERM ends a run after the current step with a checkpoint written.\n";
 }
 
@@ -58,8 +61,9 @@ inline bool parse_checkpoint_option(int argc, char** argv, int& i, checkpoint_op
       o.interval = s;
     }
   } catch (const std::logic_error&) {
-    throw config_error(a + ": expected " + (a == "--checkpoint-every" ? "a whole number of steps >= 1" : "seconds > 0") +
-                       ", got '" + v + "'");
+    throw config_error(a + ": expected " +
+                       (a == "--checkpoint-every" ? "a whole number of steps >= 1" : "seconds > 0") + ", got '" + v +
+                       "'");
   }
   if (o.every && o.interval) throw config_error("--checkpoint-every and --checkpoint-interval: give one of them");
   return true;

@@ -15,11 +15,11 @@
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
 #include "hash_text.hpp"
-#include "threads_option.hpp"
 #include "sbfdem/experiments/biaxial.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/recorder.hpp"
 #include "sbfdem/io/gnuplot.hpp"
+#include "threads_option.hpp"
 
 namespace sbfdem::cli {
 
@@ -75,22 +75,41 @@ inline double peak_memory_mb() {
 }
 
 inline json summary_json(const experiments::biaxial_result& r) {
-  return {{"confining_stress_Pa", r.confining_stress}, {"peak_q_Pa", r.peak_q}, {"axial_strain_at_peak", r.peak_axial_strain},
-          {"peak_friction_angle_deg", r.peak_friction_angle}, {"final_friction_angle_deg", r.final_friction_angle},
-          {"breakage_events", r.breakage_events}, {"breakage", breakage_counts_json(r.breakage_counts)},
-          {"hardin_br", r.hardin_br}, {"einav_b", r.einav_b},
-          {"grains_initial", r.initial_grains}, {"grains_final", r.final_grains},
-          {"specimen_porosity", r.specimen_porosity}, {"consolidated_porosity", r.consolidated_porosity},
-          {"consolidated", r.consolidated}, {"consolidation_steps", r.consolidation_steps},
-          {"shearing_steps", r.shearing_steps}, {"time_step_s", r.time_step},
-          {"max_inertial_number", r.max_inertial_number}, {"grain_area_initial_m2", r.area_initial},
-          {"grain_area_final_m2", r.area_final}, {"state_hash", hex_hash(r.state_hash)}, {"warnings", r.warnings},
-          {"seconds", {{"specimen", r.times.specimen}, {"consolidation", r.times.consolidation},
-                       {"shearing", r.times.shearing}, {"output", r.times.output}}},
-          {"seconds_by_work", {{"dem", r.times.work.dem}, {"stress_checks", r.times.work.stress_checks},
-                               {"breakage", r.times.work.breakage}, {"output", r.times.work.output},
-                               {"other", r.times.work.other}}},
-          {"steps_per_second", steps_per_second(r)}, {"threads", threads_in_use()},
+  return {{"confining_stress_Pa", r.confining_stress},
+          {"peak_q_Pa", r.peak_q},
+          {"axial_strain_at_peak", r.peak_axial_strain},
+          {"peak_friction_angle_deg", r.peak_friction_angle},
+          {"final_friction_angle_deg", r.final_friction_angle},
+          {"breakage_events", r.breakage_events},
+          {"breakage", breakage_counts_json(r.breakage_counts)},
+          {"hardin_br", r.hardin_br},
+          {"einav_b", r.einav_b},
+          {"grains_initial", r.initial_grains},
+          {"grains_final", r.final_grains},
+          {"specimen_porosity", r.specimen_porosity},
+          {"consolidated_porosity", r.consolidated_porosity},
+          {"consolidated", r.consolidated},
+          {"consolidation_steps", r.consolidation_steps},
+          {"shearing_steps", r.shearing_steps},
+          {"time_step_s", r.time_step},
+          {"max_inertial_number", r.max_inertial_number},
+          {"grain_area_initial_m2", r.area_initial},
+          {"grain_area_final_m2", r.area_final},
+          {"state_hash", hex_hash(r.state_hash)},
+          {"warnings", r.warnings},
+          {"seconds",
+           {{"specimen", r.times.specimen},
+            {"consolidation", r.times.consolidation},
+            {"shearing", r.times.shearing},
+            {"output", r.times.output}}},
+          {"seconds_by_work",
+           {{"dem", r.times.work.dem},
+            {"stress_checks", r.times.work.stress_checks},
+            {"breakage", r.times.work.breakage},
+            {"output", r.times.work.output},
+            {"other", r.times.work.other}}},
+          {"steps_per_second", steps_per_second(r)},
+          {"threads", threads_in_use()},
           {"peak_memory_MB", peak_memory_mb()}};
 }
 
@@ -160,7 +179,8 @@ inline int run_biaxial_command(int argc, char** argv) {
     p.confining_stress = s3;
     p.output.directory = stresses.size() == 1 ? o.out_dir : o.out_dir + "/" + study_directory(s3);
     std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, breakage " << (c.breakage.enabled ? "on" : "off")
-              << ", output in " << p.output.directory << "\n" << std::flush;
+              << ", output in " << p.output.directory << "\n"
+              << std::flush;
     std::optional<experiments::biaxial_result> r =
         c.breakage.enabled ? detail::run_one<with_threads<experiments::breakable_biaxial_traits>>(
                                  p, experiments::make_breakage_model(c.breakage, p.size_cut), o)
@@ -182,8 +202,10 @@ inline int run_biaxial_command(int argc, char** argv) {
       const std::string dir = study_directory(r.confining_stress);
       q.series.push_back({dir + "/series.csv", 2, 6, dir});
     }
-    study.table("peaks.csv", {"sigma3_Pa", "peak_q_Pa", "axial_strain_at_peak", "peak_friction_angle_deg",
-                              "final_friction_angle_deg", "breakage_events", "hardin_br", "einav_b"}, rows);
+    study.table("peaks.csv",
+                {"sigma3_Pa", "peak_q_Pa", "axial_strain_at_peak", "peak_friction_angle_deg",
+                 "final_friction_angle_deg", "breakage_events", "hardin_br", "einav_b"},
+                rows);
     if (c.test.output.plots) study.plot(std::move(q));
     const std::string note = study.finish("", "plots_all.gp");
     if (!note.empty()) std::cout << "note: " << note << "\n";

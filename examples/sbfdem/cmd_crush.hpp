@@ -12,9 +12,9 @@
 #include "experiment_checkpoint.hpp"
 #include "experiment_config.hpp"
 #include "experiment_summary.hpp"
-#include "threads_option.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/crushing.hpp"
+#include "threads_option.hpp"
 
 namespace sbfdem::cli {
 
@@ -68,7 +68,8 @@ inline int run_crush_command(int argc, char** argv) {
   if (o.checkpoint.resume.empty()) write_config(o.out_dir + "/config.json", c);
   install_stop_handlers();
   std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir
-            << "\n" << std::flush;
+            << "\n"
+            << std::flush;
   std::shared_ptr<io::progress_bar> bar;
   auto progress = progress_for(o, bar);
   const std::optional<experiments::crush_result> result =
@@ -89,17 +90,26 @@ inline int run_crush_command(int argc, char** argv) {
   for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
   json sizes = json::array();
   for (const auto& s : r.fragment_sizes) sizes.push_back({{"d_eq_m", s.size}, {"area_m2", s.area}});
-  write_json(o.out_dir + "/summary.json",
-             {{"breakage_load_N_per_m", r.breakage_load}, {"displacement_at_break_m", r.displacement_at_break},
-              {"peak_force_N_per_m", r.peak_force}, {"breakage_events", r.breakage_events},
-              {"breakage", breakage_counts_json(r.breakage_counts)}, {"fragments", r.fragments},
-              {"fragment_sizes", sizes}, {"grain_area_initial_m2", r.area_initial},
-              {"grain_area_final_m2", r.area_final}, {"steps", r.steps}, {"seconds", r.seconds},
-              {"threads", threads_in_use()},
-              {"seconds_by_work", {{"dem", r.work.dem}, {"stress_checks", r.work.stress_checks},
-                                   {"breakage", r.work.breakage}, {"output", r.work.output}, {"other", r.work.other}}},
-              {"state_hash", hex_hash(r.state_hash)},
-              {"warnings", r.warnings}});
+  write_json(o.out_dir + "/summary.json", {{"breakage_load_N_per_m", r.breakage_load},
+                                           {"displacement_at_break_m", r.displacement_at_break},
+                                           {"peak_force_N_per_m", r.peak_force},
+                                           {"breakage_events", r.breakage_events},
+                                           {"breakage", breakage_counts_json(r.breakage_counts)},
+                                           {"fragments", r.fragments},
+                                           {"fragment_sizes", sizes},
+                                           {"grain_area_initial_m2", r.area_initial},
+                                           {"grain_area_final_m2", r.area_final},
+                                           {"steps", r.steps},
+                                           {"seconds", r.seconds},
+                                           {"threads", threads_in_use()},
+                                           {"seconds_by_work",
+                                            {{"dem", r.work.dem},
+                                             {"stress_checks", r.work.stress_checks},
+                                             {"breakage", r.work.breakage},
+                                             {"output", r.work.output},
+                                             {"other", r.work.other}}},
+                                           {"state_hash", hex_hash(r.state_hash)},
+                                           {"warnings", r.warnings}});
   std::cout << "wrote:\n";
   for (const std::string& f : r.files) std::cout << "  " << f << "\n";
   std::cout << "  " << o.out_dir << "/config.json\n  " << o.out_dir << "/summary.json\n";

@@ -59,7 +59,8 @@ void describe(V& v, material_input& m) {
   v.field("nu", m.nu, {"-", sbfdem::interval::open(-1, 0.5), "Poisson's ratio"});
   v.field("density", m.density, {"kg/m^3", sbfdem::interval::closed(0, 1e6), "mass density (0: no mass matrix)"});
   v.choice("plane", m.plane,
-           sbfdem::choice_list<sbfdem::sbfem::plane>{{"stress", sbfdem::sbfem::plane::stress}, {"strain", sbfdem::sbfem::plane::strain}},
+           sbfdem::choice_list<sbfdem::sbfem::plane>{{"stress", sbfdem::sbfem::plane::stress},
+                                                     {"strain", sbfdem::sbfem::plane::strain}},
            "plane stress or plane strain");
 }
 
@@ -88,30 +89,45 @@ struct element_input {
   int order = 1;
   strategy_choice strategy = strategy_choice::automatic;
   std::optional<vec2> scaling_centre;
-  std::vector<double> displacements;  // one pair per boundary node, in output order
-  std::vector<double> forces;         // or these nodal forces
+  std::vector<double> displacements;          // one pair per boundary node, in output order
+  std::vector<double> forces;                 // or these nodal forces
   std::vector<point_load_input> point_loads;  // or these point forces on the boundary
   discretisation_choice discretisation = discretisation_choice::book;
-  std::vector<vec2> points;           // stresses at these points
+  std::vector<vec2> points;  // stresses at these points
 };
 
 template <class V>
 void describe(V& v, element_input& in) {
-  v.field("polygon", in.polygon, {"m", sbfdem::interval::magnitude(1e10), "vertices [[x, y], ...], counter-clockwise", 3, 256});
+  v.field("polygon", in.polygon,
+          {"m", sbfdem::interval::magnitude(1e10), "vertices [[x, y], ...], counter-clockwise", 3, 256});
   v.object("material", in.material);
-  v.field("elements_per_edge", in.elements_per_edge, {"", sbfdem::interval::closed(1, 64), "line elements on each edge"});
+  v.field("elements_per_edge", in.elements_per_edge,
+          {"", sbfdem::interval::closed(1, 64), "line elements on each edge"});
   v.field("order", in.order, {"", sbfdem::interval::closed(1, 10), "order of the line elements"});
-  v.choice("strategy", in.strategy,
-           sbfdem::choice_list<strategy_choice>{{"auto", strategy_choice::automatic}, {"eigen", strategy_choice::eigen}, {"schur", strategy_choice::schur}},
-           "decomposition of the eigenproblem");
-  v.field("scaling_centre", in.scaling_centre, {"m", sbfdem::interval::magnitude(1e10), "the scaling centre (default: the centroid)"});
-  v.field("displacements", in.displacements, {"m", sbfdem::interval::magnitude(1e10), "nodal displacements, one pair per boundary node", 0, 2 * max_degrees_of_freedom});
-  v.field("forces", in.forces, {"N/m", sbfdem::interval::magnitude(1e30), "or nodal forces (solved for the displacements)", 0, 2 * max_degrees_of_freedom});
-  v.field("point_loads", in.point_loads, {"", sbfdem::interval::any(), "or point forces on the boundary, self-equilibrated (solved for the displacements)", 0, 10000});
-  v.choice("discretisation", in.discretisation,
-           sbfdem::choice_list<discretisation_choice>{{"book", discretisation_choice::book}, {"breakage", discretisation_choice::breakage}},
-           "book: order and elements_per_edge as given; breakage: the breakage model's default S-element and load mapping");
-  v.field("points", in.points, {"m", sbfdem::interval::magnitude(1e10), "stresses at these points (needs displacements or forces)", 0, 10000});
+  v.choice(
+      "strategy", in.strategy,
+      sbfdem::choice_list<strategy_choice>{
+          {"auto", strategy_choice::automatic}, {"eigen", strategy_choice::eigen}, {"schur", strategy_choice::schur}},
+      "decomposition of the eigenproblem");
+  v.field("scaling_centre", in.scaling_centre,
+          {"m", sbfdem::interval::magnitude(1e10), "the scaling centre (default: the centroid)"});
+  v.field("displacements", in.displacements,
+          {"m", sbfdem::interval::magnitude(1e10), "nodal displacements, one pair per boundary node", 0,
+           2 * max_degrees_of_freedom});
+  v.field("forces", in.forces,
+          {"N/m", sbfdem::interval::magnitude(1e30), "or nodal forces (solved for the displacements)", 0,
+           2 * max_degrees_of_freedom});
+  v.field("point_loads", in.point_loads,
+          {"", sbfdem::interval::any(),
+           "or point forces on the boundary, self-equilibrated (solved for the displacements)", 0, 10000});
+  v.choice(
+      "discretisation", in.discretisation,
+      sbfdem::choice_list<discretisation_choice>{{"book", discretisation_choice::book},
+                                                 {"breakage", discretisation_choice::breakage}},
+      "book: order and elements_per_edge as given; breakage: the breakage model's default S-element and load mapping");
+  v.field(
+      "points", in.points,
+      {"m", sbfdem::interval::magnitude(1e10), "stresses at these points (needs displacements or forces)", 0, 10000});
 }
 
 // Refuses point loads off the boundary (naming the load) or not self-equilibrated (with the
@@ -141,8 +157,8 @@ inline void check_point_loads(const element_input& in) {
   const double residual = Eigen::Vector3d(net(0), net(1), net(2) / (0.5 * size)).norm();
   if (!(residual <= 1e-9 * scale)) {
     std::ostringstream m;
-    m << "the loads are not self-equilibrated: net force (" << net(0) << ", " << net(1) << "), net moment "
-      << net(2) << " about the centroid (relative residual " << (scale > 0 ? residual / scale : residual) << " > 1e-9)";
+    m << "the loads are not self-equilibrated: net force (" << net(0) << ", " << net(1) << "), net moment " << net(2)
+      << " about the centroid (relative residual " << (scale > 0 ? residual / scale : residual) << " > 1e-9)";
     fail("point_loads", m.str());
   }
 }
@@ -158,7 +174,8 @@ inline element_input read_input(std::string_view text) {
       if (!j["material"].contains(k)) fail(std::string("material.") + k, "missing");
   if (j.contains("point_loads") && j["point_loads"].is_array())
     for (std::size_t i = 0; i < j["point_loads"].size(); ++i)
-      if (!j["point_loads"][i].is_object() || !j["point_loads"][i].contains("point") || !j["point_loads"][i].contains("force"))
+      if (!j["point_loads"][i].is_object() || !j["point_loads"][i].contains("point") ||
+          !j["point_loads"][i].contains("force"))
         fail("point_loads[" + std::to_string(i) + "]", "needs \"point\" and \"force\"");
   element_input in;
   sbfdem::cli::reading::read_value(j, std::string(), in, sbfdem::field_info{});
@@ -177,8 +194,9 @@ inline element_input read_input(std::string_view text) {
   const std::size_t dofs = 2 * in.polygon.size() * std::size_t(in.elements_per_edge) * std::size_t(in.order);
   if (dofs > max_degrees_of_freedom)
     fail("elements_per_edge", "the element would have " + std::to_string(dofs) + " degrees of freedom (2 x " +
-                                  std::to_string(in.polygon.size()) + " edges x " + std::to_string(in.elements_per_edge) +
-                                  " elements x order " + std::to_string(in.order) + "); the bound is " +
+                                  std::to_string(in.polygon.size()) + " edges x " +
+                                  std::to_string(in.elements_per_edge) + " elements x order " +
+                                  std::to_string(in.order) + "); the bound is " +
                                   std::to_string(max_degrees_of_freedom));
   if (!in.point_loads.empty()) check_point_loads(in);
   return in;
@@ -225,9 +243,12 @@ sbfdem::sbfem::s_element build(const element_input& in, const Strategy& s) {
 
 inline sbfdem::sbfem::s_element build_any(const element_input& in) {
   switch (in.strategy) {
-    case strategy_choice::eigen: return build(in, sbfdem::sbfem::eigen_decomposition{});
-    case strategy_choice::schur: return build(in, sbfdem::sbfem::schur_decomposition{});
-    case strategy_choice::automatic: break;
+    case strategy_choice::eigen:
+      return build(in, sbfdem::sbfem::eigen_decomposition{});
+    case strategy_choice::schur:
+      return build(in, sbfdem::sbfem::schur_decomposition{});
+    case strategy_choice::automatic:
+      break;
   }
   return build(in, sbfdem::sbfem::automatic_decomposition{});
 }
@@ -269,7 +290,8 @@ inline Eigen::VectorXd nodal_loads(const sbfdem::sbfem::s_element& el, const ele
 }
 
 // The stress at points[i], the point named when it lies outside the element.
-inline json stress_at_point(const sbfdem::sbfem::s_element& el, const Eigen::VectorXd& u, const vec2& p, std::size_t i) {
+inline json stress_at_point(const sbfdem::sbfem::s_element& el, const Eigen::VectorXd& u, const vec2& p,
+                            std::size_t i) {
   try {
     return vector_json(sbfdem::sbfem::stress_at(el, u, p), "stress_at_points");
   } catch (const sbfdem::error& e) {
@@ -282,7 +304,8 @@ inline json run(const element_input& in) {
   json out;
   const s_element el = build_for_input(in, out);
   json nodes = json::array();
-  for (const vec2& p : el.boundary_nodes()) nodes.push_back({finite(p.x(), "boundary_nodes"), finite(p.y(), "boundary_nodes")});
+  for (const vec2& p : el.boundary_nodes())
+    nodes.push_back({finite(p.x(), "boundary_nodes"), finite(p.y(), "boundary_nodes")});
   out["boundary_nodes"] = nodes;
   out["eigenvalues"] = vector_json(el.eigenvalues().real(), "eigenvalues");
   out["stiffness"] = matrix_json(el.stiffness(), "stiffness");
@@ -327,7 +350,8 @@ inline int command(int argc, char** argv) {
   const bool check = option == "--check";  // print "ok" instead of the output
   if (argc > 2 || (argc == 2 && !check))
     throw sbfdem::config_error(
-        "usage: sbfdem element [--check | --print-default-config | --print-fields] < INPUT.json (JSON on standard input)");
+        "usage: sbfdem element [--check | --print-default-config | --print-fields] < INPUT.json (JSON on standard "
+        "input)");
   const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
   const json out = run_text(text);
   std::cout << (check ? std::string("ok") : out.dump()) << "\n";

@@ -20,17 +20,17 @@
 #include <vector>
 
 #include "checkpoint_options.hpp"
-#include "finite_json.hpp"
 #include "field_table.hpp"
+#include "finite_json.hpp"
 #include "json_reader.hpp"
 #include "run_checkpoint.hpp"
-#include "scene.hpp"
-#include "scene_input.hpp"
-#include "scene_output.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/io/breakage_log.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "scene.hpp"
+#include "scene_input.hpp"
+#include "scene_output.hpp"
 
 namespace sbfdem_cli::run {
 
@@ -40,7 +40,8 @@ inline std::uint64_t output_every(const output_input& o, std::uint64_t steps, do
   if (o.every) return *o.every;
   if (o.interval) {
     const double per_row = *o.interval / dt;
-    return per_row >= double(steps) ? std::max<std::uint64_t>(1, steps) : std::max<std::uint64_t>(1, std::llround(per_row));
+    return per_row >= double(steps) ? std::max<std::uint64_t>(1, steps)
+                                    : std::max<std::uint64_t>(1, std::llround(per_row));
   }
   return std::max<std::uint64_t>(1, steps / 100);
 }
@@ -91,11 +92,12 @@ std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_d
   std::optional<sbfdem::io::csv_writer> states;
   if (s.output.states)
     states.emplace(output_files[0],
-                   std::vector<std::string>{"step", "time", "id", "x", "y", "angle", "vx", "vy",
-                                            "omega", "fx", "fy", "torque", "material"}, mode);
-  sbfdem::io::csv_writer walls(output_files[1],
-                               {"step", "time", "id", "ax", "ay", "bx", "by", "vx", "vy", "fx",
-                                "fy", "normal_force", "contacts"}, mode);
+                   std::vector<std::string>{"step", "time", "id", "x", "y", "angle", "vx", "vy", "omega", "fx", "fy",
+                                            "torque", "material"},
+                   mode);
+  sbfdem::io::csv_writer walls(
+      output_files[1],
+      {"step", "time", "id", "ax", "ay", "bx", "by", "vx", "vy", "fx", "fy", "normal_force", "contacts"}, mode);
   const sbfdem::dem::energy_account<double> e0 = at.e0;
   const double area0 = at.area0;
   std::shared_ptr<sbfdem::io::breakage_log> log;
@@ -118,13 +120,15 @@ std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_d
     walls.flush();
     if (log) log->flush();
     at.step = i;
-    at.output_bytes = {states ? std::filesystem::file_size(output_files[0]) : 0, std::filesystem::file_size(output_files[1]),
+    at.output_bytes = {states ? std::filesystem::file_size(output_files[0]) : 0,
+                       std::filesystem::file_size(output_files[1]),
                        log ? std::filesystem::file_size(output_files[2]) : 0};
     sbfdem::io::save_checkpoint(sim, ck_path, cli::named_section("run", cli::encode_run_progress(at)));
     schedule.written();
     checkpointed = i;
   };
-  const std::string resume_command = "sbfdem run " + ck.scene_path + " --out " + out_dir.string() + " --resume " + ck_path;
+  const std::string resume_command =
+      "sbfdem run " + ck.scene_path + " --out " + out_dir.string() + " --resume " + ck_path;
   try {
     if (!resuming) write(0);
     for (std::uint64_t i = at.step + 1;; ++i) {
@@ -164,13 +168,13 @@ std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_d
 }
 
 inline std::optional<json> run(const scene& s, const std::filesystem::path& out_dir, const run_checkpoints& ck) {
-  if (s.breakage)
-    return run_scene<breakage_traits>(s, out_dir, make_breakage_model(*s.breakage), ck);
+  if (s.breakage) return run_scene<breakage_traits>(s, out_dir, make_breakage_model(*s.breakage), ck);
   return run_scene<rigid_traits>(s, out_dir, sbfdem::no_breakage{}, ck);
 }
 
-inline const std::string usage = std::string("sbfdem run SCENE.json [--out DIR] [--check] [--print-default-config] [--print-fields] ") +
-                                 sbfdem::cli::checkpoint_usage;
+inline const std::string usage =
+    std::string("sbfdem run SCENE.json [--out DIR] [--check] [--print-default-config] [--print-fields] ") +
+    sbfdem::cli::checkpoint_usage;
 
 inline int command(int argc, char** argv) {
   std::string scene_path, out;
@@ -179,7 +183,8 @@ inline int command(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << usage << "\n"
+      std::cout << "usage: " << usage
+                << "\n"
                    "  runs the scene; writes DIR/states.csv, DIR/walls.csv, DIR/summary.json (and\n"
                    "  DIR/breakage.csv when the scene has a breakage block) and prints the summary\n"
                    "  (DIR defaults to SCENE_out; format: README, Scene runner); checkpoints go to\n"

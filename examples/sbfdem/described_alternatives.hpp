@@ -56,5 +56,4 @@ void describe_alternatives(V& v, const char* key, Variant& held, const choice_li
   }
 }
 
-
 }  // namespace sbfdem::cli

@@ -23,7 +23,9 @@ auto run_with_checkpoints(Test& test, Sim& sim, const checkpoint_options& o, con
   if (!o.resume.empty()) {
     const io::checkpoint_sections extra = io::load_checkpoint(sim, path);
     const std::vector<unsigned char>* b = extra.find(name);
-    if (!b) throw checkpoint_error("checkpoint '" + path + "': no section '" + name + "' (not written by sbfdem " + command + ")");
+    if (!b)
+      throw checkpoint_error("checkpoint '" + path + "': no section '" + name + "' (not written by sbfdem " + command +
+                             ")");
     test.restore_progress(*b, path);
   }
   checkpoint_schedule schedule(o);

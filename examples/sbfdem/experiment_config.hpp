@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <ctime>
 #include <fstream>
-#include <iterator>
-#include <string_view>
 #include <functional>
 #include <iostream>
+#include <iterator>
 #include <memory>
-#include <type_traits>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -33,7 +33,7 @@ struct experiment_options {
   std::string out_dir;      // empty: ./sbfdem-out/<experiment>-<timestamp>
   bool print_default = false;
   bool print_fields = false;  // the Markdown table of the configuration's fields
-  bool check = false;  // read and check the configuration, print "ok", run nothing
+  bool check = false;         // read and check the configuration, print "ok", run nothing
   bool quiet = false;
   checkpoint_options checkpoint;  // --checkpoint-every, --checkpoint-interval, --resume DIR
 };
@@ -43,20 +43,29 @@ inline experiment_options parse_options(int argc, char** argv, const char* exper
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (parse_checkpoint_option(argc, argv, i, o.checkpoint)) continue;
-    if (a == "--print-default-config") o.print_default = true;
-    else if (a == "--print-fields") o.print_fields = true;
-    else if (a == "--quiet") o.quiet = true;
-    else if (a == "--check") o.check = true;
-    else if (a == "--out" && i + 1 < argc) o.out_dir = argv[++i];
-    else if (!a.empty() && a[0] == '-') throw config_error("unknown option '" + a + "' (usage: sbfdem " + experiment +
-                                                         " [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] " +
-                                                         checkpoint_usage_dir + ")");
-    else if (o.config_file.empty()) o.config_file = a;
-    else throw config_error("more than one configuration file given ('" + a + "')");
+    if (a == "--print-default-config")
+      o.print_default = true;
+    else if (a == "--print-fields")
+      o.print_fields = true;
+    else if (a == "--quiet")
+      o.quiet = true;
+    else if (a == "--check")
+      o.check = true;
+    else if (a == "--out" && i + 1 < argc)
+      o.out_dir = argv[++i];
+    else if (!a.empty() && a[0] == '-')
+      throw config_error("unknown option '" + a + "' (usage: sbfdem " + experiment +
+                         " [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] " +
+                         checkpoint_usage_dir + ")");
+    else if (o.config_file.empty())
+      o.config_file = a;
+    else
+      throw config_error("more than one configuration file given ('" + a + "')");
   }
   if (!o.checkpoint.resume.empty()) {  // the stopped run's directory and effective configuration
     if (!o.config_file.empty())
-      throw config_error("--resume DIR continues with DIR/config.json: give no CONFIG.json (got '" + o.config_file + "')");
+      throw config_error("--resume DIR continues with DIR/config.json: give no CONFIG.json (got '" + o.config_file +
+                         "')");
     if (!o.out_dir.empty() && o.out_dir != o.checkpoint.resume)
       throw config_error("--resume DIR writes into DIR: give no other --out");
     o.out_dir = o.checkpoint.resume;
@@ -114,7 +123,7 @@ inline void write_json(const std::string& path, const json& j) {
 
 // A progress callback drawing on stdout when it is a terminal (and not --quiet).
 inline std::function<void(double, const std::string&)> progress_for(const experiment_options& o,
-                                                                      std::shared_ptr<io::progress_bar>& bar) {
+                                                                    std::shared_ptr<io::progress_bar>& bar) {
   bar = std::make_shared<io::progress_bar>(std::cout, !o.quiet && io::stdout_is_terminal());
   return [b = bar](double f, const std::string& s) { b->update(f, s); };
 }

@@ -20,7 +20,8 @@ inline nlohmann::json breakage_counts_json(const breakage::breakage_stats& s) {
   refused["no_cut"] = s.no_cut;
   refused["time_step"] = s.refused_time_step;
   nlohmann::json by_cut = nlohmann::json::object();
-  for (std::size_t k = 0; k < s.splits_by_cut.size(); ++k) by_cut[breakage::name(breakage::cut_origin(k))] = s.splits_by_cut[k];
+  for (std::size_t k = 0; k < s.splits_by_cut.size(); ++k)
+    by_cut[breakage::name(breakage::cut_origin(k))] = s.splits_by_cut[k];
   return {{"checks", s.checks},
           {"criterion_hits", s.criterion_hits},
           {"splits", s.events},

@@ -37,7 +37,7 @@ class field_lister {
     }
   }
   template <class E>
-  void choice(const char* name, required<E>& value, const choice_list<E>&  names, const char* help) {
+  void choice(const char* name, required<E>& value, const choice_list<E>& names, const char* help) {
     row(dotted(path_, name), "", "(required)", "one of " + choice_names(names), help);
     (void)value;
   }
@@ -81,9 +81,9 @@ class field_lister {
 
   // A described struct (a block of fields), as opposed to a value.
   template <class T>
-  static constexpr bool is_block = !std::is_arithmetic_v<T> && !std::is_same_v<T, std::string> &&
-                                   !std::is_same_v<T, point2<double>> && !std::is_same_v<T, number_or_auto> &&
-                                   !is_vector<T>::value && !is_optional<T>::value;
+  static constexpr bool is_block =
+      !std::is_arithmetic_v<T> && !std::is_same_v<T, std::string> && !std::is_same_v<T, point2<double>> &&
+      !std::is_same_v<T, number_or_auto> && !is_vector<T>::value && !is_optional<T>::value;
 
   template <class T>
   void list(const char* name, T& value, const field_info& info, const std::string& def) {
@@ -115,9 +115,10 @@ class field_lister {
     return bounded ? std::to_string(info.min_items) + " to " + std::to_string(info.max_items) + " items"
                    : "at least " + std::to_string(info.min_items) + " items";
   }
-  void row(const std::string& name, const char* unit, const std::string& def, const std::string& range, const char* help) {
-    rows_ += "| `" + name + "` | " + (unit && *unit ? unit : "") + " | " + def + " | " + range + " | " +
-             escape(note_) + escape(help) + " |\n";
+  void row(const std::string& name, const char* unit, const std::string& def, const std::string& range,
+           const char* help) {
+    rows_ += "| `" + name + "` | " + (unit && *unit ? unit : "") + " | " + def + " | " + range + " | " + escape(note_) +
+             escape(help) + " |\n";
   }
   static std::string escape(const std::string& text) {
     std::string s;

@@ -14,9 +14,7 @@
 namespace sbfdem_cli {
 
 // A scene of `sbfdem run`.
-inline void check_run_input(std::string_view json) {
-  run::check_scene(run::parse_scene_text(json, "scene"));
-}
+inline void check_run_input(std::string_view json) { run::check_scene(run::parse_scene_text(json, "scene")); }
 
 // The input of `sbfdem element`.
 inline void check_element_input(std::string_view json) { (void)element::run_text(json); }

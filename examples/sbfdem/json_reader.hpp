@@ -75,9 +75,10 @@ inline std::string unit_suffix(const field_info& info) {
 }
 
 [[noreturn]] inline void refuse_missing(const std::string& where, const field_info& info) {
-  refuse(where, "missing (a required field" + (info.unit && *info.unit && std::string(info.unit) != "-"
-                                                   ? std::string(", in ") + info.unit
-                                                   : std::string()) + ")");
+  refuse(where, "missing (a required field" +
+                    (info.unit && *info.unit && std::string(info.unit) != "-" ? std::string(", in ") + info.unit
+                                                                              : std::string()) +
+                    ")");
 }
 
 // Edit distance of two short names (for "did you mean").
@@ -119,7 +120,8 @@ std::string choice_names(const choice_list<E>& names) {
 // "[lo, hi]" of an integer type, for a message.
 template <class T>
 std::string integer_limits() {
-  return "in [" + std::to_string(std::numeric_limits<T>::min()) + ", " + std::to_string(std::numeric_limits<T>::max()) + "]";
+  return "in [" + std::to_string(std::numeric_limits<T>::min()) + ", " + std::to_string(std::numeric_limits<T>::max()) +
+         "]";
 }
 
 template <class T>
@@ -129,8 +131,8 @@ void read_value(const input_json& j, const std::string& where, T& value, const f
 // T's limits and the described range.
 template <class T>
 T read_integer(const input_json& j, const std::string& where, const field_info& info) {
-  const std::string range = info.range.lo > -interval::inf || info.range.hi < interval::inf ? info.range.text()
-                                                                                           : integer_limits<T>();
+  const std::string range =
+      info.range.lo > -interval::inf || info.range.hi < interval::inf ? info.range.text() : integer_limits<T>();
   if (j.is_number_float()) {
     const double x = j.get<double>();
     if (x == std::floor(x)) refuse(where, "must be an integer " + range + ", got " + kind(j));
@@ -153,7 +155,8 @@ T read_integer(const input_json& j, const std::string& where, const field_info& 
     }
     if (fits) v = static_cast<T>(i);
   }
-  if (!fits || !info.range.contains(static_cast<double>(v))) refuse(where, "must be an integer " + range + ", got " + kind(j));
+  if (!fits || !info.range.contains(static_cast<double>(v)))
+    refuse(where, "must be an integer " + range + ", got " + kind(j));
   return v;
 }
 
@@ -207,8 +210,9 @@ class field_reader {
         }
       }
     }
-    refuse(dotted(path_, name), "must be one of " + choice_names(names) +
-                                    (j->is_string() ? ", got \"" + j->get<std::string>().substr(0, 40) + "\"" : ", got " + kind(*j)));
+    refuse(dotted(path_, name),
+           "must be one of " + choice_names(names) +
+               (j->is_string() ? ", got \"" + j->get<std::string>().substr(0, 40) + "\"" : ", got " + kind(*j)));
   }
 
   template <class Sub>

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "threads_option.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/reproducible.hpp"
 #include "sbfdem/version.hpp"
+#include "threads_option.hpp"
 
 namespace {
 
@@ -24,10 +24,22 @@ struct command {
 
 // One row per subcommand (add yours here).
 const command commands[] = {
-    {"run", "run SCENE.json [--out DIR] [--check] [--print-default-config] [--print-fields] [--checkpoint-every N | --checkpoint-interval S] [--resume FILE]", "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
-    {"biaxial", "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG", sbfdem_cli::biaxial_command},
-    {"element", "element [--check] [--print-default-config] [--print-fields] < INPUT.json", "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout", sbfdem_cli::element_command},
-    {"crush", "crush [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] [--checkpoint-every N | --checkpoint-interval S] [--resume DIR]", "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
+    {"run",
+     "run SCENE.json [--out DIR] [--check] [--print-default-config] [--print-fields] [--checkpoint-every N | "
+     "--checkpoint-interval S] [--resume FILE]",
+     "run a DEM scene; write per-grain states (CSV) and a summary (JSON)", sbfdem_cli::run_command},
+    {"biaxial",
+     "biaxial [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] "
+     "[--checkpoint-every N | --checkpoint-interval S] [--resume DIR]",
+     "biaxial test with grain breakage (default: ~500 grains, 10 % axial strain); CSV, VTK, PNG",
+     sbfdem_cli::biaxial_command},
+    {"element", "element [--check] [--print-default-config] [--print-fields] < INPUT.json",
+     "one S-element: JSON in on stdin; boundary nodes, eigenvalues, K, M, time step, stresses out on stdout",
+     sbfdem_cli::element_command},
+    {"crush",
+     "crush [CONFIG.json] [--out DIR] [--print-default-config] [--print-fields] [--check] [--quiet] "
+     "[--checkpoint-every N | --checkpoint-interval S] [--resume DIR]",
+     "single-grain crushing between platens: force-displacement, breakage load, fragments", sbfdem_cli::crush_command},
     {nullptr, nullptr, nullptr, nullptr},
 };
 

@@ -29,9 +29,9 @@ inline std::vector<unsigned char> encode_run_progress(const run_progress& p) {
   io::byte_writer w;
   w.u64(p.step);
   w.u64(p.scene_hash);
-  for (double x : {p.e0.kinetic_translational, p.e0.kinetic_rotational, p.e0.elastic_normal, p.e0.elastic_tangential,
-                   p.e0.work_gravity, p.e0.work_walls, p.e0.work_external, p.e0.dissipated_friction,
-                   p.e0.dissipated_damping})
+  for (double x :
+       {p.e0.kinetic_translational, p.e0.kinetic_rotational, p.e0.elastic_normal, p.e0.elastic_tangential,
+        p.e0.work_gravity, p.e0.work_walls, p.e0.work_external, p.e0.dissipated_friction, p.e0.dissipated_damping})
     w.real(x);
   w.real(p.area0);
   w.real(p.initial_time_step);
@@ -44,9 +44,9 @@ inline run_progress decode_run_progress(const std::vector<unsigned char>& b, con
   run_progress p;
   p.step = r.u64();
   p.scene_hash = r.u64();
-  for (double* x : {&p.e0.kinetic_translational, &p.e0.kinetic_rotational, &p.e0.elastic_normal,
-                    &p.e0.elastic_tangential, &p.e0.work_gravity, &p.e0.work_walls, &p.e0.work_external,
-                    &p.e0.dissipated_friction, &p.e0.dissipated_damping})
+  for (double* x :
+       {&p.e0.kinetic_translational, &p.e0.kinetic_rotational, &p.e0.elastic_normal, &p.e0.elastic_tangential,
+        &p.e0.work_gravity, &p.e0.work_walls, &p.e0.work_external, &p.e0.dissipated_friction, &p.e0.dissipated_damping})
     *x = r.real<double>();
   p.area0 = r.real<double>();
   p.initial_time_step = r.real<double>();

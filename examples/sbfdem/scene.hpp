@@ -16,8 +16,6 @@
 
 #include "breakage_input.hpp"
 #include "json_reader.hpp"
-#include "scene_input.hpp"
-#include "threads_option.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
@@ -26,6 +24,8 @@
 #include "sbfdem/geometry/polygon.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "scene_input.hpp"
+#include "threads_option.hpp"
 
 namespace sbfdem_cli::run {
 
@@ -82,8 +82,9 @@ inline void check_grain_scale(const grain_spec& g, const std::string& path) {
   for (const vec2& p : g.shape.vertices()) r2 = std::max(r2, (p - c).squaredNorm());
   const double mass = g.density * area, inertia = mass * r2;
   if (!(mass > 1e-290 && inertia > 1e-290 && inertia < 1e290))
-    fail(path + ".density", "with this grain's area the mass " + interval::number(mass) + " kg/m or its rotational inertia " +
-                                interval::number(inertia) + " is out of range (density x area x radius^2 must be in (1e-290, 1e290))");
+    fail(path + ".density", "with this grain's area the mass " + interval::number(mass) +
+                                " kg/m or its rotational inertia " + interval::number(inertia) +
+                                " is out of range (density x area x radius^2 must be in (1e-290, 1e290))");
 }
 
 inline grain_spec make_grain(const grain_input& in, const std::string& path) {
@@ -104,8 +105,8 @@ inline wall_spec make_wall(const wall_input& in) {
   w.b = in.b.value;
   w.velocity = in.velocity.value_or(vec2::Zero());
   if (in.servo)
-    w.servo = sbfdem::dem::servo_params<double>{in.servo->target_stress.value, in.servo->length.value, in.servo->gain.value,
-                                                in.servo->max_speed};
+    w.servo = sbfdem::dem::servo_params<double>{in.servo->target_stress.value, in.servo->length.value,
+                                                in.servo->gain.value, in.servo->max_speed};
   if (in.friction) w.friction = *in.friction;
   return w;
 }
@@ -125,7 +126,8 @@ inline void set_contact(const contact_input& in, const damping_input& d, scene& 
 inline scene make_scene(const scene_input& in) {
   validate(in);
   scene s;
-  for (std::size_t i = 0; i < in.grains.value.size(); ++i) s.grains.push_back(make_grain(in.grains.value[i], item("grains", i)));
+  for (std::size_t i = 0; i < in.grains.value.size(); ++i)
+    s.grains.push_back(make_grain(in.grains.value[i], item("grains", i)));
   for (const wall_input& w : in.walls) s.walls.push_back(make_wall(w));
   set_contact(in.contact, in.damping, s);
   s.params.gravity = in.gravity;
@@ -177,7 +179,9 @@ void check_initial_overlaps(const Sim& sim, double tolerance) {
   }
   dem::overlap_scratch<double> scratch;
   scratch.reserve(2 * max_vertices);
-  const auto area = [&](std::size_t i) { return sbfdem::geometry::area(sim.grain(static_cast<dem::grain_id>(i)).body_shape); };
+  const auto area = [&](std::size_t i) {
+    return sbfdem::geometry::area(sim.grain(static_cast<dem::grain_id>(i)).body_shape);
+  };
   std::vector<dem::index_pair> pairs;
   dem::cell_grid().find_pairs(boxes, pairs);
   for (const dem::index_pair& p : pairs) {

@@ -53,7 +53,8 @@ void describe(V& v, grain_input& g) {
   v.field("density", g.density, {"kg/m^3", interval::open_closed(0, max_density), "grain density"});
   v.field("material", g.material, {"", interval::closed(0, 1e6), "material id, written to states.csv"});
   v.field("velocity", g.velocity, {"m/s", interval::magnitude(max_speed), "initial velocity of the centroid"});
-  v.field("angular_velocity", g.angular_velocity, {"rad/s", interval::magnitude(max_angular_speed), "initial angular velocity"});
+  v.field("angular_velocity", g.angular_velocity,
+          {"rad/s", interval::magnitude(max_angular_speed), "initial angular velocity"});
 }
 
 struct servo_input {
@@ -64,10 +65,12 @@ struct servo_input {
 
 template <class V>
 void describe(V& v, servo_input& s) {
-  v.field("target_stress", s.target_stress, {"Pa", interval::magnitude(1e12), "wall stress the servo keeps (compression positive)"});
+  v.field("target_stress", s.target_stress,
+          {"Pa", interval::magnitude(1e12), "wall stress the servo keeps (compression positive)"});
   v.field("gain", s.gain, {"m/(s Pa)", interval::non_negative(), "wall speed per stress error"});
   v.field("max_speed", s.max_speed, {"m/s", interval::closed(0, max_speed), "speed limit (0: unlimited)"});
-  v.field("length", s.length, {"m", interval::open_closed(0, max_coordinate), "length over which the wall force is averaged"});
+  v.field("length", s.length,
+          {"m", interval::open_closed(0, max_coordinate), "length over which the wall force is averaged"});
 }
 
 enum class wall_kind { half_plane, segment };
@@ -82,13 +85,16 @@ struct wall_input {
 
 template <class V>
 void describe(V& v, wall_input& w) {
-  v.choice("type", w.type, sbfdem::choice_list<wall_kind>{{"half_plane", wall_kind::half_plane}, {"segment", wall_kind::segment}},
+  v.choice("type", w.type,
+           sbfdem::choice_list<wall_kind>{{"half_plane", wall_kind::half_plane}, {"segment", wall_kind::segment}},
            "an infinite half-plane or a finite segment");
   v.field("a", w.a, {"m", interval::magnitude(max_coordinate), "first point"});
   v.field("b", w.b, {"m", interval::magnitude(max_coordinate), "second point: the grains lie on the left of a -> b"});
-  v.field("velocity", w.velocity, {"m/s", interval::magnitude(max_speed), "prescribed velocity (null: at rest, or the servo's)"});
+  v.field("velocity", w.velocity,
+          {"m/s", interval::magnitude(max_speed), "prescribed velocity (null: at rest, or the servo's)"});
   v.field("servo", w.servo, {"", interval::any(), "stress-controlled motion instead of a velocity"});
-  v.field("friction", w.friction, {"-", interval::non_negative(), "Coulomb coefficient of this wall (null: the contact's)"});
+  v.field("friction", w.friction,
+          {"-", interval::non_negative(), "Coulomb coefficient of this wall (null: the contact's)"});
 }
 
 // The contact block: the law by name among those of the registry (dem/contact_laws.hpp) with the
@@ -103,12 +109,14 @@ struct contact_input {
 template <class V>
 void describe(V& v, contact_input& c) {
   using laws = sbfdem::dem::any_contact_law;
-  sbfdem::cli::describe_alternatives(v, "law", c.law.held, laws::names(), [](std::size_t i) { return laws::alternative(i).held; },
-                        "the normal contact law");
+  sbfdem::cli::describe_alternatives(
+      v, "law", c.law.held, laws::names(), [](std::size_t i) { return laws::alternative(i).held; },
+      "the normal contact law");
   v.field("tangential_stiffness", c.tangential_stiffness,
           {"N/m^2", interval::open_closed(0, max_stiffness), "k_t of the tangential spring"});
   v.field("friction", c.friction, {"-", interval::non_negative(), "Coulomb coefficient μ of grain-grain contacts"});
-  v.field("skin", c.skin, {"m", interval::open_closed(0, max_coordinate), "Verlet buffer (null: 0.1 x the largest grain radius)"});
+  v.field("skin", c.skin,
+          {"m", interval::open_closed(0, max_coordinate), "Verlet buffer (null: 0.1 x the largest grain radius)"});
 }
 
 enum class damping_kind { none, viscous, local };
@@ -122,10 +130,13 @@ struct damping_input {
 template <class V>
 void describe(V& v, damping_input& d) {
   v.choice("model", d.model,
-           sbfdem::choice_list<damping_kind>{{"none", damping_kind::none}, {"viscous", damping_kind::viscous}, {"local", damping_kind::local}},
+           sbfdem::choice_list<damping_kind>{
+               {"none", damping_kind::none}, {"viscous", damping_kind::viscous}, {"local", damping_kind::local}},
            "viscous: a contact dashpot for a restitution; local: Cundall's local damping");
-  v.field("restitution", d.restitution, {"-", interval::open_closed(0, 1), "model viscous (required there): restitution e of a normal impact"});
-  v.field("coefficient", d.coefficient, {"-", interval::closed_open(0, 1), "model local (required there): α of F <- F - α |F| sign(v)"});
+  v.field("restitution", d.restitution,
+          {"-", interval::open_closed(0, 1), "model viscous (required there): restitution e of a normal impact"});
+  v.field("coefficient", d.coefficient,
+          {"-", interval::closed_open(0, 1), "model local (required there): α of F <- F - α |F| sign(v)"});
 }
 
 struct output_input {
@@ -136,7 +147,8 @@ struct output_input {
 
 template <class V>
 void describe(V& v, output_input& o) {
-  v.field("every", o.every, {"", interval::closed(1, 1e9), "steps between rows (null and no interval: 100 rows over the run)"});
+  v.field("every", o.every,
+          {"", interval::closed(1, 1e9), "steps between rows (null and no interval: 100 rows over the run)"});
   v.field("interval", o.interval, {"s", interval::positive(), "or seconds between rows"});
   v.field("states", o.states, {"", interval::any(), "write states.csv"});
 }
@@ -171,7 +183,8 @@ void describe(V& v, scene_input& s) {
   v.field("time_step", s.time_step,
           {"s", interval::positive(), "Δt, or \"auto\": time_step_safety x the critical step, kept so by the host"});
   v.field("time_step_safety", s.time_step_safety,
-          {"-", interval::open_closed(0, 1), "a fixed Δt above this x the critical step 2 sqrt(m/k) is refused (docs/method.md §2.6)"});
+          {"-", interval::open_closed(0, 1),
+           "a fixed Δt above this x the critical step 2 sqrt(m/k) is refused (docs/method.md §2.6)"});
   v.field("duration", s.duration, {"s", interval::positive(), "simulated time (exactly one of duration and steps)"});
   v.field("steps", s.steps, {"", interval::closed(1, max_steps), "or the number of steps"});
   v.object("output", s.output);
@@ -206,7 +219,8 @@ class stiffness_bound_check {
   void field(const char* name, T& value, const field_info& info) {
     if (!(static_cast<double>(value) <= max_stiffness))
       sbfdem::cli::reading::refuse(std::string("contact.") + name,
-                                   "must be <= " + interval::number(max_stiffness) + sbfdem::cli::reading::unit_suffix(info) +
+                                   "must be <= " + interval::number(max_stiffness) +
+                                       sbfdem::cli::reading::unit_suffix(info) +
                                        " (the first step's forces would overflow), got " + interval::number(value));
   }
   template <class E>
@@ -228,7 +242,8 @@ inline void validate(const scene_input& s) {
   stiffness_bound_check bound;
   std::visit([&](auto& held) { describe(bound, held); }, law.held);
   validate(s.damping);
-  if (s.output.every && s.output.interval) refuse("output.interval", "give either every (steps) or interval (s), not both");
+  if (s.output.every && s.output.interval)
+    refuse("output.interval", "give either every (steps) or interval (s), not both");
   if (!s.duration == !s.steps) refuse(s.duration ? "steps" : "duration", "give exactly one of duration (s) and steps");
   if (s.breakage) validate(*s.breakage);
 }

@@ -11,13 +11,13 @@
 
 #include "breakage_input.hpp"
 #include "hash_text.hpp"
-#include "threads_option.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/dem/contact.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/io/breakage_log.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/simulation/simulation.hpp"
+#include "threads_option.hpp"
 
 namespace sbfdem_cli::run {
 
@@ -39,11 +39,10 @@ inline json energy_json(const sbfdem::dem::energy_account<double>& e) {
 
 // The energy balance: total() stays at its initial value up to the integration error; the error
 // is reported relative to the sum of the magnitudes of every term (so a run from rest has a scale).
-inline json balance_json(const sbfdem::dem::energy_account<double>& e0,
-                         const sbfdem::dem::energy_account<double>& e) {
-  const double scale = e0.kinetic() + e0.elastic() + e.kinetic() + e.elastic() +
-                       std::abs(e.work_gravity) + std::abs(e.work_walls) +
-                       std::abs(e.work_external) + e.dissipated_friction + e.dissipated_damping;
+inline json balance_json(const sbfdem::dem::energy_account<double>& e0, const sbfdem::dem::energy_account<double>& e) {
+  const double scale = e0.kinetic() + e0.elastic() + e.kinetic() + e.elastic() + std::abs(e.work_gravity) +
+                       std::abs(e.work_walls) + std::abs(e.work_external) + e.dissipated_friction +
+                       e.dissipated_damping;
   const double err = e.total() - e0.total();
   return {{"initial_total", e0.total()},
           {"final_total", e.total()},
@@ -54,17 +53,15 @@ inline json balance_json(const sbfdem::dem::energy_account<double>& e0,
 template <class Sim>
 void write_states(sbfdem::io::csv_writer& out, const Sim& sim, std::uint64_t step) {
   for (const auto& g : sim.grains())
-    out.row({double(step), sim.time(), double(g.id), g.position.x(), g.position.y(), g.angle,
-             g.velocity.x(), g.velocity.y(), g.angular_velocity, g.force.x(), g.force.y(), g.torque,
-             double(g.material_id)});
+    out.row({double(step), sim.time(), double(g.id), g.position.x(), g.position.y(), g.angle, g.velocity.x(),
+             g.velocity.y(), g.angular_velocity, g.force.x(), g.force.y(), g.torque, double(g.material_id)});
 }
 
 template <class Sim>
 void write_walls(sbfdem::io::csv_writer& out, const Sim& sim, std::uint64_t step) {
   for (const auto& w : sim.walls())
-    out.row({double(step), sim.time(), double(w.id), w.a.x(), w.a.y(), w.b.x(), w.b.y(),
-             w.velocity.x(), w.velocity.y(), w.force.x(), w.force.y(), w.normal_force,
-             double(w.contacts)});
+    out.row({double(step), sim.time(), double(w.id), w.a.x(), w.a.y(), w.b.x(), w.b.y(), w.velocity.x(), w.velocity.y(),
+             w.force.x(), w.force.y(), w.normal_force, double(w.contacts)});
 }
 
 template <class Sim>
@@ -79,8 +76,8 @@ double total_area(const Sim& sim) {
 // keep the area to round-off), the one-line summary and the log.
 inline json breakage_json(const br::breakage_stats& st, double area0, double area,
                           const sbfdem::io::breakage_log* log) {
-  static const char* const reasons[] = {"split", "below_comminution_limit", "misses", "sliver",
-                                        "sharp_angle", "short_edge"};
+  static const char* const reasons[] = {"split",     "below_comminution_limit", "misses", "sliver", "sharp_angle",
+                                        "short_edge"};
   json refused = json::object();
   for (std::size_t k = 1; k < st.refused.size(); ++k) refused[reasons[k]] = st.refused[k];
   refused["time_step"] = st.refused_time_step;

@@ -32,8 +32,8 @@ inline int threads_in_use() { return 1; }
 
 // The value of --threads: a positive integer up to max_threads, digits only.
 inline int parse_threads(const std::string& text) {
-  const std::string bad = "--threads: expected a positive integer (1.." + std::to_string(max_threads) +
-                          "), got '" + text + "'";
+  const std::string bad =
+      "--threads: expected a positive integer (1.." + std::to_string(max_threads) + "), got '" + text + "'";
   if (text.empty() || text.size() > 4 || text.find_first_not_of("0123456789") != std::string::npos)
     throw config_error(bad);
   const int n = std::stoi(text);

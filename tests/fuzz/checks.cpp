@@ -8,21 +8,34 @@
 namespace sbfdem_fuzz {
 
 bool reader_of(std::string_view command, reader& r) {
-  if (command == "run") r = reader::run;
-  else if (command == "element") r = reader::element;
-  else if (command == "biaxial") r = reader::biaxial;
-  else if (command == "crush") r = reader::crush;
-  else return false;
+  if (command == "run")
+    r = reader::run;
+  else if (command == "element")
+    r = reader::element;
+  else if (command == "biaxial")
+    r = reader::biaxial;
+  else if (command == "crush")
+    r = reader::crush;
+  else
+    return false;
   return true;
 }
 
 namespace {
 void call(reader r, std::string_view text) {
   switch (r) {
-    case reader::run: read_run(text); return;
-    case reader::element: read_element(text); return;
-    case reader::biaxial: read_biaxial(text); return;
-    case reader::crush: read_crush(text); return;
+    case reader::run:
+      read_run(text);
+      return;
+    case reader::element:
+      read_element(text);
+      return;
+    case reader::biaxial:
+      read_biaxial(text);
+      return;
+    case reader::crush:
+      read_crush(text);
+      return;
   }
 }
 }  // namespace

@@ -14,8 +14,8 @@
 // 2 GB (not under ASan, which reserves far more), so that an unbounded allocation fails as
 // std::bad_alloc instead of exhausting the machine.
 #include <algorithm>
-#include <cstdlib>
 #include <cstddef>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -93,8 +93,7 @@ bool meets(const outcome& o, const expectation* e) {
 // One file through one reader; prints the outcome; returns false on a failure.
 bool replay_one(sbfdem_fuzz::reader r, const fs::path& file, const std::string& key, expectation* e) {
   const outcome o = sbfdem_fuzz::check(r, read_file(file));
-  std::cout << key << ": " << name_of(o.what) << (o.message.empty() ? "" : ": ")
-            << shown(o.message) << std::endl;
+  std::cout << key << ": " << name_of(o.what) << (o.message.empty() ? "" : ": ") << shown(o.message) << std::endl;
   if (e) e->seen = true;
   if (meets(o, e)) return true;
   const std::string wanted = o.what == outcome::escaped ? "an exception that is not a sbfdem::error escaped the reader"

@@ -20,9 +20,8 @@ int main() {
                             sbfdem::version_patch == SBFDEM_PROJECT_VERSION_PATCH &&
                             std::string_view(sbfdem::version_string) == SBFDEM_PROJECT_VERSION_STRING;
   const double patch_error = sbfdem_link_kernels();
-  std::printf("version %s, header-only kernels: patch-test error %.3g (tolerance 1e-10)\n",
-              sbfdem::version_string, patch_error);
-  return same_version && sbfdem_link_tu_a() == expected && sbfdem_link_tu_b() == expected && patch_error < 1e-10
-             ? 0
-             : 1;
+  std::printf("version %s, header-only kernels: patch-test error %.3g (tolerance 1e-10)\n", sbfdem::version_string,
+              patch_error);
+  return same_version && sbfdem_link_tu_a() == expected && sbfdem_link_tu_b() == expected && patch_error < 1e-10 ? 0
+                                                                                                                 : 1;
 }

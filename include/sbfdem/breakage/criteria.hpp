@@ -20,8 +20,7 @@ namespace detail {
 template <class Scalar>
 void require_positive(Scalar v, const char* name) {
   if (!(v > 0) || !std::isfinite(v)) {
-    throw invalid_parameter(std::string(name) + " must be positive and finite, got " +
-                            std::to_string(v));
+    throw invalid_parameter(std::string(name) + " must be positive and finite, got " + std::to_string(v));
   }
 }
 
@@ -51,8 +50,7 @@ struct tensile_at_centre {
     detail::require_positive(tensile_strength, "tensile_at_centre.tensile_strength");
     const principal_stress<Scalar> p = principal(g.centre_stress);
     const Scalar st = tensile_strength * weibull.factor(g.id, g.size);
-    return decide_at_centre(g, p, principal_extremes(p, g.out_of_plane_stress).max / st,
-                            failure_mode::tensile);
+    return decide_at_centre(g, p, principal_extremes(p, g.out_of_plane_stress).max / st, failure_mode::tensile);
   }
 };
 
@@ -68,8 +66,8 @@ struct tensile_sampled {
   decision<Scalar> evaluate(const loaded_grain<Scalar>& g) const {
     detail::require_positive(tensile_strength, "tensile_sampled.tensile_strength");
     const Scalar st = tensile_strength * weibull.factor(g.id, g.size);
-    decision<Scalar> d = decide_at_centre(g, principal(g.centre_stress), principal(g.centre_stress).sigma1 / st,
-                                          failure_mode::tensile);
+    decision<Scalar> d =
+        decide_at_centre(g, principal(g.centre_stress), principal(g.centre_stress).sigma1 / st, failure_mode::tensile);
     for (const stress_sample<Scalar>& s : g.samples) {
       const principal_stress<Scalar> p = principal(s.stress);
       if (p.sigma1 / st > d.value) d = decide_at(s.point, p, p.sigma1 / st, failure_mode::tensile);
@@ -189,8 +187,7 @@ struct octahedral_shear {
     detail::require_positive(shear_strength, "octahedral_shear.shear_strength");
     const principal_stress<Scalar> p = principal(g.centre_stress);
     const Scalar s1 = p.sigma1, s2 = p.sigma2, s3 = g.out_of_plane_stress.value_or(Scalar(0));
-    const Scalar tau = std::sqrt((s1 - s2) * (s1 - s2) + (s2 - s3) * (s2 - s3) + (s3 - s1) * (s3 - s1)) /
-                       Scalar(3);
+    const Scalar tau = std::sqrt((s1 - s2) * (s1 - s2) + (s2 - s3) * (s2 - s3) + (s3 - s1) * (s3 - s1)) / Scalar(3);
     const Scalar tf = shear_strength * weibull.factor(g.id, g.size);
     return decide_at_centre(g, p, tau / tf, detail::mode_at_failure(principal_extremes(p, g.out_of_plane_stress)));
   }

@@ -15,8 +15,7 @@ namespace sbfdem::breakage {
 
 namespace detail {
 template <class C, class Scalar>
-using evaluate_t =
-    decltype(std::declval<const C&>().evaluate(std::declval<const loaded_grain<Scalar>&>()));
+using evaluate_t = decltype(std::declval<const C&>().evaluate(std::declval<const loaded_grain<Scalar>&>()));
 template <class C, class Scalar>
 using evaluate_result_t = std::enable_if_t<std::is_convertible_v<evaluate_t<C, Scalar>, decision<Scalar>>>;
 template <class C>

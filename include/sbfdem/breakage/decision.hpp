@@ -42,8 +42,8 @@ decision<Scalar> decide_at(const point2<Scalar>& point, const principal_stress<S
 
 // A decision for a criterion evaluated at the scaling centre of `g`.
 template <class Scalar>
-decision<Scalar> decide_at_centre(const loaded_grain<Scalar>& g, const principal_stress<Scalar>& p,
-                                  Scalar value, failure_mode mode) {
+decision<Scalar> decide_at_centre(const loaded_grain<Scalar>& g, const principal_stress<Scalar>& p, Scalar value,
+                                  failure_mode mode) {
   return decide_at(g.centre, p, value, mode);
 }
 

@@ -18,18 +18,17 @@ namespace sbfdem::breakage {
 
 template <class Scalar = double>
 struct fragment_guards {
-  Scalar min_size = 0;             // comminution limit [m]: a grain with d_eq below it never splits
-  Scalar min_area_fraction = 0.05; // smallest child area over parent area [-]
+  Scalar min_size = 0;                     // comminution limit [m]: a grain with d_eq below it never splits
+  Scalar min_area_fraction = 0.05;         // smallest child area over parent area [-]
   Scalar min_angle = 0.17453292519943295;  // smallest interior angle of a child [rad] (10°)
-  Scalar min_edge_length = 0;      // shortest edge of a child [m]
+  Scalar min_edge_length = 0;              // shortest edge of a child [m]
   // Vertices closer to the cut than snap * (parent diameter) are taken to lie on it, so the cut
   // never leaves an edge shorter than that next to an old vertex [-].
   Scalar snap = Scalar(1e-6);
 
   void validate() const {
     check(min_size >= 0, "min_size", min_size);
-    check(min_area_fraction >= 0 && min_area_fraction < Scalar(0.5), "min_area_fraction",
-          min_area_fraction);
+    check(min_area_fraction >= 0 && min_area_fraction < Scalar(0.5), "min_area_fraction", min_area_fraction);
     check(min_angle >= 0 && min_angle < Scalar(1.0471975511965976), "min_angle", min_angle);
     check(min_edge_length >= 0, "min_edge_length", min_edge_length);
     check(snap >= 0 && snap < Scalar(0.1), "snap", snap);
@@ -59,8 +58,8 @@ enum class fragment_status {
 inline constexpr std::size_t fragment_status_count = 6;
 
 inline const char* name(fragment_status s) {
-  static const char* const names[fragment_status_count] = {"split",  "below_comminution_limit", "misses",
-                                                           "sliver", "sharp_angle",             "short_edge"};
+  static const char* const names[fragment_status_count] = {
+      "split", "below_comminution_limit", "misses", "sliver", "sharp_angle", "short_edge"};
   const auto i = static_cast<std::size_t>(s);
   return i < fragment_status_count ? names[i] : "unknown";
 }
@@ -94,8 +93,7 @@ Scalar min_edge(const geometry::convex_polygon<Scalar>& p) {
 
 // Splits `parent` along `cut` under `guards` (validated by the caller once, not per split).
 template <class Scalar>
-fragments<Scalar> make_fragments(const geometry::convex_polygon<Scalar>& parent,
-                                 const geometry::line<Scalar>& cut,
+fragments<Scalar> make_fragments(const geometry::convex_polygon<Scalar>& parent, const geometry::line<Scalar>& cut,
                                  const fragment_guards<Scalar>& guards) {
   fragments<Scalar> f;
   if (geometry::equivalent_diameter(parent) < guards.min_size) {
@@ -104,8 +102,7 @@ fragments<Scalar> make_fragments(const geometry::convex_polygon<Scalar>& parent,
   }
   geometry::split_result<Scalar> s = geometry::split(parent, cut, guards.min_area_fraction, guards.snap);
   if (s.status != geometry::split_status::split) {
-    f.status = s.status == geometry::split_status::sliver ? fragment_status::sliver
-                                                          : fragment_status::misses;
+    f.status = s.status == geometry::split_status::sliver ? fragment_status::sliver : fragment_status::misses;
     return f;
   }
   f.children = {std::move(s.left), std::move(s.right)};

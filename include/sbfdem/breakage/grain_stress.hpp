@@ -39,10 +39,10 @@ namespace sbfdem::breakage {
 struct grain_discretisation {
   enum class rule { resolved, corner_graded, uniform };
   rule choice = rule::resolved;
-  int element_order = 1;      // uniform, corner_graded
-  int elements_per_edge = 1;  // uniform only
-  int layers = 1;             // corner_graded only
-  double ratio = 0.2;         // corner_graded only
+  int element_order = 1;             // uniform, corner_graded
+  int elements_per_edge = 1;         // uniform only
+  int layers = 1;                    // corner_graded only
+  double ratio = 0.2;                // corner_graded only
   sbfem::resolved_edges resolved{};  // resolved only
 
   // Cubic elements graded toward the corners (1 layer, ratio 0.2).
@@ -56,9 +56,12 @@ struct grain_discretisation {
 // "resolved" / "corner_graded" / "uniform".
 inline const char* to_string(grain_discretisation::rule r) {
   switch (r) {
-    case grain_discretisation::rule::resolved: return "resolved";
-    case grain_discretisation::rule::corner_graded: return "corner_graded";
-    case grain_discretisation::rule::uniform: break;
+    case grain_discretisation::rule::resolved:
+      return "resolved";
+    case grain_discretisation::rule::corner_graded:
+      return "corner_graded";
+    case grain_discretisation::rule::uniform:
+      break;
   }
   return "uniform";
 }
@@ -72,8 +75,8 @@ SBFDEM_KERNEL void validate(const grain_discretisation& d);
 
 // The S-element of a grain shape with discretisation `d` (centre: the centroid).
 SBFDEM_KERNEL sbfem::s_element make_grain_element(const geometry::polygon& shape, const sbfem::material& mat,
-                                                 const grain_discretisation& d,
-                                                 const sbfem::element_options& opt = {});
+                                                  const grain_discretisation& d,
+                                                  const sbfem::element_options& opt = {});
 
 // An S-element with what a stress check needs from its mass matrix: the inertia loads of the four
 // rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r].
@@ -92,7 +95,7 @@ SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);
 // (the scaled boundary coordinate xi = 1) and the force is shared by the shape functions there
 // (docs/method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
 SBFDEM_KERNEL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
-                           Eigen::VectorXd& loads, std::size_t grain);
+                                  Eigen::VectorXd& loads, std::size_t grain);
 
 // Adds the d'Alembert load -M a_rigid (docs/method.md §1) of the rigid acceleration that the loads cause
 // (a = F/m, angular acceleration T/I about the centre) and of the centripetal field -omega^2 r, so

@@ -83,10 +83,10 @@ inline model_params default_model_params() { return model_params{}; }
 struct breakage_event {
   dem::grain_id parent = 0;
   std::array<dem::grain_id, 2> children{};
-  dem::grain<double> parent_state;                         // the parent just before the split
-  double time = 0;                                         // simulation time [s]
-  voigt3<double> stress = voigt3<double>::Zero();          // centre stress, world frame [Pa]
-  decision<double> verdict;                                // the criterion's decision
+  dem::grain<double> parent_state;                          // the parent just before the split
+  double time = 0;                                          // simulation time [s]
+  voigt3<double> stress = voigt3<double>::Zero();           // centre stress, world frame [Pa]
+  decision<double> verdict;                                 // the criterion's decision
   geometry::line<double> cut{vec2::Zero(), vec2::UnitX()};  // the split line, world frame
   cut_origin rule = cut_origin::split_rule;                 // which candidate cut made it (fallback_cuts.hpp)
 };
@@ -328,8 +328,9 @@ class stress_breakage {
     }
     built_.clear();
     if (failed)
-      checked_.erase(std::remove_if(checked_.begin(), checked_.end(), [&](dem::grain_id id) { return is_unbreakable(id); }),
-                     checked_.end());
+      checked_.erase(
+          std::remove_if(checked_.begin(), checked_.end(), [&](dem::grain_id id) { return is_unbreakable(id); }),
+          checked_.end());
   }
 
   // Stress and criterion of every checked grain on the simulation's threads; the grains whose
@@ -469,8 +470,7 @@ class stress_breakage {
     ev.verdict = d;
     ev.cut = cut.line;
     ev.rule = cut.origin;
-    const std::vector<dem::grain_id> children =
-        sim.replace_grain(id, {f.children[0], f.children[1]});
+    const std::vector<dem::grain_id> children = sim.replace_grain(id, {f.children[0], f.children[1]});
     elements_.erase(id);
     restored_elements_.erase(id);
     ev.children = {children[0], children[1]};

@@ -21,8 +21,7 @@ struct principal_range {
 };
 
 template <class Scalar>
-principal_range<Scalar> principal_extremes(const principal_stress<Scalar>& p,
-                                           const std::optional<Scalar>& sigma_z) {
+principal_range<Scalar> principal_extremes(const principal_stress<Scalar>& p, const std::optional<Scalar>& sigma_z) {
   if (!sigma_z) return {p.sigma1, p.sigma2};
   return {std::max(p.sigma1, *sigma_z), std::min(p.sigma2, *sigma_z)};
 }

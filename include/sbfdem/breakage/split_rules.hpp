@@ -22,8 +22,7 @@ namespace sbfdem::breakage {
 // (for a Brazilian disc, the loaded diameter; docs/method.md §3.3).
 struct split_along_major_compression {
   template <class Scalar>
-  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>&,
-                                            const decision<Scalar>& d) const {
+  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>&, const decision<Scalar>& d) const {
     return geometry::line<Scalar>{d.point, d.stress.compression_direction()};
   }
 };
@@ -80,8 +79,7 @@ struct split_by_failure_mode {
   std::uint64_t seed = 0;  // of split_at_shear_angle's per-grain draw
 
   template <class Scalar>
-  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g,
-                                            const decision<Scalar>& d) const {
+  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g, const decision<Scalar>& d) const {
     if (d.mode == failure_mode::shear) return split_at_shear_angle{seed}.cut(g, d);
     return split_along_major_compression{}.cut(g, d);
   }
@@ -93,8 +91,7 @@ template <class Scalar = double>
 struct split_through_loaded_contacts {
   Scalar min_separation = Scalar(1e-3);
 
-  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g,
-                                            const decision<Scalar>&) const {
+  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g, const decision<Scalar>&) const {
     const std::size_t n = g.contacts.size();
     if (n < 2) return std::nullopt;
     std::size_t a = 0, b = 1;
@@ -117,10 +114,9 @@ struct split_through_loaded_contacts {
 namespace detail {
 template <class R, class Scalar>
 using cut_t = decltype(std::declval<const R&>().cut(std::declval<const loaded_grain<Scalar>&>(),
-                                                   std::declval<const decision<Scalar>&>()));
+                                                    std::declval<const decision<Scalar>&>()));
 template <class R, class Scalar>
-using cut_result_t =
-    std::enable_if_t<std::is_convertible_v<cut_t<R, Scalar>, std::optional<geometry::line<Scalar>>>>;
+using cut_result_t = std::enable_if_t<std::is_convertible_v<cut_t<R, Scalar>, std::optional<geometry::line<Scalar>>>>;
 }  // namespace detail
 
 template <class R, class Scalar = double>

@@ -23,7 +23,7 @@ struct breakage_stats {
   // Refused: no candidate cut (fallback_cuts.hpp) passed the guards; by the status of the split
   // rule's own cut.
   std::array<count, fragment_status_count> refused{};
-  count refused_time_step = 0;  // refused by the time-step rule
+  count refused_time_step = 0;     // refused by the time-step rule
   count time_step_reductions = 0;  // splits made although they lowered the host's stable limit below Δt
   // The split rule's own cut refused by a guard, whether or not a fallback cut then split.
   std::array<count, fragment_status_count> rule_refused{};
@@ -52,10 +52,10 @@ inline std::string summary(const breakage_stats& s) {
   for (std::size_t k = 0; k < s.refused.size(); ++k) list(reasons, name(fragment_status(k)), s.refused[k]);
   list(reasons, "no_cut", s.no_cut);
   list(reasons, "time_step", s.refused_time_step);
-  std::string line = "breakage: " + std::to_string(s.criterion_hits) + " criterion hits, " +
-                     std::to_string(s.events) + " splits" + (cuts.empty() ? "" : " (" + cuts + ")") + ", " +
-                     std::to_string(s.refusals()) + " refused" + (reasons.empty() ? "" : " (" + reasons + ")") +
-                     ", " + std::to_string(s.element_failures) + " S-elements not built, " +
+  std::string line = "breakage: " + std::to_string(s.criterion_hits) + " criterion hits, " + std::to_string(s.events) +
+                     " splits" + (cuts.empty() ? "" : " (" + cuts + ")") + ", " + std::to_string(s.refusals()) +
+                     " refused" + (reasons.empty() ? "" : " (" + reasons + ")") + ", " +
+                     std::to_string(s.element_failures) + " S-elements not built, " +
                      std::to_string(s.marked_unbreakable) + " grains unbreakable";
   if (s.refusals() > 0 || s.element_failures > 0) {
     line += "; WARNING: " + std::to_string(s.refusals()) + " splits the criterion asked for were refused and " +

@@ -42,16 +42,15 @@ struct weibull_strength {
   Scalar factor(std::size_t id, Scalar size) const {
     if (reference_size == Scalar(0) && !random) return Scalar(1);
     if (!(modulus > 0) || !std::isfinite(modulus)) {
-      throw invalid_parameter("weibull_strength.modulus must be positive and finite, got " +
-                              std::to_string(modulus));
+      throw invalid_parameter("weibull_strength.modulus must be positive and finite, got " + std::to_string(modulus));
     }
     if (!(reference_size >= 0) || !std::isfinite(reference_size)) {
       throw invalid_parameter("weibull_strength.reference_size must be >= 0 [m], got " +
                               std::to_string(reference_size));
     }
     if (!(size > 0)) {
-      throw invalid_parameter("weibull_strength: grain " + std::to_string(id) +
-                              " has a non-positive size " + std::to_string(size));
+      throw invalid_parameter("weibull_strength: grain " + std::to_string(id) + " has a non-positive size " +
+                              std::to_string(size));
     }
     Scalar f(1);
     if (reference_size > 0) f = std::pow(size / reference_size, Scalar(-2) / modulus);

@@ -53,10 +53,8 @@ struct split_rule_variant {
   std::variant<Rules...> held;
 
   template <class Scalar>
-  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g,
-                                            const decision<Scalar>& d) const {
-    return std::visit(
-        [&](const auto& r) { return std::optional<geometry::line<Scalar>>(r.cut(g, d)); }, held);
+  std::optional<geometry::line<Scalar>> cut(const loaded_grain<Scalar>& g, const decision<Scalar>& d) const {
+    return std::visit([&](const auto& r) { return std::optional<geometry::line<Scalar>>(r.cut(g, d)); }, held);
   }
 };
 

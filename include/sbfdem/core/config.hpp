@@ -22,5 +22,7 @@
 #else
 #define SBFDEM_KERNEL template <class = void>
 #define SBFDEM_KERNEL_DEF template <class>
-#define SBFDEM_KERNEL_FRIEND template <class> friend
+#define SBFDEM_KERNEL_FRIEND \
+  template <class>           \
+  friend
 #endif

@@ -50,16 +50,16 @@ struct interval {
   bool allow_infinite = false;
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
-  static interval any() { return {}; }                                   // any finite number
-  static interval positive() { return {0, inf, true, false}; }           // > 0
-  static interval non_negative() { return {0, inf, false, false}; }      // >= 0
-  static interval at_least(double a) { return {a, inf, false, false}; }  // >= a
-  static interval above(double a) { return {a, inf, true, false}; }      // > a
-  static interval closed(double a, double b) { return {a, b, false, false}; }        // [a, b]
-  static interval open(double a, double b) { return {a, b, true, true}; }            // (a, b)
-  static interval closed_open(double a, double b) { return {a, b, false, true}; }    // [a, b)
-  static interval open_closed(double a, double b) { return {a, b, true, false}; }    // (a, b]
-  static interval magnitude(double m) { return {-m, m, false, false}; }             // |x| <= m
+  static interval any() { return {}; }                                             // any finite number
+  static interval positive() { return {0, inf, true, false}; }                     // > 0
+  static interval non_negative() { return {0, inf, false, false}; }                // >= 0
+  static interval at_least(double a) { return {a, inf, false, false}; }            // >= a
+  static interval above(double a) { return {a, inf, true, false}; }                // > a
+  static interval closed(double a, double b) { return {a, b, false, false}; }      // [a, b]
+  static interval open(double a, double b) { return {a, b, true, true}; }          // (a, b)
+  static interval closed_open(double a, double b) { return {a, b, false, true}; }  // [a, b)
+  static interval open_closed(double a, double b) { return {a, b, true, false}; }  // (a, b]
+  static interval magnitude(double m) { return {-m, m, false, false}; }            // |x| <= m
 
   bool contains(double x) const {
     if (!(x == x)) return false;  // NaN

@@ -22,8 +22,6 @@ inline constexpr std::ptrdiff_t pinned_l1_cache = 64 * 1024;
 inline constexpr std::ptrdiff_t pinned_l2_cache = 512 * 1024;
 inline constexpr std::ptrdiff_t pinned_l3_cache = 32 * 1024 * 1024;
 
-inline void pin_product_blocking() {
-  Eigen::setCpuCacheSizes(pinned_l1_cache, pinned_l2_cache, pinned_l3_cache);
-}
+inline void pin_product_blocking() { Eigen::setCpuCacheSizes(pinned_l1_cache, pinned_l2_cache, pinned_l3_cache); }
 
 }  // namespace sbfdem

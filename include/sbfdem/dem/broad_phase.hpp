@@ -25,8 +25,7 @@ struct aabb {
 
 template <class Scalar>
 bool overlaps(const aabb<Scalar>& a, const aabb<Scalar>& b) {
-  return a.lo.x() <= b.hi.x() && b.lo.x() <= a.hi.x() && a.lo.y() <= b.hi.y() &&
-         b.lo.y() <= a.hi.y();
+  return a.lo.x() <= b.hi.x() && b.lo.x() <= a.hi.x() && a.lo.y() <= b.hi.y() && b.lo.y() <= a.hi.y();
 }
 
 // A candidate pair of dense grain indices, first < second.
@@ -35,8 +34,8 @@ using index_pair = std::pair<std::uint32_t, std::uint32_t>;
 // Requirement: `bp.find_pairs(const std::vector<aabb<S>>&, std::vector<index_pair>&)` replaces the
 // output with every pair (i < j) of overlapping boxes, each once, in any order.
 template <class BroadPhase, class Scalar>
-using find_pairs_t = decltype(std::declval<BroadPhase&>().find_pairs(
-    std::declval<const std::vector<aabb<Scalar>>&>(), std::declval<std::vector<index_pair>&>()));
+using find_pairs_t = decltype(std::declval<BroadPhase&>().find_pairs(std::declval<const std::vector<aabb<Scalar>>&>(),
+                                                                     std::declval<std::vector<index_pair>&>()));
 template <class BroadPhase, class Scalar>
 inline constexpr bool is_broad_phase_v = is_detected_v<find_pairs_t, BroadPhase, Scalar>;
 
@@ -79,8 +78,7 @@ class cell_grid {
   std::size_t mask_ = 0;
 
   std::size_t bucket(std::int64_t x, std::int64_t y) const {
-    const auto h =
-        static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u;
+    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u;
     return static_cast<std::size_t>(h) & mask_;
   }
 
@@ -107,8 +105,7 @@ class cell_grid {
   }
 
   template <class Scalar>
-  void scan_neighbours(const std::vector<aabb<Scalar>>& boxes, std::uint32_t i,
-                       std::vector<index_pair>& out) const {
+  void scan_neighbours(const std::vector<aabb<Scalar>>& boxes, std::uint32_t i, std::vector<index_pair>& out) const {
     std::array<std::size_t, 9> b{};
     std::size_t m = 0;
     for (int dx = -1; dx <= 1; ++dx)
@@ -173,14 +170,11 @@ class hierarchical_grid {
   }
   template <class Scalar>
   std::array<std::int64_t, 2> cell(const aabb<Scalar>& b, int level) const {
-    const point2<double> c =
-        ((b.lo + b.hi).template cast<double>() / 2.0 - origin_) / (c0_ * std::ldexp(1.0, level));
-    return {static_cast<std::int64_t>(std::floor(c.x())),
-            static_cast<std::int64_t>(std::floor(c.y()))};
+    const point2<double> c = ((b.lo + b.hi).template cast<double>() / 2.0 - origin_) / (c0_ * std::ldexp(1.0, level));
+    return {static_cast<std::int64_t>(std::floor(c.x())), static_cast<std::int64_t>(std::floor(c.y()))};
   }
   std::size_t bucket(int level, std::int64_t x, std::int64_t y) const {
-    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^
-                   static_cast<std::uint64_t>(y) * 19349663u ^
+    const auto h = static_cast<std::uint64_t>(x) * 73856093u ^ static_cast<std::uint64_t>(y) * 19349663u ^
                    static_cast<std::uint64_t>(level) * 83492791u;
     return static_cast<std::size_t>(h) & mask_;
   }
@@ -204,8 +198,7 @@ class hierarchical_grid {
     }
   }
   template <class Scalar>
-  void scan(const std::vector<aabb<Scalar>>& boxes, std::uint32_t i, int m,
-            std::vector<index_pair>& out) const {
+  void scan(const std::vector<aabb<Scalar>>& boxes, std::uint32_t i, int m, std::vector<index_pair>& out) const {
     const auto c = cell(boxes[i], m);
     std::array<std::size_t, 9> b{};
     std::size_t k = 0;

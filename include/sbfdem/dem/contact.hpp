@@ -16,8 +16,8 @@ struct contact {
   vector_type normal_force = vector_type::Zero();      // on first, elastic + damping [N/m]
   vector_type tangential_force = vector_type::Zero();  // on first, friction [N/m]
   Scalar overlap = 0;                                  // overlap area [m^2]
-  Scalar length = 0;  // contact length: the chord of first's boundary inside second [m]
-  Scalar stiffness = 0;  // the law's tangent normal stiffness [N/m^2] (damping, servo, time step)
+  Scalar length = 0;      // contact length: the chord of first's boundary inside second [m]
+  Scalar stiffness = 0;   // the law's tangent normal stiffness [N/m^2] (damping, servo, time step)
   bool engulfed = false;  // one body wholly inside the other: the law's fallback push (§2.2)
   vector_type force() const { return normal_force + tangential_force; }
 };
@@ -38,8 +38,7 @@ struct energy_account {
   Scalar kinetic() const { return kinetic_translational + kinetic_rotational; }
   Scalar elastic() const { return elastic_normal + elastic_tangential; }
   Scalar total() const {
-    return kinetic() + elastic() - work_gravity - work_walls - work_external + dissipated_friction +
-           dissipated_damping;
+    return kinetic() + elastic() - work_gravity - work_walls - work_external + dissipated_friction + dissipated_damping;
   }
 };
 

@@ -31,12 +31,10 @@ struct normal_response {
 // skips b's pieces; a law without it gets both.
 template <class Law, class S>
 using grain_grain_t = decltype(std::declval<const Law&>().grain_grain(
-    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(),
-    std::declval<const polygon_view<S>&>()));
+    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(), std::declval<const polygon_view<S>&>()));
 template <class Law, class S>
 using grain_wall_t = decltype(std::declval<const Law&>().grain_wall(
-    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(),
-    std::declval<const wall_view<S>&>()));
+    std::declval<const overlap<S>&>(), std::declval<const polygon_view<S>&>(), std::declval<const wall_view<S>&>()));
 template <class Law, class S>
 using stiffness_bound_t = decltype(std::declval<const Law&>().stiffness_bound(S(), S()));
 template <class Law>
@@ -61,14 +59,12 @@ struct overlap_area_penalty {
   double area_stiffness = 1e12;  // k [N/m^4]
 
   template <class S>
-  normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a,
-                                 const polygon_view<S>& b) const {
+  normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a, const polygon_view<S>& b) const {
     if (engulfed(ov)) return push_out(ov, a.centroid, point2<S>(a.centroid - b.centroid));
     return respond(ov, a.centroid);
   }
   template <class S>
-  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g,
-                                const wall_view<S>&) const {
+  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g, const wall_view<S>&) const {
     return respond(ov, g.centroid);  // a grain wholly in a wall's solid feels nothing (§2.2)
   }
   // A contact chord never exceeds the grain's diameter: k d^2.
@@ -129,7 +125,8 @@ struct overlap_area_penalty {
 template <class V>
 void describe(V& v, overlap_area_penalty& p) {
   v.field("area_stiffness", p.area_stiffness,
-          {"N/m^4", interval::positive(), "k of the potential k A^2 / 2: F_n = k A |l_c| for overlap area A and chord l_c"});
+          {"N/m^4", interval::positive(),
+           "k of the potential k A^2 / 2: F_n = k A |l_c| for overlap area A and chord l_c"});
 }
 
 }  // namespace sbfdem::dem

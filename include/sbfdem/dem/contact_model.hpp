@@ -37,8 +37,7 @@ constexpr bool check_contact_model() {
                 "the contact law needs grain_grain(overlap, polygon_view, polygon_view) -> normal_response");
   static_assert(is_detected_v<grain_wall_t, L, S>,
                 "the contact law needs grain_wall(overlap, polygon_view, wall_view) -> normal_response");
-  static_assert(is_detected_v<stiffness_bound_t, L, S>,
-                "the contact law needs stiffness_bound(diameter, inradius)");
+  static_assert(is_detected_v<stiffness_bound_t, L, S>, "the contact law needs stiffness_bound(diameter, inradius)");
   static_assert(is_detected_v<friction_apply_t, F, S>,
                 "the friction needs apply(spring&, normal, displacement, normal force) -> tangential_response");
   static_assert(is_detected_v<friction_stiffness_t, F>,

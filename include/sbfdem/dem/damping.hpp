@@ -17,8 +17,8 @@ namespace sbfdem::dem {
 template <class D, class S>
 using contact_damping_t = decltype(std::declval<const D&>().contact_force(S(), S(), S()));
 template <class D, class S>
-using body_damping_t = decltype(std::declval<const D&>().body(
-    std::declval<point2<S>&>(), std::declval<S&>(), std::declval<const point2<S>&>(), S()));
+using body_damping_t = decltype(std::declval<const D&>().body(std::declval<point2<S>&>(), std::declval<S&>(),
+                                                              std::declval<const point2<S>&>(), S()));
 
 struct no_damping {
   template <class S>

@@ -25,8 +25,7 @@ struct tangential_response {
 // there is no spring).
 template <class F, class S>
 using friction_apply_t = decltype(std::declval<const F&>().apply(
-    std::declval<point2<S>&>(), std::declval<const point2<S>&>(), std::declval<const point2<S>&>(),
-    S()));
+    std::declval<point2<S>&>(), std::declval<const point2<S>&>(), std::declval<const point2<S>&>(), S()));
 template <class F>
 using friction_stiffness_t = decltype(double(std::declval<const F&>().stiffness()));
 
@@ -47,8 +46,7 @@ struct coulomb_spring {
   double friction_coefficient = 0.5;  // Coulomb μ [-]
 
   template <class S>
-  tangential_response<S> apply(point2<S>& spring, const point2<S>& n, const point2<S>& du,
-                               S fn) const {
+  tangential_response<S> apply(point2<S>& spring, const point2<S>& n, const point2<S>& du, S fn) const {
     // Rotate the stored spring into the current tangent line, keeping its length.
     const S len = spring.norm();
     spring -= spring.dot(n) * n;
@@ -75,8 +73,7 @@ template <class V>
 void describe(V& v, coulomb_spring& f) {
   v.field("tangential_stiffness", f.tangential_stiffness,
           {"N/m^2", interval::non_negative(), "k_t of the tangential spring"});
-  v.field("friction_coefficient", f.friction_coefficient,
-          {"-", interval::non_negative(), "Coulomb μ: |F_t| <= μ F_n"});
+  v.field("friction_coefficient", f.friction_coefficient, {"-", interval::non_negative(), "Coulomb μ: |F_t| <= μ F_n"});
 }
 
 namespace detail {

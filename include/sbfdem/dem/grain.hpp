@@ -18,9 +18,7 @@ enum class body_kind : std::uint8_t { grain, wall };
 struct body_ref {
   body_kind kind = body_kind::grain;
   std::uint32_t id = 0;
-  friend bool operator==(const body_ref& a, const body_ref& b) {
-    return a.kind == b.kind && a.id == b.id;
-  }
+  friend bool operator==(const body_ref& a, const body_ref& b) { return a.kind == b.kind && a.id == b.id; }
 };
 
 // One grain. All vectors are in the world frame unless said otherwise; units SI per unit thickness.
@@ -37,8 +35,8 @@ struct grain {
   Scalar mass = 0;                              // [kg/m]
   Scalar inertia = 0;                           // about the centroid [kg m^2/m]
   int material_id = 0;
-  Scalar radius = 0;    // bounding radius about the centroid [m]
-  Scalar inradius = 0;  // smallest distance from the centroid to an edge line [m]
+  Scalar radius = 0;                                 // bounding radius about the centroid [m]
+  Scalar inradius = 0;                               // smallest distance from the centroid to an edge line [m]
   vector_type force = vector_type::Zero();           // last total force [N/m]
   Scalar torque = 0;                                 // last total torque about the centroid [N]
   vector_type acceleration = vector_type::Zero();    // last linear acceleration [m/s^2]

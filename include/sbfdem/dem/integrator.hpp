@@ -14,11 +14,9 @@ namespace sbfdem::dem {
 template <class I, class S>
 using first_half_t = decltype(std::declval<const I&>().first_half(std::declval<grain<S>&>(), S()));
 template <class I, class S>
-using second_half_t =
-    decltype(std::declval<const I&>().second_half(std::declval<grain<S>&>(), S()));
+using second_half_t = decltype(std::declval<const I&>().second_half(std::declval<grain<S>&>(), S()));
 template <class I, class S>
-using velocity_estimate_t =
-    decltype(std::declval<const I&>().velocity_estimate(std::declval<const grain<S>&>(), S()));
+using velocity_estimate_t = decltype(std::declval<const I&>().velocity_estimate(std::declval<const grain<S>&>(), S()));
 
 template <class S>
 struct velocity_pair {
@@ -44,8 +42,7 @@ struct velocity_verlet {
   // Half-step velocity plus half a kick with the last acceleration: second-order at t_{n+1}.
   template <class S>
   velocity_pair<S> velocity_estimate(const grain<S>& g, S dt) const {
-    return {g.velocity + (dt / S(2)) * g.acceleration,
-            g.angular_velocity + (dt / S(2)) * g.angular_acceleration};
+    return {g.velocity + (dt / S(2)) * g.acceleration, g.angular_velocity + (dt / S(2)) * g.angular_acceleration};
   }
 };
 

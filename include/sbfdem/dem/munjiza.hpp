@@ -64,8 +64,7 @@ S gauge_slope(const polygon_view<S>& t, const point2<S>& x) {
 // ∫ φ ds and ∫ φ x ds along p -> q for φ = 1 − ξ of polygon t, exact: φ is linear between the
 // crossings of the sector rays.
 template <class S>
-void integrate_phi(const polygon_view<S>& t, const point2<S>& p, const point2<S>& q, S& i0,
-                   point2<S>& i1) {
+void integrate_phi(const polygon_view<S>& t, const point2<S>& p, const point2<S>& q, S& i0, point2<S>& i1) {
   constexpr std::size_t max_breaks = 64;
   if (t.size > max_breaks)
     throw invalid_parameter("munjiza_potential: a polygon of " + std::to_string(t.size) +
@@ -117,8 +116,8 @@ S integrate_xi_area(const polygon_view<S>& t, const point2<S>* ring, std::size_t
 // Adds the force −p ∫ φ n ds of one pass over `pieces` (oriented CCW about their own body) to
 // `f`, and its moment about `c` to `tq`; `phi` integrates the target's potential.
 template <class S, class Phi>
-void pass(const piece<S>* pieces, std::size_t count, S sign, S penalty, const point2<S>& c,
-          Phi&& phi, point2<S>& f, S& tq) {
+void pass(const piece<S>* pieces, std::size_t count, S sign, S penalty, const point2<S>& c, Phi&& phi, point2<S>& f,
+          S& tq) {
   for (std::size_t i = 0; i < count; ++i) {
     const point2<S> e = pieces[i].q - pieces[i].p;
     const S len = e.norm();
@@ -139,8 +138,7 @@ struct munjiza_potential {
   double penalty = 1e8;  // p [Pa]: F = -p ∫ φ n dΓ
 
   template <class S>
-  normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a,
-                                 const polygon_view<S>& b) const {
+  normal_response<S> grain_grain(const overlap<S>& ov, const polygon_view<S>& a, const polygon_view<S>& b) const {
     const S pen(penalty);
     normal_response<S> r;
     const auto phi_of = [](const polygon_view<S>& t) {
@@ -149,15 +147,12 @@ struct munjiza_potential {
       };
     };
     // Pass 1: a into b's potential. Pass 2: b into a's; its reaction acts on a.
-    detail::pass(ov.a_pieces, ov.a_count, S(1), pen, a.centroid, phi_of(b), r.force,
-                 r.torque);
-    detail::pass(ov.b_pieces, ov.b_count, S(-1), pen, a.centroid, phi_of(a), r.force,
-                 r.torque);
+    detail::pass(ov.a_pieces, ov.a_count, S(1), pen, a.centroid, phi_of(b), r.force, r.torque);
+    detail::pass(ov.b_pieces, ov.b_count, S(-1), pen, a.centroid, phi_of(a), r.force, r.torque);
     const S xi_a = detail::integrate_xi_area(a, ov.ring, ov.ring_size);
     const S xi_b = detail::integrate_xi_area(b, ov.ring, ov.ring_size);
     r.energy = pen * (S(2) * ov.area - xi_a - xi_b);
-    r.stiffness = pen * ov.chord.norm() *
-                  (detail::gauge_slope(a, ov.centroid) + detail::gauge_slope(b, ov.centroid));
+    r.stiffness = pen * ov.chord.norm() * (detail::gauge_slope(a, ov.centroid) + detail::gauge_slope(b, ov.centroid));
     return r;
   }
 
@@ -165,8 +160,7 @@ struct munjiza_potential {
   // (constant per grain, so the wall pass stays conservative): a grain on a wall feels about what
   // it would feel against its mirror image.
   template <class S>
-  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g,
-                                const wall_view<S>& w) const {
+  normal_response<S> grain_wall(const overlap<S>& ov, const polygon_view<S>& g, const wall_view<S>& w) const {
     const S pen(penalty);
     normal_response<S> r;
     const S slope = detail::max_gauge_slope(g);
@@ -179,8 +173,7 @@ struct munjiza_potential {
       detail::integrate_phi(g, x0, x1, i0, i1);
     };
     detail::pass(ov.a_pieces, ov.a_count, S(1), pen, g.centroid, phi_wall, r.force, r.torque);
-    detail::pass(ov.b_pieces, ov.b_count, S(-1), pen, g.centroid, phi_grain, r.force,
-                 r.torque);
+    detail::pass(ov.b_pieces, ov.b_count, S(-1), pen, g.centroid, phi_grain, r.force, r.torque);
     const S xi_g = detail::integrate_xi_area(g, ov.ring, ov.ring_size);
     r.energy = pen * (ov.area * slope * depth(w, ov.centroid) + ov.area - xi_g);
     r.stiffness = S(2) * pen * ov.chord.norm() * slope;

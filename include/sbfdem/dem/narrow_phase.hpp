@@ -105,8 +105,8 @@ point2<Scalar> chord_of(const piece<Scalar>* pieces, std::size_t count) {
 
 // Area and centroid of a ring, relative to `origin` to limit cancellation.
 template <class Scalar>
-void ring_area_centroid(const point2<Scalar>* r, std::size_t n, const point2<Scalar>& origin,
-                        Scalar& area, point2<Scalar>& centroid) {
+void ring_area_centroid(const point2<Scalar>* r, std::size_t n, const point2<Scalar>& origin, Scalar& area,
+                        point2<Scalar>& centroid) {
   Scalar a2(0);
   point2<Scalar> s = point2<Scalar>::Zero();
   for (std::size_t i = 0; i < n; ++i) {
@@ -133,15 +133,14 @@ Scalar box_area(const aabb<Scalar>& b) {
 // Overlap of two convex polygons. Returns false when they do not overlap with positive area.
 // Without `b_pieces` the parts of b's boundary inside a are not computed (b_count = 0).
 template <class Scalar>
-bool overlap_polygons(const polygon_view<Scalar>& a, const polygon_view<Scalar>& b,
-                      overlap_scratch<Scalar>& s, overlap<Scalar>& out, bool b_pieces = true) {
+bool overlap_polygons(const polygon_view<Scalar>& a, const polygon_view<Scalar>& b, overlap_scratch<Scalar>& s,
+                      overlap<Scalar>& out, bool b_pieces = true) {
   if (!overlaps(a.box, b.box)) return false;
   const std::size_t n = geometry::intersection_ring(a.vertices, a.size, b.vertices, b.size, s.ring0.data(),
                                                     s.ring1.data(), s.tags0.data(), s.tags1.data(), s.ring0.size());
   if (n < 3) return false;
   detail::ring_area_centroid(s.ring0.data(), n, a.centroid, out.area, out.centroid);
-  if (!(out.area > negligible_overlap<Scalar> * std::min(box_area(a.box), box_area(b.box))))
-    return false;
+  if (!(out.area > negligible_overlap<Scalar> * std::min(box_area(a.box), box_area(b.box)))) return false;
   out.ring = s.ring0.data();
   out.ring_size = n;
   detail::ring_pieces(s.ring0.data(), s.tags0.data(), n, a.size, s.a.data(), out.a_count,
@@ -162,8 +161,8 @@ Scalar depth(const wall_view<Scalar>& w, const point2<Scalar>& x) {
 // solid's boundary (the face, and the end caps of a segment wall) inside the grain; without
 // `b_pieces` they are not computed (b_count = 0).
 template <class Scalar>
-bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w,
-                  overlap_scratch<Scalar>& s, overlap<Scalar>& out, bool b_pieces = true) {
+bool overlap_wall(const polygon_view<Scalar>& g, const wall_view<Scalar>& w, overlap_scratch<Scalar>& s,
+                  overlap<Scalar>& out, bool b_pieces = true) {
   // The solid as half-planes (point, direction), keeping their left sides: the face (b -> a) and,
   // for a segment, the end caps, each oriented counter-clockwise about the solid.
   const point2<Scalar> d = w.direction, n = w.normal;

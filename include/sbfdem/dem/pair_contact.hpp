@@ -37,8 +37,8 @@ template <class S>
 struct contact_result {
   bool touching = false;
   contact<S> record;
-  S torque_first = 0, torque_second = 0;          // [N]
-  S elastic_normal = 0, elastic_tangential = 0;   // stored now [J/m]
+  S torque_first = 0, torque_second = 0;              // [N]
+  S elastic_normal = 0, elastic_tangential = 0;       // stored now [J/m]
   S dissipated_friction = 0, dissipated_damping = 0;  // during this step [J/m]
 };
 
@@ -55,8 +55,7 @@ void resolve(const overlap<S>& ov, const normal_response<S>& r, const body_motio
   if (f2 > 0) {
     c.normal = -r.force / std::sqrt(f2);
     // The point of the line of action nearest the overlap centroid.
-    c.point = a.centre - (r.torque / f2) * perp<S>(r.force) +
-              ((ov.centroid - a.centre).dot(r.force) / f2) * r.force;
+    c.point = a.centre - (r.torque / f2) * perp<S>(r.force) + ((ov.centroid - a.centre).dot(r.force) / f2) * r.force;
   } else {
     const point2<S> d = b.centre - a.centre;
     c.normal = d.norm() > 0 ? point2<S>(d.normalized()) : point2<S>(1, 0);
@@ -64,8 +63,7 @@ void resolve(const overlap<S>& ov, const normal_response<S>& r, const body_motio
   }
   const point2<S> ra = c.point - a.centre, rb = c.point - b.centre;
   const point2<S> v_rel = a.velocity + a.omega * perp<S>(ra) - b.velocity - b.omega * perp<S>(rb);
-  const point2<S> v_est =
-      a.velocity_est + a.omega_est * perp<S>(ra) - b.velocity_est - b.omega_est * perp<S>(rb);
+  const point2<S> v_est = a.velocity_est + a.omega_est * perp<S>(ra) - b.velocity_est - b.omega_est * perp<S>(rb);
   const S m_eff = b.mass > 0 ? a.mass * b.mass / (a.mass + b.mass) : a.mass;
   const S approach = v_est.dot(c.normal);
   const S fd = damping.contact_force(m_eff, r.stiffness, approach);
@@ -111,9 +109,9 @@ bool evaluate_grain_pair(const Model& model, const polygon_view<S>& a, const pol
 // own coefficient), into `out`; false when they do not overlap (a wall pair's history lives only
 // while it touches), and then only out.touching is written.
 template <class S, class Model, class Friction>
-bool evaluate_grain_wall(const Model& model, const Friction& friction, const polygon_view<S>& g,
-                         const wall_view<S>& w, const body_motion<S>& mg, const body_motion<S>& mw,
-                         contact_history<S>& history, overlap_scratch<S>& scratch, S dt, contact_result<S>& out) {
+bool evaluate_grain_wall(const Model& model, const Friction& friction, const polygon_view<S>& g, const wall_view<S>& w,
+                         const body_motion<S>& mg, const body_motion<S>& mw, contact_history<S>& history,
+                         overlap_scratch<S>& scratch, S dt, contact_result<S>& out) {
   overlap<S> ov;
   if (!overlap_wall(g, w, scratch, ov, reads_b_pieces(model.law))) {
     out.touching = false;

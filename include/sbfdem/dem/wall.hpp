@@ -33,16 +33,14 @@ struct wall {
   wall_control control = wall_control::velocity;
   vector_type velocity = vector_type::Zero();  // prescribed, or set by the servo [m/s]
   servo_params<Scalar> servo{};
-  Scalar friction_coefficient = -1;  // Coulomb μ of this wall; negative: the contact friction's μ
+  Scalar friction_coefficient = -1;         // Coulomb μ of this wall; negative: the contact friction's μ
   vector_type force = vector_type::Zero();  // total force the grains exert on the wall [N/m]
   Scalar normal_force = 0;                  // compressive normal force, −force·normal [N/m]
   int contacts = 0;                         // grains touching it after the last step
 
   vector_type direction() const { return (b - a).normalized(); }
   vector_type normal() const { return perp<Scalar>(direction()); }
-  wall_view<Scalar> view() const {
-    return {a, b, direction(), normal(), kind == wall_kind::segment};
-  }
+  wall_view<Scalar> view() const { return {a, b, direction(), normal(), kind == wall_kind::segment}; }
   // Normal stress over the servo length [Pa].
   Scalar stress() const { return normal_force / servo.stress_length; }
 };

@@ -37,8 +37,9 @@ struct biaxial_record {
   double friction_angle = 0, coordination = 0, grains = 0, breakage_events = 0, hardin_br = 0;
   double einav_b = 0, inertial_number = 0, kinetic_energy = 0;
   std::vector<double> row() const {
-    return {time, axial_strain, volumetric_strain, sigma1, sigma3, q, p, friction_angle, coordination,
-            grains, breakage_events, hardin_br, einav_b, inertial_number, kinetic_energy};
+    return {time,    axial_strain,    volumetric_strain, sigma1, sigma3,          q,
+            p,       friction_angle,  coordination,      grains, breakage_events, hardin_br,
+            einav_b, inertial_number, kinetic_energy};
   }
   // The record of a row() (a resumed test's rows so far); nullopt-free: throws checkpoint_error
   // for a row of another length.
@@ -50,9 +51,9 @@ struct biaxial_record {
 
 // The column names (with units) of biaxial_record::row().
 inline std::vector<std::string> biaxial_columns() {
-  return {"time_s", "axial_strain", "volumetric_strain", "sigma1_Pa", "sigma3_Pa", "q_Pa", "p_Pa",
-          "friction_angle_deg", "coordination", "grains", "breakage_events", "hardin_br", "einav_b",
-          "inertial_number", "kinetic_energy_J_per_m"};
+  return {"time_s",  "axial_strain",       "volumetric_strain",     "sigma1_Pa", "sigma3_Pa",       "q_Pa",
+          "p_Pa",    "friction_angle_deg", "coordination",          "grains",    "breakage_events", "hardin_br",
+          "einav_b", "inertial_number",    "kinetic_energy_J_per_m"};
 }
 
 struct psd_snapshot {
@@ -101,7 +102,8 @@ class biaxial_test {
   using side = cell_side;
 
   biaxial_test(const biaxial_params& bp, typename Traits::breakage_model model = {}, progress_fn progress = {})
-      : bp_((validate(bp), bp)), report_(std::move(progress)),
+      : bp_((validate(bp), bp)),
+        report_(std::move(progress)),
         specimen_(run_report::timed(result_.times.specimen, [&] { return generate_voronoi_specimen(bp.specimen); })),
         cell_(checked_host_params(bp), std::move(model), specimen_.grains, cell_geometry(bp, specimen_)),
         out_(bp.output.directory) {
@@ -182,12 +184,14 @@ class biaxial_test {
     start_stage_clock();
     const consolidation_params& cp = bp_.consolidation;
     const settle_params sp{cp.stress_tolerance, cp.kinetic_tolerance, cp.max_wall_speed, cp.max_steps, cp.check_every};
-    cell_.settle({side::bottom, side::right, side::top, side::left}, bp_.confining_stress, sp, settle_,
-                 [&](double err, double ke) {
-      report_.progress(0.0, [&] {
-        return "consolidating: stress error " + format_fixed(100 * err, 2) + " %, Ek/Ee " + format_fixed(ke, 6);
-      });
-    }, [&] { return hook_ && hook_(); });
+    cell_.settle(
+        {side::bottom, side::right, side::top, side::left}, bp_.confining_stress, sp, settle_,
+        [&](double err, double ke) {
+          report_.progress(0.0, [&] {
+            return "consolidating: stress error " + format_fixed(100 * err, 2) + " %, Ek/Ee " + format_fixed(ke, 6);
+          });
+        },
+        [&] { return hook_ && hook_(); });
     if (settle_.stopped) {
       stopped_ = true;
       return;
@@ -266,7 +270,7 @@ class biaxial_test {
   // grows with the wall speed. Largest sigma3 error over the recorded rows, 0.16 m specimen of the
   // tests at 0.5 /s: P control with the speed limit 2.5 eps_rate H0 (before 2026-12-19) 13.5 %;
   // limit 25 eps_rate H0: 2.2 %; and PI with kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
-  static constexpr double side_speed_factor = 25;    // speed limit / (eps_rate H0) [-]
+  static constexpr double side_speed_factor = 25;     // speed limit / (eps_rate H0) [-]
   static constexpr double side_integral_gain = 0.05;  // kappa of the PI servo [-]
 
   void start_stage_clock() {
@@ -364,11 +368,20 @@ class biaxial_test {
   }
 
   void add_plots() {
-    out_.plot({"q_axial_strain.png", "Deviator stress", "axial strain [-]", "q [Pa]", {{"series.csv", 2, 6, "q"}}, false});
-    out_.plot({"volumetric_strain.png", "Volumetric strain (compression +)", "axial strain [-]",
-               "volumetric strain [-]", {{"series.csv", 2, 3, "eps_v"}}, false});
-    out_.plot({"breakage_axial_strain.png", "Breakage", "axial strain [-]", "index [-]",
-               {{"series.csv", 2, 12, "Hardin B_r"}, {"series.csv", 2, 13, "Einav B"}}, false});
+    out_.plot(
+        {"q_axial_strain.png", "Deviator stress", "axial strain [-]", "q [Pa]", {{"series.csv", 2, 6, "q"}}, false});
+    out_.plot({"volumetric_strain.png",
+               "Volumetric strain (compression +)",
+               "axial strain [-]",
+               "volumetric strain [-]",
+               {{"series.csv", 2, 3, "eps_v"}},
+               false});
+    out_.plot({"breakage_axial_strain.png",
+               "Breakage",
+               "axial strain [-]",
+               "index [-]",
+               {{"series.csv", 2, 12, "Hardin B_r"}, {"series.csv", 2, 13, "Einav B"}},
+               false});
     io::plot psd{"psd.png", "Particle size distribution (by area)", "size d_eq [m]", "passing [-]", {}, true};
     for (std::size_t k = 0; k < result_.psd.size(); ++k) {
       psd.series.push_back({"psd.csv", 1, int(k + 2), "eps_a = " + format_fixed(result_.psd[k].axial_strain, 3)});
@@ -395,7 +408,7 @@ class biaxial_test {
   std::function<bool()> hook_;
   bool stopped_ = false;
   run_report::clock::time_point stage_clock_ = run_report::clock::now();  // the current stage's segment
-  double stage_output_ = 0;  // out_.seconds() at its start
+  double stage_output_ = 0;                                               // out_.seconds() at its start
 };
 
 // One biaxial test, both stages.

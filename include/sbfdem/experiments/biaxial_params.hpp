@@ -24,9 +24,12 @@ struct consolidation_params {
 
 template <class V>
 void describe(V& v, consolidation_params& p) {
-  v.field("stress_tolerance", p.stress_tolerance, {"-", interval::positive(), "done when |sigma_wall - sigma3| / sigma3 is below this on every wall"});
-  v.field("kinetic_tolerance", p.kinetic_tolerance, {"-", interval::positive(), "and kinetic / elastic contact energy below this"});
-  v.field("max_wall_speed", p.max_wall_speed, {"m/s", interval::open_closed(0, 1e3), "servo speed limit (in shearing at least 5x the platen speed)"});
+  v.field("stress_tolerance", p.stress_tolerance,
+          {"-", interval::positive(), "done when |sigma_wall - sigma3| / sigma3 is below this on every wall"});
+  v.field("kinetic_tolerance", p.kinetic_tolerance,
+          {"-", interval::positive(), "and kinetic / elastic contact energy below this"});
+  v.field("max_wall_speed", p.max_wall_speed,
+          {"m/s", interval::open_closed(0, 1e3), "servo speed limit (in shearing at least 5x the platen speed)"});
   v.field("max_steps", p.max_steps, {"", interval::closed(1, 1e9), "give up (with a warning) after this many steps"});
   v.field("check_every", p.check_every, {"", interval::closed(1, 1e6), "steps between checks of the criteria"});
 }
@@ -34,19 +37,22 @@ void describe(V& v, consolidation_params& p) {
 // What to write (nothing when directory is empty) and how often.
 struct output_params {
   std::string directory;
-  double record_strain = 0.001;                        // a time-series row every d(eps_a) [-]
+  double record_strain = 0.001;                             // a time-series row every d(eps_a) [-]
   std::vector<double> psd_strains{0.0, 0.025, 0.05, 0.10};  // PSD snapshots at these eps_a [-]
-  std::size_t vtk_frames = 20;                         // frames over the shearing (plus eps_a = 0)
-  bool plots = true;                                   // PNG plots through gnuplot
-  std::size_t sieves = 25;                             // log-spaced sieves from size_cut to d_max
+  std::size_t vtk_frames = 20;                              // frames over the shearing (plus eps_a = 0)
+  bool plots = true;                                        // PNG plots through gnuplot
+  std::size_t sieves = 25;                                  // log-spaced sieves from size_cut to d_max
 };
 
 // The directory is the program's --out, not a parameter of the file.
 template <class V>
 void describe(V& v, output_params& p) {
-  v.field("record_strain", p.record_strain, {"-", interval::open_closed(0, 1), "a time-series row every this increment of eps_a"});
-  v.field("psd_strains", p.psd_strains, {"-", interval::closed(0, 1), "particle size distributions at these eps_a", 0, 100});
-  v.field("vtk_frames", p.vtk_frames, {"", interval::closed(0, 10000), "VTK frames over the shearing (plus eps_a = 0)"});
+  v.field("record_strain", p.record_strain,
+          {"-", interval::open_closed(0, 1), "a time-series row every this increment of eps_a"});
+  v.field("psd_strains", p.psd_strains,
+          {"-", interval::closed(0, 1), "particle size distributions at these eps_a", 0, 100});
+  v.field("vtk_frames", p.vtk_frames,
+          {"", interval::closed(0, 10000), "VTK frames over the shearing (plus eps_a = 0)"});
   v.field("plots", p.plots, {"", interval::any(), "PNG plots through gnuplot"});
   v.field("sieves", p.sieves, {"", interval::closed(2, 1000), "log-spaced sieves from size_cut to d_max"});
 }
@@ -66,9 +72,9 @@ struct biaxial_params {
   double wall_friction = 0.0;         // Coulomb friction of all four walls (0: lubricated) [-]
   consolidation_params consolidation{};
   output_params output{};
-  double size_cut = 0.002;           // Hardin d_cut and Einav d_m: the comminution limit [m]
-  double fractal_dimension = 1.5;    // D of Einav's ultimate grading in the plane [-]
-  double inertial_limit = 1e-3;      // warn when the inertial number exceeds this [-]
+  double size_cut = 0.002;         // Hardin d_cut and Einav d_m: the comminution limit [m]
+  double fractal_dimension = 1.5;  // D of Einav's ultimate grading in the plane [-]
+  double inertial_limit = 1e-3;    // warn when the inertial number exceeds this [-]
 
   // The default test (the `sbfdem biaxial` default): ~500 grains of 10-40 mm in 0.25 x 0.5 m,
   // generated loose (porosity 0.3: spread and turned, see voronoi_specimen.hpp) and consolidated
@@ -104,15 +110,23 @@ void describe(V& v, biaxial_params& p) {
   v.object("contact", p.contact);
   v.field("confining_stress", p.confining_stress, {"Pa", interval::open_closed(0, max_stress), "sigma3"});
   v.field("strain_rate", p.strain_rate, {"1/s", interval::open_closed(0, 1e3), "axial strain rate of the shearing"});
-  v.field("target_axial_strain", p.target_axial_strain, {"-", interval::open(0, 0.5), "stop the shearing at this axial strain"});
-  v.field("time_step_fraction", p.time_step_fraction, {"-", interval::open_closed(0, 0.5), "time step / critical time step"});
-  v.field("servo_relaxation", p.servo_relaxation, {"-", interval::open_closed(0, 1), "servo gain as a fraction of the one-step correction"});
-  v.field("wall_friction", p.wall_friction, {"-", interval::closed(0, 10), "Coulomb friction of all four walls (0: lubricated)"});
+  v.field("target_axial_strain", p.target_axial_strain,
+          {"-", interval::open(0, 0.5), "stop the shearing at this axial strain"});
+  v.field("time_step_fraction", p.time_step_fraction,
+          {"-", interval::open_closed(0, 0.5), "time step / critical time step"});
+  v.field("servo_relaxation", p.servo_relaxation,
+          {"-", interval::open_closed(0, 1), "servo gain as a fraction of the one-step correction"});
+  v.field("wall_friction", p.wall_friction,
+          {"-", interval::closed(0, 10), "Coulomb friction of all four walls (0: lubricated)"});
   v.object("consolidation", p.consolidation);
   v.object("output", p.output);
-  v.field("size_cut", p.size_cut, {"m", interval::positive(), "comminution limit (Hardin d_cut, Einav d_m), below the smallest size of the grading"});
-  v.field("fractal_dimension", p.fractal_dimension, {"-", interval::open(1, 2), "D of Einav's ultimate grading in the plane"});
-  v.field("inertial_limit", p.inertial_limit, {"-", interval::positive(), "warn when the inertial number exceeds this"});
+  v.field("size_cut", p.size_cut,
+          {"m", interval::positive(),
+           "comminution limit (Hardin d_cut, Einav d_m), below the smallest size of the grading"});
+  v.field("fractal_dimension", p.fractal_dimension,
+          {"-", interval::open(1, 2), "D of Einav's ultimate grading in the plane"});
+  v.field("inertial_limit", p.inertial_limit,
+          {"-", interval::positive(), "warn when the inertial number exceeds this"});
 }
 
 // Refuses a contact model the experiments cannot run (`path` names it): the described ranges, and
@@ -121,7 +135,8 @@ inline void validate_contact(const experiment_contact& c, const std::string& pat
   check_fields(c, path);
   if (!(c.law.area_stiffness <= max_stiffness))
     throw invalid_parameter(path + ".law.area_stiffness: must be <= " + interval::number(max_stiffness) +
-                            " [N/m^4] (the first step's forces would overflow), got " + interval::number(c.law.area_stiffness));
+                            " [N/m^4] (the first step's forces would overflow), got " +
+                            interval::number(c.law.area_stiffness));
   if (!(c.friction.tangential_stiffness <= max_stiffness))
     throw invalid_parameter(path + ".friction.tangential_stiffness: must be <= " + interval::number(max_stiffness) +
                             " [N/m^2] (the first step's forces would overflow), got " +
@@ -138,14 +153,18 @@ inline void validate(const biaxial_params& b, const std::string& path = "biaxial
     if (!ok) throw invalid_parameter(path + "." + field + ": " + what);
   };
   const double d_min = b.specimen.target.sizes.front();
-  need(b.size_cut < d_min, "size_cut", "must be below the smallest size of the specimen grading (" + interval::number(d_min) + " m), got " + interval::number(b.size_cut));
+  need(b.size_cut < d_min, "size_cut",
+       "must be below the smallest size of the specimen grading (" + interval::number(d_min) + " m), got " +
+           interval::number(b.size_cut));
   // The grains a box holds at most (the smallest grains filling it): bounded by memory.
   const double grains = b.specimen.width * b.specimen.height / (d_min * d_min);
-  need(grains <= 1e6, "specimen", "width x height / d_min^2 = " + interval::number(grains) + " grains at most; the bound is 1e6");
+  need(grains <= 1e6, "specimen",
+       "width x height / d_min^2 = " + interval::number(grains) + " grains at most; the bound is 1e6");
   // The smallest grain's rotational inertia ~ density d^4 / 10 must stay a normal number.
   const double inertia = b.density * d_min * d_min * d_min * d_min / 10;
-  need(inertia > 1e-290, "density", "with grains of " + interval::number(d_min) + " m the rotational inertia density d_min^4 / 10 = " +
-                                        interval::number(inertia) + " underflows (must be > 1e-290)");
+  need(inertia > 1e-290, "density",
+       "with grains of " + interval::number(d_min) + " m the rotational inertia density d_min^4 / 10 = " +
+           interval::number(inertia) + " underflows (must be > 1e-290)");
 }
 
 }  // namespace sbfdem::experiments

@@ -21,13 +21,13 @@ enum class biaxial_stage : std::uint8_t { consolidation, shearing, finished };
 
 struct biaxial_progress {
   biaxial_stage stage = biaxial_stage::consolidation;
-  settle_result consolidation{};  // the settle so far (steps done, at the last check, settled)
-  bool shearing_started = false;  // the platens were set going and series.csv opened
-  double shear_start_time = 0;    // simulation time at the start of the shearing [s]
+  settle_result consolidation{};        // the settle so far (steps done, at the last check, settled)
+  bool shearing_started = false;        // the platens were set going and series.csv opened
+  double shear_start_time = 0;          // simulation time at the start of the shearing [s]
   double next_row = 0, next_frame = 0;  // the cadences' next marks of eps_a
   std::size_t next_psd = 0;
   std::size_t shearing_steps = 0;
-  std::vector<std::vector<double>> rows;  // biaxial_record::row() of each row so far
+  std::vector<std::vector<double>> rows;        // biaxial_record::row() of each row so far
   std::vector<std::pair<double, grading>> psd;  // (eps_a, grading) snapshots so far
   double consolidated_porosity = 0;
   double seconds_consolidation = 0, seconds_shearing = 0;  // wall clock so far

@@ -30,9 +30,7 @@ inline double log_integral(const grading& g, double a, double b) {
   return sum;
 }
 
-inline double largest_size(const grading& a, const grading& b) {
-  return std::max(a.sizes.back(), b.sizes.back());
-}
+inline double largest_size(const grading& a, const grading& b) { return std::max(a.sizes.back(), b.sizes.back()); }
 }  // namespace detail
 
 // Hardin (1985): breakage potential B_p = integral of b_p = log10(d/d_cut) over the initial grading,
@@ -56,8 +54,8 @@ inline double hardin_br(const grading& initial, const grading& current, double d
 // 2007, J. Mech. Phys. Solids 55, with the 3D exponent 3-D replaced by 2-D; D is the fractal
 // dimension in the plane).
 struct einav_params {
-  double d_min = 0;              // smallest size the grading can reach (comminution limit) [m]
-  double d_max = 0;              // largest size [m]
+  double d_min = 0;                // smallest size the grading can reach (comminution limit) [m]
+  double d_max = 0;                // largest size [m]
   double fractal_dimension = 1.5;  // D in the plane, 1 < D < 2 [-]
 };
 

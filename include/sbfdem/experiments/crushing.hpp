@@ -15,13 +15,13 @@
 #include "sbfdem/breakage/stats.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
-#include "sbfdem/io/binary_codec.hpp"
 #include "sbfdem/experiments/crush_params.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/recorder.hpp"
 #include "sbfdem/experiments/run_report.hpp"
 #include "sbfdem/experiments/traits.hpp"
+#include "sbfdem/io/binary_codec.hpp"
 #include "sbfdem/simulation/simulation.hpp"
 
 namespace sbfdem::experiments {
@@ -37,13 +37,13 @@ inline std::vector<std::string> crush_columns() {
 
 struct crush_result {
   std::vector<crush_record> records;
-  double breakage_load = 0;            // top platen force at the first split [N/m] (0: none)
-  double displacement_at_break = 0;    // [m]
-  double peak_force = 0;               // [N/m]
+  double breakage_load = 0;          // top platen force at the first split [N/m] (0: none)
+  double displacement_at_break = 0;  // [m]
+  double peak_force = 0;             // [N/m]
   std::size_t breakage_events = 0, fragments = 0, steps = 0;
   breakage::breakage_stats breakage_counts;  // criterion hits, splits, refusals by reason, ...
   double area_initial = 0, area_final = 0;
-  std::uint64_t state_hash = 0;  // basic_simulation::state_hash() at the end (bitwise determinism)
+  std::uint64_t state_hash = 0;             // basic_simulation::state_hash() at the end (bitwise determinism)
   std::vector<size_sample> fragment_sizes;  // d_eq and area of every final piece
   grading fragment_psd;                     // by area, at log sieves from size_cut to the diameter
   std::vector<std::string> files, warnings;
@@ -81,8 +81,12 @@ class crush_test {
   using simulation_type = basic_simulation<Traits>;
 
   crush_test(const crush_params& c, typename Traits::breakage_model model = {}, progress_fn progress = {})
-      : c_((validate(c), c)), report_(std::move(progress)), grain_(crush_grain(c)),
-        sim_(host_params<Traits>(c.contact), std::move(model)), lin_(std::make_shared<lineage>()), out_(c.directory) {
+      : c_((validate(c), c)),
+        report_(std::move(progress)),
+        grain_(crush_grain(c)),
+        sim_(host_params<Traits>(c.contact), std::move(model)),
+        lin_(std::make_shared<lineage>()),
+        out_(c.directory) {
     sim_.add_grain(grain_, c.density);
     x0_ = x1_ = grain_[0].x();
     for (const vec2& q : grain_) {
@@ -140,7 +144,8 @@ class crush_test {
       if (v.size() != 6) r.fail("a row of " + std::to_string(v.size()) + " values, not 6");
       return crush_record{v[0], v[1], v[2], v[3], v[4], v[5]};
     });
-    for (double* x : {&res.peak_force, &res.breakage_load, &res.displacement_at_break, &res.seconds}) *x = r.real<double>();
+    for (double* x : {&res.peak_force, &res.breakage_load, &res.displacement_at_break, &res.seconds})
+      *x = r.real<double>();
     lineage lin;
     lin.parent = r.list<std::int64_t>(8, [&] { return r.i64(); });
     lin.events = static_cast<std::size_t>(r.u64());
@@ -171,8 +176,12 @@ class crush_test {
     for (;;) {
       const double disp = height_ - sim_.wall(top_).a.y();
       const bool last = disp >= target;
-      const crush_record rec{sim_.time(), disp, sim_.wall(top_).normal_force, sim_.wall(bottom_).normal_force,
-                             double(sim_.grain_count()), double(lin_->events)};
+      const crush_record rec{sim_.time(),
+                             disp,
+                             sim_.wall(top_).normal_force,
+                             sim_.wall(bottom_).normal_force,
+                             double(sim_.grain_count()),
+                             double(lin_->events)};
       r_.peak_force = std::max(r_.peak_force, rec.force_top);
       if (lin_->events > 0 && r_.breakage_load == 0) {
         r_.breakage_load = r_.records.empty() ? rec.force_top : std::max(r_.records.back().force_top, rec.force_top);
@@ -189,7 +198,8 @@ class crush_test {
       sim_.step();
       ++r_.steps;
       report_.progress_every(r_.steps, 200, disp / target, [&] {
-        return "force " + format_fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " + std::to_string(sim_.grain_count());
+        return "force " + format_fixed(rec.force_top / 1e3, 2) + " kN/m  fragments " +
+               std::to_string(sim_.grain_count());
       });
       if (hook_ && hook_()) {
         stopped_ = true;
@@ -234,10 +244,18 @@ class crush_test {
     for (std::size_t i = 0; i < g.sizes.size(); ++i) rows.push_back({g.sizes[i], g.passing[i]});
     out_.table("fragment_psd.csv", {"size_m", "passing"}, rows);
     if (c_.plots) {
-      out_.plot({"force_displacement.png", "Single-grain crushing", "platen displacement [m]", "platen force [N/m]",
-                 {{"force_displacement.csv", 2, 3, "top platen"}}, false});
-      out_.plot({"fragment_psd.png", "Fragment size distribution (by area)", "size d_eq [m]", "passing [-]",
-                 {{"fragment_psd.csv", 1, 2, "fragments"}}, true});
+      out_.plot({"force_displacement.png",
+                 "Single-grain crushing",
+                 "platen displacement [m]",
+                 "platen force [N/m]",
+                 {{"force_displacement.csv", 2, 3, "top platen"}},
+                 false});
+      out_.plot({"fragment_psd.png",
+                 "Fragment size distribution (by area)",
+                 "size d_eq [m]",
+                 "passing [-]",
+                 {{"fragment_psd.csv", 1, 2, "fragments"}},
+                 true});
     }
     const std::string note = out_.finish("crush.pvd");
     if (!note.empty()) report_.warn(note);

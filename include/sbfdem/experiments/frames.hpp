@@ -90,7 +90,7 @@ io::vtk_polydata make_frame(const Simulation& sim, const lineage& lin,
     broken.values.push_back(lin.is_fragment(g.id) ? 1 : 0);
     wall.values.push_back(0);
   }
-  d.cell_fields = {std::move(id), std::move(parent), std::move(ps), std::move(crit),
+  d.cell_fields = {std::move(id),  std::move(parent), std::move(ps),  std::move(crit),
                    std::move(vel), std::move(broken), std::move(wall)};
   return d;
 }

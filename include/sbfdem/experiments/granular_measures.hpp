@@ -24,8 +24,7 @@ struct stress_state {
 };
 
 // Stresses from the compressive normal forces on the walls [N/m] and the cell size [m].
-inline stress_state cell_stress(double top, double bottom, double left, double right, double width,
-                                double height) {
+inline stress_state cell_stress(double top, double bottom, double left, double right, double width, double height) {
   if (!(width > 0 && height > 0)) throw numerical_error("cell_stress: the cell has collapsed");
   return {0.5 * (top + bottom) / width, 0.5 * (left + right) / height};
 }

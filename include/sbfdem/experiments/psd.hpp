@@ -31,7 +31,8 @@ struct grading {
 template <class V>
 void describe(V& v, grading& g) {
   v.field("sizes", g.sizes, {"m", interval::positive(), "sizes of the grading points, ascending", 2, 64});
-  v.field("passing", g.passing, {"-", interval::closed(0, 1), "area fraction passing at each size, from 0 to 1", 2, 64});
+  v.field("passing", g.passing,
+          {"-", interval::closed(0, 1), "area fraction passing at each size, from 0 to 1", 2, 64});
 }
 
 // Checks a grading (ascending positive sizes, non-decreasing passing within [0, 1]); `label` names
@@ -57,8 +58,7 @@ inline void validate_grading(const grading& g, const std::string& label) {
 
 // The sizes and areas of a set of grains.
 template <class Polygons>
-std::vector<size_sample> size_samples(const Polygons& grains,
-                                      size_measure m = size_measure::equivalent_diameter) {
+std::vector<size_sample> size_samples(const Polygons& grains, size_measure m = size_measure::equivalent_diameter) {
   std::vector<size_sample> s;
   for (const auto& p : grains) s.push_back({grain_size(p, m), geometry::area(p)});
   return s;
@@ -84,8 +84,7 @@ inline grading psd_by_area(const std::vector<size_sample>& samples, const std::v
   double total = 0;
   for (const size_sample& s : samples) total += s.area;
   std::vector<size_sample> sorted = samples;
-  std::sort(sorted.begin(), sorted.end(),
-            [](const size_sample& a, const size_sample& b) { return a.size < b.size; });
+  std::sort(sorted.begin(), sorted.end(), [](const size_sample& a, const size_sample& b) { return a.size < b.size; });
   grading g{sieves, std::vector<double>(sieves.size(), 0.0)};
   std::size_t k = 0;
   double below = 0;

@@ -92,7 +92,8 @@ class recorder {
       if (pvd_.size() == 0) std::filesystem::create_directories(dir_ + "/frames");
       char name[32];
       std::snprintf(name, sizeof name, "frames/frame_%04zu.vtp", pvd_.size());
-      io::write_vtp(path(name), make_frame(sim, lin, wall_segments, [&sim](dem::grain_id id) { return stress_report(sim, id); }));
+      io::write_vtp(path(name),
+                    make_frame(sim, lin, wall_segments, [&sim](dem::grain_id id) { return stress_report(sim, id); }));
       pvd_.add(t, name);
     });
   }

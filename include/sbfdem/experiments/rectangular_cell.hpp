@@ -30,9 +30,9 @@ namespace sbfdem::experiments {
 enum class cell_side : std::size_t { bottom, right, top, left };
 
 struct cell_params {
-  double width = 0, height = 0;  // inner size: the walls at x = 0, width and y = 0, height [m]
-  double density = 2650;         // of the grains [kg/m^3]
-  double wall_friction = 0;      // Coulomb friction of the four walls (0: lubricated) [-]
+  double width = 0, height = 0;   // inner size: the walls at x = 0, width and y = 0, height [m]
+  double density = 2650;          // of the grains [kg/m^3]
+  double wall_friction = 0;       // Coulomb friction of the four walls (0: lubricated) [-]
   double servo_relaxation = 0.5;  // servo gain as a fraction of the one-step correction (0, 1] [-]
   // The wall stiffness the servo assumes for a wall without contacts [N/m^2]; 0: the cell takes
   // one contact of the mean grain under the area-penalty law (area_penalty_reference_stiffness).
@@ -52,8 +52,8 @@ struct settle_params {
 struct settle_result {
   std::size_t steps = 0;  // at the last check
   bool settled = false;
-  std::size_t done = 0;   // steps done (a stopped settle continues after these)
-  bool stopped = false;   // the step hook stopped it before it settled
+  std::size_t done = 0;  // steps done (a stopped settle continues after these)
+  bool stopped = false;  // the step hook stopped it before it settled
 };
 
 // What a checkpoint keeps of a cell beside its simulation: the PI servo's integral terms, the
@@ -127,7 +127,8 @@ class rectangular_cell {
     }
     for (side s : sides) {
       const double len = length(s);
-      const double gain = cp_.servo_relaxation * len / (std::max(k[index(s)], ref_stiffness_) * sim_.params().time_step);
+      const double gain =
+          cp_.servo_relaxation * len / (std::max(k[index(s)], ref_stiffness_) * sim_.params().time_step);
       if (integral_gain > 0) {
         close(s, pi_speed(s, gain * (target - wall(s).normal_force / len), integral_gain, max_speed));
       } else {
@@ -199,8 +200,10 @@ class rectangular_cell {
   }
   // A wall moving inwards at `speed` [m/s] (0: held still; negative: opening).
   void close(side s, double speed) {
-    const vec2 v = s == side::bottom ? vec2(0, speed) : s == side::top ? vec2(0, -speed)
-                   : s == side::left ? vec2(speed, 0) : vec2(-speed, 0);
+    const vec2 v = s == side::bottom ? vec2(0, speed)
+                   : s == side::top  ? vec2(0, -speed)
+                   : s == side::left ? vec2(speed, 0)
+                                     : vec2(-speed, 0);
     sim_.set_wall_velocity(walls_[index(s)], v);
   }
   void hold(std::initializer_list<side> sides) {
@@ -243,8 +246,10 @@ class rectangular_cell {
   std::vector<std::pair<vec2, vec2>> wall_segments() const {
     const double x0 = wall(side::left).a.x(), x1 = wall(side::right).a.x(), y0 = wall(side::bottom).a.y(),
                  y1 = wall(side::top).a.y();
-    return {{vec2(x0, y0), vec2(x1, y0)}, {vec2(x1, y0), vec2(x1, y1)},
-            {vec2(x1, y1), vec2(x0, y1)}, {vec2(x0, y1), vec2(x0, y0)}};
+    return {{vec2(x0, y0), vec2(x1, y0)},
+            {vec2(x1, y0), vec2(x1, y1)},
+            {vec2(x1, y1), vec2(x0, y1)},
+            {vec2(x0, y1), vec2(x0, y0)}};
   }
   // Equivalent diameter and area of every grain (for psd_by_area).
   std::vector<size_sample> samples() const {
@@ -302,7 +307,7 @@ class rectangular_cell {
   simulation_type sim_;
   std::shared_ptr<lineage> lineage_;
   dem::wall_id walls_[4] = {0, 0, 0, 0};
-  double ref_stiffness_ = 0;  // one contact of the mean grain, for a wall without contacts
+  double ref_stiffness_ = 0;          // one contact of the mean grain, for a wall without contacts
   std::array<double, 4> integral_{};  // the PI servo's integral term by wall [m/s]
   double w0_ = 0, h0_ = 0;
 };

@@ -46,10 +46,10 @@ struct specimen_params {
   double height = 0.8;  // box height [m]
   // Target grading by area (d_eq of the cells), linear in log10(d) between points [m, -].
   grading target{{0.010, 0.040}, {0.0, 1.0}};
-  double gap = 0.0005;       // distance left between neighbouring grains [m]
-  double seed_fill = 0.5;    // area fraction of the seed discs placed by sequential addition [-]
-  std::uint64_t seed = 1;    // random seed: the same seed gives the same specimen, bitwise
-  int max_passes = 40;       // merge/split passes to bring every cell within the grading
+  double gap = 0.0005;     // distance left between neighbouring grains [m]
+  double seed_fill = 0.5;  // area fraction of the seed discs placed by sequential addition [-]
+  std::uint64_t seed = 1;  // random seed: the same seed gives the same specimen, bitwise
+  int max_passes = 40;     // merge/split passes to bring every cell within the grading
   // 0: the tessellation (porosity from the gap only). Otherwise the porosity [-] of the generated
   // specimen: the box grows by 1/s per side, the grains (shapes and grading unchanged) spread with
   // it and turn by a random angle within +-max_rotation_deg (halved while it would overlap).
@@ -64,16 +64,22 @@ void describe(V& v, specimen_params& p) {
   v.field("width", p.width, {"m", interval::open_closed(0, 1e3), "box width"});
   v.field("height", p.height, {"m", interval::open_closed(0, 1e3), "box height"});
   v.object("target", p.target);
-  v.field("gap", p.gap, {"m", interval::closed_open(0, 1e3), "distance left between neighbouring grains, below d_min/4"});
-  v.field("seed_fill", p.seed_fill, {"-", interval::open(0, 0.6), "area fraction of the seed discs placed by sequential addition"});
+  v.field("gap", p.gap,
+          {"m", interval::closed_open(0, 1e3), "distance left between neighbouring grains, below d_min/4"});
+  v.field("seed_fill", p.seed_fill,
+          {"-", interval::open(0, 0.6), "area fraction of the seed discs placed by sequential addition"});
   v.field("seed", p.seed, {"", interval::any(), "random seed: the same seed gives the same specimen, bitwise"});
-  v.field("max_passes", p.max_passes, {"", interval::closed(0, 1000), "merge/split passes to bring every cell within the grading"});
+  v.field("max_passes", p.max_passes,
+          {"", interval::closed(0, 1000), "merge/split passes to bring every cell within the grading"});
   v.field("initial_porosity", p.initial_porosity,
-          {"-", interval::closed_open(0, 0.6), "porosity of the generated specimen (0: the tessellation, porosity from the gap)"});
-  v.field("max_rotation_deg", p.max_rotation_deg, {"deg", interval::closed(0, 180), "grains turn by a random angle within +-this when spread"});
-  v.choice("tessellation", p.tessellation,
-           choice_list<experiments::tessellation>{{"laguerre", tessellation::laguerre}, {"voronoi", tessellation::voronoi}},
-           "laguerre: cell sizes follow the seed discs; voronoi: plain Voronoi cells");
+          {"-", interval::closed_open(0, 0.6),
+           "porosity of the generated specimen (0: the tessellation, porosity from the gap)"});
+  v.field("max_rotation_deg", p.max_rotation_deg,
+          {"deg", interval::closed(0, 180), "grains turn by a random angle within +-this when spread"});
+  v.choice(
+      "tessellation", p.tessellation,
+      choice_list<experiments::tessellation>{{"laguerre", tessellation::laguerre}, {"voronoi", tessellation::voronoi}},
+      "laguerre: cell sizes follow the seed discs; voronoi: plain Voronoi cells");
 }
 
 // A generated specimen and what it measures.
@@ -112,8 +118,8 @@ inline std::vector<double> draw_diameters(const grading& g, double area, std::mt
   double covered = 0;
   while (covered < area) {
     const double u = uniform01(rng) * cum.back();
-    const std::size_t k = std::min<std::size_t>(
-        std::size_t(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()), w.size() - 1);
+    const std::size_t k =
+        std::min<std::size_t>(std::size_t(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()), w.size() - 1);
     const double ia = 1 / (g.sizes[k] * g.sizes[k]), ib = 1 / (g.sizes[k + 1] * g.sizes[k + 1]);
     d.push_back(1 / std::sqrt(ia - uniform01(rng) * (ia - ib)));
     covered += 0.25 * sbfdem::pi * d.back() * d.back();
@@ -138,7 +144,10 @@ inline void place_seeds(const std::vector<double>& radii, double width, double h
       for (int jy = std::max(0, iy - 1); jy <= std::min(ny - 1, iy + 1) && free; ++jy) {
         for (int jx = std::max(0, ix - 1); jx <= std::min(nx - 1, ix + 1) && free; ++jx) {
           for (std::size_t q : grid[std::size_t(jy * nx + jx)]) {
-            if ((c[q] - p).norm() < r[q] + rad) { free = false; break; }
+            if ((c[q] - p).norm() < r[q] + rad) {
+              free = false;
+              break;
+            }
           }
         }
       }
@@ -167,8 +176,8 @@ inline std::vector<geometry::polygon> voronoi_cells(std::vector<vec2>& seeds, do
   }
   bp::voronoi_diagram<double> vd;
   bp::construct_voronoi(pts.begin(), pts.end(), &vd);
-  const geometry::polygon box = geometry::polygon::from_valid_ccw(
-      {vec2(0, 0), vec2(width, 0), vec2(width, height), vec2(0, height)});
+  const geometry::polygon box =
+      geometry::polygon::from_valid_ccw({vec2(0, 0), vec2(width, 0), vec2(width, height), vec2(0, height)});
   std::vector<geometry::polygon> cells(seeds.size(), box);
   for (const auto& cell : vd.cells()) {
     const std::size_t i = cell.source_index();
@@ -200,8 +209,8 @@ inline std::vector<geometry::polygon> laguerre_cells(const std::vector<vec2>& se
     const vec2 c = cell_of(seeds[i]);
     grid[std::size_t(int(c.y()) * nx + int(c.x()))].push_back(i);
   }
-  const geometry::polygon box = geometry::polygon::from_valid_ccw(
-      {vec2(0, 0), vec2(width, 0), vec2(width, height), vec2(0, height)});
+  const geometry::polygon box =
+      geometry::polygon::from_valid_ccw({vec2(0, 0), vec2(width, 0), vec2(width, height), vec2(0, height)});
   std::vector<geometry::polygon> cells(seeds.size(), box);
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     double done = 0, reach = 2 * cell;
@@ -251,7 +260,8 @@ inline void validate(const specimen_params& sp, const std::string& path = "speci
   const auto need = [&](bool ok, const char* field, const char* what) {
     if (!ok) throw invalid_parameter(path + "." + field + ": " + what);
   };
-  need(sp.target.passing.front() == 0 && sp.target.passing.back() == 1, "target", "passing must go from 0 at d_min to 1 at d_max");
+  need(sp.target.passing.front() == 0 && sp.target.passing.back() == 1, "target",
+       "passing must go from 0 at d_min to 1 at d_max");
   need(d_max >= 1.5 * d_min, "target", "d_max must be >= 1.5 d_min");
   need(d_max < std::min(sp.width, sp.height), "target", "d_max must be smaller than the box");
   need(sp.gap < 0.25 * d_min, "gap", "must be below d_min/4 [m]");
@@ -271,8 +281,8 @@ inline geometry::polygon turned(const geometry::polygon& p, double angle) {
 using box2 = Eigen::AlignedBox<double, 2>;
 
 // Whether grain i of `grains` (bounding boxes in `boxes`) overlaps another or leaves `cell`.
-inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std::vector<box2>& boxes,
-                         std::size_t i, const box2& cell) {
+inline bool overlaps_any(const std::vector<geometry::polygon>& grains, const std::vector<box2>& boxes, std::size_t i,
+                         const box2& cell) {
   if (!cell.contains(boxes[i])) return true;
   for (std::size_t j = 0; j < grains.size(); ++j) {
     if (j == i || !boxes[j].intersects(boxes[i])) continue;

@@ -39,12 +39,8 @@ struct dimension<sbfdem::point2<Scalar>> : boost::mpl::int_<2> {};
 template <class Scalar, std::size_t Dimension>
 struct access<sbfdem::point2<Scalar>, Dimension> {
   static_assert(Dimension < 2, "sbfdem::point2 has two coordinates");
-  static Scalar get(const sbfdem::point2<Scalar>& p) {
-    return p(static_cast<Eigen::Index>(Dimension));
-  }
-  static void set(sbfdem::point2<Scalar>& p, const Scalar& v) {
-    p(static_cast<Eigen::Index>(Dimension)) = v;
-  }
+  static Scalar get(const sbfdem::point2<Scalar>& p) { return p(static_cast<Eigen::Index>(Dimension)); }
+  static void set(sbfdem::point2<Scalar>& p, const Scalar& v) { p(static_cast<Eigen::Index>(Dimension)) = v; }
 };
 
 template <class Scalar>

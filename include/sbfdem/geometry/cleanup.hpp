@@ -70,8 +70,7 @@ bool drop_collinear(std::vector<point2<Scalar>>& v, Scalar tol) {
 // until nothing changes; the result is validated (throws invalid_polygon naming `label` if fewer
 // than 3 vertices survive, e.g. for a needle thinner than the tolerance).
 template <class Scalar>
-convex_polygon<Scalar> cleaned(const convex_polygon<Scalar>& p,
-                               const cleanup_tolerances<Scalar>& tol = {},
+convex_polygon<Scalar> cleaned(const convex_polygon<Scalar>& p, const cleanup_tolerances<Scalar>& tol = {},
                                std::string_view label = "polygon") {
   if (!(tol.merge >= 0) || !(tol.collinear >= 0)) {
     throw invalid_parameter(std::string(label) + ": cleanup tolerances must be >= 0");

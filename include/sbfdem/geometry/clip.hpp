@@ -60,9 +60,11 @@ std::size_t clip_ring_left_impl(const point2<Scalar>* in, const std::uint32_t* i
     } else if (s_prev > 0) {
       if (m == capacity) return capacity + 1;
       emit(prev + (s_prev / (s_prev - s_cur)) * (cur - prev), line_tag);  // leaving: along the line
-    } else if (Tagged && s_prev == 0) {  // prev, kept, leaves along the line
-      if (i == 0) retag_last = true;
-      else if (m > 0) out_tags[m - 1] = line_tag;
+    } else if (Tagged && s_prev == 0) {                                   // prev, kept, leaves along the line
+      if (i == 0)
+        retag_last = true;
+      else if (m > 0)
+        out_tags[m - 1] = line_tag;
     }
     prev = cur;
     s_prev = s_cur;
@@ -74,8 +76,8 @@ std::size_t clip_ring_left_impl(const point2<Scalar>* in, const std::uint32_t* i
 }
 
 template <class Scalar>
-std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
-                           const point2<Scalar>& d, point2<Scalar>* out, std::size_t capacity) {
+std::size_t clip_ring_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a, const point2<Scalar>& d,
+                           point2<Scalar>* out, std::size_t capacity) {
   return clip_ring_left_impl<false>(in, nullptr, n, a, d, 0, out, nullptr, capacity);
 }
 
@@ -89,8 +91,7 @@ std::size_t clip_ring_left(const point2<Scalar>* in, const std::uint32_t* in_tag
 
 // True when every point of the ring is on the left of (or on) the line: the clip changes nothing.
 template <class Scalar>
-bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
-              const point2<Scalar>& d) {
+bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a, const point2<Scalar>& d) {
   for (std::size_t i = 0; i < n; ++i) {
     if (cross<Scalar>(d, in[i] - a) < 0) return false;
   }
@@ -98,16 +99,16 @@ bool all_left(const point2<Scalar>* in, std::size_t n, const point2<Scalar>& a,
 }
 
 [[noreturn]] inline void throw_clip_overflow(std::size_t capacity) {
-  throw numerical_error("convex intersection: the clipped ring outgrew its buffer of " +
-                        std::to_string(capacity) + " points (an input polygon is not convex)");
+  throw numerical_error("convex intersection: the clipped ring outgrew its buffer of " + std::to_string(capacity) +
+                        " points (an input polygon is not convex)");
 }
 }  // namespace detail
 
 namespace detail {
 template <bool Tagged, class Scalar>
-std::size_t intersection_ring_impl(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
-                                   std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
-                                   std::uint32_t* out_tags, std::uint32_t* scratch_tags, std::size_t capacity) {
+std::size_t intersection_ring_impl(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b, std::size_t nb,
+                                   point2<Scalar>* out, point2<Scalar>* scratch, std::uint32_t* out_tags,
+                                   std::uint32_t* scratch_tags, std::size_t capacity) {
   if (capacity < na + nb) {
     throw invalid_parameter("intersection_ring: buffer capacity " + std::to_string(capacity) +
                             " is below na + nb = " + std::to_string(na + nb));
@@ -130,8 +131,8 @@ std::size_t intersection_ring_impl(const point2<Scalar>* a, std::size_t na, cons
     if constexpr (Tagged) {
       // The tags' buffer must differ from the input's: the a-tags start in scratch_tags.
       const int t = cur_tags == tag_bufs[next] ? 1 - next : next;
-      n = clip_ring_left_impl<true>(cur, cur_tags, n, p, d, static_cast<std::uint32_t>(na + i), bufs[next],
-                                    tag_bufs[t], capacity);
+      n = clip_ring_left_impl<true>(cur, cur_tags, n, p, d, static_cast<std::uint32_t>(na + i), bufs[next], tag_bufs[t],
+                                    capacity);
       cur_tags = tag_bufs[t];
     } else {
       n = clip_ring_left_impl<false>(cur, nullptr, n, p, d, 0, bufs[next], nullptr, capacity);
@@ -155,9 +156,8 @@ std::size_t intersection_ring_impl(const point2<Scalar>* a, std::size_t na, cons
 // number of vertices written to `out` (0 when the polygons do not overlap or one has fewer than 3
 // vertices, otherwise at least 3).
 template <class Scalar>
-std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
-                              std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
-                              std::size_t capacity) {
+std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b, std::size_t nb,
+                              point2<Scalar>* out, point2<Scalar>* scratch, std::size_t capacity) {
   return detail::intersection_ring_impl<false>(a, na, b, nb, out, scratch, nullptr, nullptr, capacity);
 }
 
@@ -166,9 +166,9 @@ std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const poi
 // edge j. So a's boundary inside b (the contact chord of the narrow phase) is read off the ring
 // without clipping a's edges again. `out_tags` and `scratch_tags` hold `capacity` tags each.
 template <class Scalar>
-std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b,
-                              std::size_t nb, point2<Scalar>* out, point2<Scalar>* scratch,
-                              std::uint32_t* out_tags, std::uint32_t* scratch_tags, std::size_t capacity) {
+std::size_t intersection_ring(const point2<Scalar>* a, std::size_t na, const point2<Scalar>* b, std::size_t nb,
+                              point2<Scalar>* out, point2<Scalar>* scratch, std::uint32_t* out_tags,
+                              std::uint32_t* scratch_tags, std::size_t capacity) {
   return detail::intersection_ring_impl<true>(a, na, b, nb, out, scratch, out_tags, scratch_tags, capacity);
 }
 
@@ -186,12 +186,11 @@ struct ring_buffer {
 
 // Vertices of the intersection of two convex polygons (empty when they do not overlap).
 template <class Scalar>
-std::vector<point2<Scalar>> intersection_ring(const convex_polygon<Scalar>& a,
-                                              const convex_polygon<Scalar>& b) {
+std::vector<point2<Scalar>> intersection_ring(const convex_polygon<Scalar>& a, const convex_polygon<Scalar>& b) {
   const std::size_t cap = a.size() + b.size();
   std::vector<point2<Scalar>> out(cap), scratch(cap);
-  out.resize(intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(),
-                               out.data(), scratch.data(), cap));
+  out.resize(
+      intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(), out.data(), scratch.data(), cap));
   return out;
 }
 
@@ -200,8 +199,8 @@ std::vector<point2<Scalar>> intersection_ring(const convex_polygon<Scalar>& a,
 template <class Scalar, std::size_t Capacity>
 std::size_t intersection_ring(const convex_polygon<Scalar>& a, const convex_polygon<Scalar>& b,
                               ring_buffer<Scalar, Capacity>& buf) {
-  buf.size = intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(),
-                               buf.ring.data(), buf.scratch.data(), Capacity);
+  buf.size = intersection_ring(a.vertices().data(), a.size(), b.vertices().data(), b.size(), buf.ring.data(),
+                               buf.scratch.data(), Capacity);
   return buf.size;
 }
 
@@ -253,8 +252,8 @@ overlap_result<Scalar> overlap(const convex_polygon<Scalar>& a, const convex_pol
 template <class Scalar>
 convex_polygon<Scalar> clip(const convex_polygon<Scalar>& p, const line<Scalar>& half_plane) {
   std::vector<point2<Scalar>> out(p.size() + 1);
-  const std::size_t n = detail::clip_ring_left(p.vertices().data(), p.size(), half_plane.point,
-                                               half_plane.direction, out.data(), out.size());
+  const std::size_t n = detail::clip_ring_left(p.vertices().data(), p.size(), half_plane.point, half_plane.direction,
+                                               out.data(), out.size());
   if (n > out.size()) detail::throw_clip_overflow(out.size());
   if (n < 3 || !(detail::twice_signed_area(out.data(), n) > 0)) return {};
   out.resize(n);
@@ -301,8 +300,7 @@ split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& 
   const std::size_t n = p.size();
   const Scalar dnorm = cut.direction.norm();
   if (!(dnorm > 0) || !std::isfinite(dnorm) || !cut.point.allFinite()) {
-    throw invalid_parameter(
-        "split: the cut line needs a finite point and a non-zero finite direction");
+    throw invalid_parameter("split: the cut line needs a finite point and a non-zero finite direction");
   }
   if (!(min_area_fraction >= 0 && min_area_fraction < Scalar(0.5)) || !(snap >= 0)) {
     throw invalid_parameter("split: min_area_fraction must be in [0, 0.5) and snap >= 0, got " +
@@ -336,8 +334,7 @@ split_result<Scalar> split(const convex_polygon<Scalar>& p, const line<Scalar>& 
   if (!(al > 0 && ar > 0)) return r;
   r.left = convex_polygon<Scalar>::from_valid_ccw(std::move(left));
   r.right = convex_polygon<Scalar>::from_valid_ccw(std::move(right));
-  r.status =
-      std::min(al, ar) < min_area_fraction * (al + ar) ? split_status::sliver : split_status::split;
+  r.status = std::min(al, ar) < min_area_fraction * (al + ar) ? split_status::sliver : split_status::split;
   return r;
 }
 

@@ -41,9 +41,7 @@ class convex_polygon {
 
   // Replaces the vertices by a ring already known to be valid and counter-clockwise, reusing the
   // storage (no allocation when the capacity suffices): for per-step copies in hot loops.
-  void assign_valid_ccw(const container_type& vertices) {
-    vertices_.assign(vertices.begin(), vertices.end());
-  }
+  void assign_valid_ccw(const container_type& vertices) { vertices_.assign(vertices.begin(), vertices.end()); }
 
   const container_type& vertices() const noexcept { return vertices_; }
   std::size_t size() const noexcept { return vertices_.size(); }

@@ -54,8 +54,7 @@ Eigen::Matrix<Scalar, 2, 2> second_moment(const convex_polygon<Scalar>& p) {
     const Scalar t = cross<Scalar>(a, b);
     ixx += t * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x());
     iyy += t * (a.y() * a.y() + a.y() * b.y() + b.y() * b.y());
-    ixy +=
-        t * (Scalar(2) * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + Scalar(2) * b.x() * b.y());
+    ixy += t * (Scalar(2) * a.x() * a.y() + a.x() * b.y() + b.x() * a.y() + Scalar(2) * b.x() * b.y());
   }
   Eigen::Matrix<Scalar, 2, 2> m;
   m << ixx / Scalar(12), ixy / Scalar(24), ixy / Scalar(24), iyy / Scalar(12);

@@ -98,8 +98,7 @@ ring_scale<Scalar> scale_of(const point2<Scalar>* v, std::size_t n) {
 template <class Scalar>
 void check_count_and_finite(const std::vector<point2<Scalar>>& v, std::string_view label) {
   if (v.size() < 3) {
-    throw invalid_polygon(std::string(label) + ": needs at least 3 vertices, got " +
-                          std::to_string(v.size()));
+    throw invalid_polygon(std::string(label) + ": needs at least 3 vertices, got " + std::to_string(v.size()));
   }
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i].x()) || !std::isfinite(v[i].y())) {
@@ -165,15 +164,14 @@ void throw_if_edges_cross(const std::vector<point2<Scalar>>& v, std::string_view
 }
 
 template <class Scalar>
-void check_no_coincident(const std::vector<point2<Scalar>>& v, std::string_view label,
-                         const ring_scale<Scalar>& sc, Scalar rel) {
+void check_no_coincident(const std::vector<point2<Scalar>>& v, std::string_view label, const ring_scale<Scalar>& sc,
+                         Scalar rel) {
   const std::size_t n = v.size();
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t j = (i + 1) % n;
     if ((v[j] - v[i]).norm() <= sc.length(rel)) {
-      throw invalid_polygon(describe_vertex(label, j, v[j]) + " coincides with vertex " +
-                            std::to_string(i) + " (closer than " + to_string(rel) +
-                            " of the polygon size " + to_string(sc.size) + ")");
+      throw invalid_polygon(describe_vertex(label, j, v[j]) + " coincides with vertex " + std::to_string(i) +
+                            " (closer than " + to_string(rel) + " of the polygon size " + to_string(sc.size) + ")");
     }
   }
 }
@@ -182,8 +180,8 @@ void check_no_coincident(const std::vector<point2<Scalar>>& v, std::string_view 
 // collinear within tolerance, none may fold back, and the boundary must wind exactly once: then the
 // ring is convex and simple. Checked in the input order, so that vertex numbers are the caller's.
 template <class Scalar>
-void check_convex_simple(const std::vector<point2<Scalar>>& v, std::string_view label,
-                         const ring_scale<Scalar>& sc, Scalar rel, Scalar orientation) {
+void check_convex_simple(const std::vector<point2<Scalar>>& v, std::string_view label, const ring_scale<Scalar>& sc,
+                         Scalar rel, Scalar orientation) {
   const std::size_t n = v.size();
   const Scalar tol = sc.length(rel);
   Scalar winding(0);
@@ -197,9 +195,10 @@ void check_convex_simple(const std::vector<point2<Scalar>>& v, std::string_view 
     }
     if (turn < -tol * chord) {
       throw_if_edges_cross(v, label, tol);
-      throw invalid_polygon(describe_vertex(label, i, v[i]) + " makes a reflex turn (" +
-                            (orientation > 0 ? "clockwise in a counter-clockwise" : "counter-clockwise in a clockwise") +
-                            " ring): the polygon is not convex");
+      throw invalid_polygon(
+          describe_vertex(label, i, v[i]) + " makes a reflex turn (" +
+          (orientation > 0 ? "clockwise in a counter-clockwise" : "counter-clockwise in a clockwise") +
+          " ring): the polygon is not convex");
     }
     winding += std::atan2(turn, dot);
   }

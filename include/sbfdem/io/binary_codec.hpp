@@ -18,8 +18,7 @@
 namespace sbfdem::io {
 
 // FNV-1a over `n` bytes, continuing from `h` (the offset basis by default).
-inline std::uint64_t fnv1a_64(const unsigned char* bytes, std::size_t n,
-                              std::uint64_t h = 1469598103934665603ull) {
+inline std::uint64_t fnv1a_64(const unsigned char* bytes, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
   for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 1099511628211ull;
   return h;
 }
@@ -37,9 +36,9 @@ class byte_writer {
   // Any floating-point number: its IEEE bits, so NaN payloads and signed zeros are kept too.
   template <class F>
   void real(F x) {
-    static_assert(std::is_floating_point_v<F> && (sizeof(F) == 4 || sizeof(F) == 8) &&
-                      std::numeric_limits<F>::is_iec559,
-                  "byte_writer::real: IEEE-754 float or double only");
+    static_assert(
+        std::is_floating_point_v<F> && (sizeof(F) == 4 || sizeof(F) == 8) && std::numeric_limits<F>::is_iec559,
+        "byte_writer::real: IEEE-754 float or double only");
     if constexpr (sizeof(F) == 8) {
       std::uint64_t b;
       std::memcpy(&b, &x, 8);

@@ -15,11 +15,9 @@
 namespace sbfdem::io {
 
 inline std::vector<std::string> breakage_log_columns() {
-  return {"step",        "time",        "parent",      "child_a",        "child_b",
-          "parent_x",    "parent_y",    "parent_size", "parent_area",    "child_a_area",
-          "child_b_area", "sigma_xx",   "sigma_yy",    "sigma_xy",       "sigma1",
-          "sigma2",      "criterion",   "mode",        "point_x",        "point_y",
-          "cut_dx",      "cut_dy"};
+  return {"step",        "time",         "parent",       "child_a",  "child_b",  "parent_x", "parent_y", "parent_size",
+          "parent_area", "child_a_area", "child_b_area", "sigma_xx", "sigma_yy", "sigma_xy", "sigma1",   "sigma2",
+          "criterion",   "mode",         "point_x",      "point_y",  "cut_dx",   "cut_dy"};
 }
 
 // `mode` is 1 for a tensile and 2 for a shear failure (breakage::failure_mode); sizes are
@@ -37,13 +35,28 @@ class breakage_log {
   void write(const Sim& sim, const breakage::breakage_event& e) {
     const auto& parent = e.parent_state.body_shape;
     const breakage::principal_stress<double> p = breakage::principal(e.stress);
-    csv_.row({double(sim.stats().steps), e.time, double(e.parent), double(e.children[0]),
-              double(e.children[1]), e.parent_state.position.x(), e.parent_state.position.y(),
-              geometry::equivalent_diameter(parent), geometry::area(parent),
+    csv_.row({double(sim.stats().steps),
+              e.time,
+              double(e.parent),
+              double(e.children[0]),
+              double(e.children[1]),
+              e.parent_state.position.x(),
+              e.parent_state.position.y(),
+              geometry::equivalent_diameter(parent),
+              geometry::area(parent),
               geometry::area(sim.grain(e.children[0]).body_shape),
-              geometry::area(sim.grain(e.children[1]).body_shape), e.stress[0], e.stress[1],
-              e.stress[2], p.sigma1, p.sigma2, e.verdict.value, double(int(e.verdict.mode)),
-              e.cut.point.x(), e.cut.point.y(), e.cut.direction.x(), e.cut.direction.y()});
+              geometry::area(sim.grain(e.children[1]).body_shape),
+              e.stress[0],
+              e.stress[1],
+              e.stress[2],
+              p.sigma1,
+              p.sigma2,
+              e.verdict.value,
+              double(int(e.verdict.mode)),
+              e.cut.point.x(),
+              e.cut.point.y(),
+              e.cut.direction.x(),
+              e.cut.direction.y()});
     ++rows_;
   }
 

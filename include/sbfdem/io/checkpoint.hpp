@@ -87,11 +87,16 @@ class described_writer {
  private:
   template <class T>
   void put(T& v) {
-    if constexpr (std::is_same_v<T, bool>) w_.boolean(v);
-    else if constexpr (std::is_floating_point_v<T>) w_.real(v);
-    else if constexpr (std::is_integral_v<T>) w_.u64(static_cast<std::uint64_t>(v));
-    else if constexpr (std::is_same_v<T, std::string>) w_.text(v);
-    else if constexpr (std::is_same_v<T, point2<double>>) w_.real(v.x()), w_.real(v.y());
+    if constexpr (std::is_same_v<T, bool>)
+      w_.boolean(v);
+    else if constexpr (std::is_floating_point_v<T>)
+      w_.real(v);
+    else if constexpr (std::is_integral_v<T>)
+      w_.u64(static_cast<std::uint64_t>(v));
+    else if constexpr (std::is_same_v<T, std::string>)
+      w_.text(v);
+    else if constexpr (std::is_same_v<T, point2<double>>)
+      w_.real(v.x()), w_.real(v.y());
     else if constexpr (is_std_vector<T>::value) {
       w_.u64(v.size());
       for (auto& x : v) put(x);
@@ -131,10 +136,14 @@ class described_reader {
  private:
   template <class T>
   void get(T& v) {
-    if constexpr (std::is_same_v<T, bool>) v = r_.boolean();
-    else if constexpr (std::is_floating_point_v<T>) v = r_.real<T>();
-    else if constexpr (std::is_integral_v<T>) v = static_cast<T>(r_.u64());
-    else if constexpr (std::is_same_v<T, std::string>) v = r_.text();
+    if constexpr (std::is_same_v<T, bool>)
+      v = r_.boolean();
+    else if constexpr (std::is_floating_point_v<T>)
+      v = r_.real<T>();
+    else if constexpr (std::is_integral_v<T>)
+      v = static_cast<T>(r_.u64());
+    else if constexpr (std::is_same_v<T, std::string>)
+      v = r_.text();
     else if constexpr (std::is_same_v<T, point2<double>>) {
       const double x = r_.real<double>();
       v = point2<double>(x, r_.real<double>());
@@ -323,9 +332,9 @@ void energy_terms(dem::energy_account<S>& e, F f) {
 }
 template <class F>
 void stats_terms(simulation_stats& s, F f) {
-  for (unsigned long long* x : {&s.steps, &s.force_evaluations, &s.broad_phase_rebuilds, &s.narrow_phase_tests,
-                                &s.candidate_pairs, &s.contacts, &s.engulfed_contacts, &s.engulfed_pushes,
-                                &s.grains_added, &s.grains_removed, &s.time_step_reductions})
+  for (unsigned long long* x :
+       {&s.steps, &s.force_evaluations, &s.broad_phase_rebuilds, &s.narrow_phase_tests, &s.candidate_pairs, &s.contacts,
+        &s.engulfed_contacts, &s.engulfed_pushes, &s.grains_added, &s.grains_removed, &s.time_step_reductions})
     f(*x);
 }
 template <class F>
@@ -493,7 +502,8 @@ std::string checkpoint_build() {
 // The whole file of `sim`'s state with the program's `extra` sections (names other than
 // "simulation" and "breakage").
 template <class Traits>
-std::vector<unsigned char> checkpoint_bytes(const basic_simulation<Traits>& sim, const checkpoint_sections& extra = {}) {
+std::vector<unsigned char> checkpoint_bytes(const basic_simulation<Traits>& sim,
+                                            const checkpoint_sections& extra = {}) {
   const auto state = sim.save_state();
   checkpoint_sections all;
   all.add("simulation", detail::encode_state(state));
@@ -510,7 +520,8 @@ std::vector<unsigned char> checkpoint_bytes(const basic_simulation<Traits>& sim,
 // Writes `sim`'s state (and `extra`) to `path` through path.tmp and a rename: a crash while
 // writing leaves a previous file at `path` as it was. Throws io_error naming the file.
 template <class Traits>
-void save_checkpoint(const basic_simulation<Traits>& sim, const std::string& path, const checkpoint_sections& extra = {}) {
+void save_checkpoint(const basic_simulation<Traits>& sim, const std::string& path,
+                     const checkpoint_sections& extra = {}) {
   write_file_atomically(path, checkpoint_bytes(sim, extra));
 }
 
@@ -529,7 +540,8 @@ checkpoint_sections restore_checkpoint(basic_simulation<Traits>& sim, const std:
   };
   state_type s = detail::decode_state<state_type>(section("simulation"), source);
   if constexpr (has_model_state_v<typename Traits::breakage_model>)
-    s.breakage = detail::decode_model_state<model_state_t<typename Traits::breakage_model>>(section("breakage"), source);
+    s.breakage =
+        detail::decode_model_state<model_state_t<typename Traits::breakage_model>>(section("breakage"), source);
   try {
     sim.restore_state(std::move(s));
   } catch (const invalid_parameter& e) {

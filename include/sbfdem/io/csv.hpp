@@ -21,7 +21,8 @@ class csv_writer {
   enum class mode { create, append };
 
   csv_writer(const std::string& path, std::vector<std::string> columns, mode m = mode::create)
-      : path_(path), columns_(std::move(columns)),
+      : path_(path),
+        columns_(std::move(columns)),
         out_(path, m == mode::append ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc) {
     if (!out_) throw io_error("cannot open '" + path + "' for writing");
     out_.precision(12);
@@ -35,8 +36,8 @@ class csv_writer {
   // One row; it must have one value per column.
   void row(const std::vector<double>& values) {
     if (values.size() != columns_.size()) {
-      throw invalid_parameter("csv row for '" + path_ + "' has " + std::to_string(values.size()) +
-                              " values for " + std::to_string(columns_.size()) + " columns");
+      throw invalid_parameter("csv row for '" + path_ + "' has " + std::to_string(values.size()) + " values for " +
+                              std::to_string(columns_.size()) + " columns");
     }
     for (std::size_t i = 0; i < values.size(); ++i) out_ << (i ? "," : "") << values[i];
     out_ << '\n';

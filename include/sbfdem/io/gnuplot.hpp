@@ -44,11 +44,12 @@ inline std::string shell_quote(const std::string& s) {
 
 // The gnuplot script that draws the figures (pngcairo, reading comma-separated files with headers).
 inline std::string gnuplot_script(const std::vector<plot>& plots) {
-  std::string s = "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
-                  "set terminal pngcairo size 900,600 noenhanced font ',11'\n";
+  std::string s =
+      "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
+      "set terminal pngcairo size 900,600 noenhanced font ',11'\n";
   for (const plot& p : plots) {
-    s += "set output " + detail::gp_quote(p.png) + "\nset title " + detail::gp_quote(p.title) +
-         "\nset xlabel " + detail::gp_quote(p.x_label) + "\nset ylabel " + detail::gp_quote(p.y_label) +
+    s += "set output " + detail::gp_quote(p.png) + "\nset title " + detail::gp_quote(p.title) + "\nset xlabel " +
+         detail::gp_quote(p.x_label) + "\nset ylabel " + detail::gp_quote(p.y_label) +
          (p.log_x ? "\nset logscale x\n" : "\nunset logscale x\n") + "plot ";
     for (std::size_t i = 0; i < p.series.size(); ++i) {
       const plot_series& c = p.series[i];
@@ -65,8 +66,7 @@ inline bool gnuplot_available() { return std::system("command -v gnuplot >/dev/n
 
 // Writes `script_name` into `dir` and runs gnuplot there. Returns an empty string on success, or
 // a note saying why no PNG was made (gnuplot absent or failing); the script is kept either way.
-inline std::string run_gnuplot(const std::string& dir, const std::string& script_name,
-                               const std::vector<plot>& plots) {
+inline std::string run_gnuplot(const std::string& dir, const std::string& script_name, const std::vector<plot>& plots) {
   {
     std::ofstream out(dir + "/" + script_name);
     if (!out) throw io_error("cannot open '" + dir + "/" + script_name + "' for writing");

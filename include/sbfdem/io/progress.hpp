@@ -27,21 +27,23 @@ inline bool stdout_is_terminal() {
 inline std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
   return buf;
 }
 
 // "[#####.....]  50.0 %  elapsed 0:10  left 0:10  <status>": the time left assumes a constant rate.
-inline std::string format_progress(double fraction, double elapsed_s, const std::string& status,
-                                   int width = 30) {
+inline std::string format_progress(double fraction, double elapsed_s, const std::string& status, int width = 30) {
   const double f = std::clamp(fraction, 0.0, 1.0);
   const int filled = int(f * width);
   std::string bar = "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(width - filled), '.') + "]";
   char pct[16];
   std::snprintf(pct, sizeof pct, " %5.1f %%", 100 * f);
   std::string left = f > 0 ? format_duration(elapsed_s * (1 - f) / f) : std::string("?");
-  return bar + pct + "  elapsed " + format_duration(elapsed_s) + "  left " + left + (status.empty() ? "" : "  " + status);
+  return bar + pct + "  elapsed " + format_duration(elapsed_s) + "  left " + left +
+         (status.empty() ? "" : "  " + status);
 }
 
 class progress_bar {

@@ -49,9 +49,8 @@ inline void write_connectivity(std::ofstream& out, const char* tag,
 inline void check_fields(const vtk_polydata& d, const std::string& path) {
   for (const vtk_cell_field& f : d.cell_fields) {
     if (f.components < 1 || f.values.size() != d.cell_count() * std::size_t(f.components)) {
-      throw invalid_parameter("vtk field '" + f.name + "' for '" + path + "' has " +
-                              std::to_string(f.values.size()) + " values for " +
-                              std::to_string(d.cell_count()) + " cells");
+      throw invalid_parameter("vtk field '" + f.name + "' for '" + path + "' has " + std::to_string(f.values.size()) +
+                              " values for " + std::to_string(d.cell_count()) + " cells");
     }
   }
 }
@@ -77,8 +76,10 @@ inline void write_vtp(const std::string& path, const vtk_polydata& d) {
     out << "        <DataArray type=\"" << (f.integer ? "Int64" : "Float64") << "\" Name=\"" << f.name
         << "\" NumberOfComponents=\"" << f.components << "\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < f.values.size(); ++i) {
-      if (f.integer) out << ' ' << std::int64_t(f.values[i]);
-      else out << ' ' << f.values[i];
+      if (f.integer)
+        out << ' ' << std::int64_t(f.values[i]);
+      else
+        out << ' ' << f.values[i];
       if ((i + 1) % std::size_t(f.components) == 0) out << '\n';
     }
     out << "        </DataArray>\n";

@@ -51,7 +51,7 @@ struct openmp_threads {
     }
     std::exception_ptr error;
     std::size_t failed = blocks;  // the lowest block that threw
-#pragma omp parallel for num_threads(static_cast<int>(t)) schedule(dynamic, 1)
+#pragma omp parallel for num_threads(static_cast <int>(t)) schedule(dynamic, 1)
     for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(blocks); ++k) {
       const std::size_t b = static_cast<std::size_t>(k) * block;
       try {

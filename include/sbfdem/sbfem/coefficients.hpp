@@ -25,9 +25,7 @@ struct boundary_mesh {
   std::vector<vec2> nodes;        // relative to the scaling centre, counter-clockwise
   std::vector<int> element_edge;  // the polygon edge each element lies on
   line_shape shape;
-  int node(int element, int j) const {
-    return (element * shape.order() + j) % static_cast<int>(nodes.size());
-  }
+  int node(int element, int j) const { return (element * shape.order() + j) % static_cast<int>(nodes.size()); }
   int element_count() const noexcept { return static_cast<int>(element_edge.size()); }
   int dof_count() const noexcept { return 2 * static_cast<int>(nodes.size()); }
 };
@@ -54,8 +52,8 @@ inline double element_size(const geometry::polygon& poly, const vec2& centre) {
 
 // Every edge must see the centre from its inner side, at a distance >= min_relative * size
 // (Song 2018, ch. 2: the scaling requirement).
-inline void check_scaling_centre(const geometry::polygon& poly, const vec2& centre,
-                                 double min_relative, std::string_view label) {
+inline void check_scaling_centre(const geometry::polygon& poly, const vec2& centre, double min_relative,
+                                 std::string_view label) {
   const double size = element_size(poly, centre);
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const vec2 a = poly.vertex(i) - centre, b = poly.vertex(i + 1) - centre;
@@ -63,10 +61,9 @@ inline void check_scaling_centre(const geometry::polygon& poly, const vec2& cent
     if (!(height > min_relative * size)) {
       std::ostringstream s;
       s.precision(6);
-      s << label << ": the scaling centre " << fmt_point(centre) << " does not see edge " << i
-        << " (vertex " << i << " " << fmt_point(poly.vertex(i)) << " to vertex "
-        << (i + 1) % poly.size() << " " << fmt_point(poly.vertex(i + 1))
-        << "): its distance from the edge line is " << height / size
+      s << label << ": the scaling centre " << fmt_point(centre) << " does not see edge " << i << " (vertex " << i
+        << " " << fmt_point(poly.vertex(i)) << " to vertex " << (i + 1) % poly.size() << " "
+        << fmt_point(poly.vertex(i + 1)) << "): its distance from the edge line is " << height / size
         << " of the element size, the minimum is " << min_relative;
       throw invalid_polygon(s.str());
     }
@@ -95,9 +92,9 @@ inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec
 }
 
 // For each polygon edge, `per_edge` equal elements of order `order`.
-inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec2& centre,
-                                        int order, int per_edge) {
-  return make_boundary_mesh(poly, centre, edge_layout{order, std::vector<std::vector<double>>(poly.size(), uniform_breaks(per_edge))});
+inline boundary_mesh make_boundary_mesh(const geometry::polygon& poly, const vec2& centre, int order, int per_edge) {
+  return make_boundary_mesh(
+      poly, centre, edge_layout{order, std::vector<std::vector<double>>(poly.size(), uniform_breaks(per_edge))});
 }
 
 // Strain-displacement matrices of one element at eta: B1 = b1 N, B2 = b2 N_eta, with |J|
@@ -112,8 +109,7 @@ inline element_b b_matrices(const line_shape& shape, const Eigen::Matrix2Xd& x, 
   const int k = static_cast<int>(nv.size());
   const vec2 p = x * nv, pe = x * dn;
   const double jac = p.x() * pe.y() - p.y() * pe.x();
-  element_b r{Eigen::MatrixXd::Zero(3, 2 * k), Eigen::MatrixXd::Zero(3, 2 * k),
-              Eigen::MatrixXd::Zero(2, 2 * k), jac};
+  element_b r{Eigen::MatrixXd::Zero(3, 2 * k), Eigen::MatrixXd::Zero(3, 2 * k), Eigen::MatrixXd::Zero(2, 2 * k), jac};
   for (int j = 0; j < k; ++j) {
     // b1 N_j and b2 N_j,eta (docs/method.md §1)
     r.b1(0, 2 * j) = pe.y() * nv(j) / jac;
@@ -140,11 +136,10 @@ inline Eigen::Matrix2Xd element_coordinates(const boundary_mesh& mesh, int e) {
 
 // E0 = ∫B1'DB1|J|, E1 = ∫B2'DB1|J|, E2 = ∫B2'DB2|J|, M0 = ∫N'ρN|J| (Song 2018, ch. 2-3;
 // docs/method.md §1); order+1 Gauss points integrate straight elements exactly.
-inline coefficient_matrices coefficients(const boundary_mesh& mesh, const Eigen::Matrix3d& d,
-                                         double density) {
+inline coefficient_matrices coefficients(const boundary_mesh& mesh, const Eigen::Matrix3d& d, double density) {
   const int n = mesh.dof_count(), k = mesh.shape.order() + 1;
-  coefficient_matrices c{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n),
-                         Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  coefficient_matrices c{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n),
+                         Eigen::MatrixXd::Zero(n, n)};
   Eigen::VectorXd gx, gw;
   detail::gauss_legendre(k, gx, gw);
   for (int e = 0; e < mesh.element_count(); ++e) {

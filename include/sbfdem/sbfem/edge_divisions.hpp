@@ -111,8 +111,10 @@ struct point_refined_edges {
     std::sort(fixed.begin(), fixed.end());
     std::vector<double> out;
     for (const double t : fixed) {
-      if (out.empty() || t - out.back() > gap) out.push_back(t);
-      else if (t == 1.0) out.back() = 1.0;  // a point within gap of the end vertex is the vertex
+      if (out.empty() || t - out.back() > gap)
+        out.push_back(t);
+      else if (t == 1.0)
+        out.back() = 1.0;  // a point within gap of the end vertex is the vertex
     }
     if (out.size() < 2) out = {0.0, 1.0};
     for (const double t : extra) {
@@ -164,7 +166,9 @@ inline double near_singularity_ratio(double s0, double s1, double d) {
 }
 
 // Whether the order-p interpolation bound 2 rho^-p / (rho - 1) of an element is within tol.
-inline bool resolves(double rho, int p, double tol) { return rho > 1.0 && 2.0 * std::pow(rho, -p) / (rho - 1.0) <= tol; }
+inline bool resolves(double rho, int p, double tol) {
+  return rho > 1.0 && 2.0 * std::pow(rho, -p) / (rho - 1.0) <= tol;
+}
 
 // Element ends t in [0, 1] of one edge (foot at t_f, distance d, both in units of the edge length)
 // such that every order-p element resolves(); at most `cap` elements.
@@ -213,15 +217,16 @@ inline edge_layout resolved_layout(const geometry::polygon& poly, const vec2& ce
       }
     }
     if (!best.breaks.empty() || tol >= 0.5) {
-      if (best.breaks.empty()) best = edge_layout{r.min_order, std::vector<std::vector<double>>(poly.size(), {0.0, 1.0})};
+      if (best.breaks.empty())
+        best = edge_layout{r.min_order, std::vector<std::vector<double>>(poly.size(), {0.0, 1.0})};
       return best;
     }
   }
 }
 
 template <class D>
-using divisions_t = decltype(std::declval<const D&>().divisions(std::declval<const geometry::polygon&>(),
-                                                                std::size_t{0}));
+using divisions_t =
+    decltype(std::declval<const D&>().divisions(std::declval<const geometry::polygon&>(), std::size_t{0}));
 template <class D>
 inline constexpr bool has_divisions_v = is_detected_v<divisions_t, D>;
 

@@ -47,10 +47,9 @@ class s_element;
 
 namespace detail {
 // The body of make_element (impl/element.ipp), for a validated discretisation.
-SBFDEM_KERNEL s_element build_element(const geometry::polygon& poly, const material& mat,
-                                    const edge_layout& layout, requested_strategy requested,
-                                    double max_condition, const std::optional<vec2>& centre,
-                                    const element_options& opt);
+SBFDEM_KERNEL s_element build_element(const geometry::polygon& poly, const material& mat, const edge_layout& layout,
+                                      requested_strategy requested, double max_condition,
+                                      const std::optional<vec2>& centre, const element_options& opt);
 }  // namespace detail
 
 // Builds the S-element of a convex polygon with any division policy (line_element.hpp,
@@ -116,9 +115,7 @@ class s_element {
   const std::vector<int>& higher_block_sizes() const noexcept { return higher_blocks_; }
   // Map from boundary displacements to the coefficients of the six exact modes (translations x,
   // y; unit eps_x, eps_y, gamma_xy; unit rotation), after spectral separation (6 x 2n).
-  const Eigen::Matrix<double, 6, Eigen::Dynamic>& exact_coefficients() const noexcept {
-    return exact_coefficients_;
-  }
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& exact_coefficients() const noexcept { return exact_coefficients_; }
 
   // Critical time step 2/omega_max with omega_max^2 the largest eigenvalue of (K, M); infinite
   // for a massless element.
@@ -129,17 +126,17 @@ class s_element {
 
  private:
   SBFDEM_KERNEL_FRIEND s_element detail::build_element(const geometry::polygon&, const material&, const edge_layout&,
-                                         detail::requested_strategy, double,
-                                         const std::optional<vec2>&, const element_options&);
+                                                       detail::requested_strategy, double, const std::optional<vec2>&,
+                                                       const element_options&);
 
   // K, M and the stress-recovery data from the modal basis Z W = W T (docs/method.md §1, steps 5-6).
   SBFDEM_KERNEL void assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
-                const element_options& opt);
+                              const element_options& opt);
 
   // Spectral separation D Y - Y T22 = -T12 so that [E, R + E Y] block-diagonalises T; the
   // coefficients of the exact modes then give the centre strain (docs/method.md §1, stress recovery).
   SBFDEM_KERNEL void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
-                      const Eigen::VectorXd& p);
+                                    const Eigen::VectorXd& p);
 
   // K^+ = (K + a R R')^-1 - R R'/a for the orthonormal rigid modes R, and the centre-stress map.
   SBFDEM_KERNEL void make_flexibility();
@@ -160,7 +157,6 @@ class s_element {
   std::vector<int> higher_blocks_;
 };
 
-
 template <class Discretisation, class Strategy>
 s_element make_element(const geometry::polygon& poly, const material& mat, const Discretisation& disc,
                        const Strategy& strat, const std::optional<vec2>& centre, const element_options& opt) {
@@ -171,7 +167,8 @@ s_element make_element(const geometry::polygon& poly, const material& mat, const
   if (poly.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
   const edge_layout layout = layout_of(disc, poly);
   if constexpr (std::is_same_v<Strategy, automatic_decomposition>) {
-    return detail::build_element(poly, mat, layout, detail::requested_strategy::automatic, strat.max_condition, centre, opt);
+    return detail::build_element(poly, mat, layout, detail::requested_strategy::automatic, strat.max_condition, centre,
+                                 opt);
   } else {
     const detail::requested_strategy r = std::is_same_v<Strategy, eigen_decomposition>
                                              ? detail::requested_strategy::eigen

@@ -41,7 +41,7 @@ template <class D>
 using discretisation_count_t = decltype(std::declval<const D&>().elements_per_edge);
 template <class D>
 inline constexpr bool is_discretisation_v =
-    is_detected_v<discretisation_order_t, D> && is_detected_v<discretisation_count_t, D>;
+    is_detected_v<discretisation_order_t, D>&& is_detected_v<discretisation_count_t, D>;
 
 namespace detail {
 
@@ -170,8 +170,8 @@ void validate_discretisation(const Discretisation& d) {
   static_assert(is_discretisation_v<Discretisation>,
                 "an S-element discretisation needs members order() and elements_per_edge");
   if (d.order() < 1 || d.order() > max_element_order) {
-    throw invalid_parameter("element order = " + std::to_string(d.order()) +
-                            " is invalid (must be 1.." + std::to_string(max_element_order) + ")");
+    throw invalid_parameter("element order = " + std::to_string(d.order()) + " is invalid (must be 1.." +
+                            std::to_string(max_element_order) + ")");
   }
   if (d.elements_per_edge < 1 || d.elements_per_edge > 4096) {
     throw invalid_parameter("elements_per_edge = " + std::to_string(d.elements_per_edge) +

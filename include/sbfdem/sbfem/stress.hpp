@@ -72,7 +72,7 @@ struct stress_sample {
 // The stress at the centre and, for every boundary element, on its sector's mid-line (eta = 0)
 // at each xi level in (0, 1].
 SBFDEM_KERNEL std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
-                                                   const std::vector<double>& xi_levels = {0.5, 1.0});
+                                                          const std::vector<double>& xi_levels = {0.5, 1.0});
 
 }  // namespace sbfdem::sbfem
 

@@ -33,7 +33,8 @@ void grain_motions(const grain_store<S>& store, const Integrator& integrator, S 
 
 // One result per candidate grain pair of pairs[begin, end): results[k - begin] for pairs[k].
 template <class S, class Model>
-void evaluate_grain_pairs(const Model& model, const grain_store<S>& store, const std::vector<dem::body_motion<S>>& motions,
+void evaluate_grain_pairs(const Model& model, const grain_store<S>& store,
+                          const std::vector<dem::body_motion<S>>& motions,
                           std::vector<typename pair_list<S>::grain_pair>& pairs, std::size_t begin, std::size_t end,
                           dem::overlap_scratch<S>& scratch, S dt, dem::contact_result<S>* results) {
   for (std::size_t k = begin; k < end; ++k) {

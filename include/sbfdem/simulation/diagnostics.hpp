@@ -102,11 +102,11 @@ void check_finite_state(const std::vector<dem::grain<S>>& grains, const std::vec
     detail::require_finite(g.position.allFinite(), step, time, who, "position", worst(g.position));
     detail::require_finite(std::isfinite(g.angle), step, time, who, "angle", g.angle);
     detail::require_finite(g.velocity.allFinite(), step, time, who, "velocity", worst(g.velocity));
-    detail::require_finite(std::isfinite(g.angular_velocity), step, time, who, "angular velocity",
-                           g.angular_velocity);
+    detail::require_finite(std::isfinite(g.angular_velocity), step, time, who, "angular velocity", g.angular_velocity);
     detail::require_finite(g.force.allFinite(), step, time, who, "force", worst(g.force));
     detail::require_finite(std::isfinite(g.torque), step, time, who, "torque", g.torque);
-    const S kinetic = g.mass * g.velocity.squaredNorm() / S(2) + g.inertia * g.angular_velocity * g.angular_velocity / S(2);
+    const S kinetic =
+        g.mass * g.velocity.squaredNorm() / S(2) + g.inertia * g.angular_velocity * g.angular_velocity / S(2);
     detail::require_finite(std::isfinite(kinetic), step, time, who, "kinetic energy", kinetic);
   }
   for (const dem::wall<S>& w : walls) {
@@ -124,10 +124,12 @@ template <class Sim>
 void check_finite_state(const Sim& sim, std::uint64_t step) {
   check_finite_state(sim.grains(), sim.walls(), step, sim.time());
   const auto e = sim.energy();
-  const std::pair<const char*, decltype(e.total())> terms[] = {
-      {"elastic energy", e.elastic()},        {"work of gravity", e.work_gravity},
-      {"work of the walls", e.work_walls},    {"work of external forces", e.work_external},
-      {"friction dissipation", e.dissipated_friction}, {"damping dissipation", e.dissipated_damping}};
+  const std::pair<const char*, decltype(e.total())> terms[] = {{"elastic energy", e.elastic()},
+                                                               {"work of gravity", e.work_gravity},
+                                                               {"work of the walls", e.work_walls},
+                                                               {"work of external forces", e.work_external},
+                                                               {"friction dissipation", e.dissipated_friction},
+                                                               {"damping dissipation", e.dissipated_damping}};
   for (const auto& [quantity, value] : terms)
     detail::require_finite(std::isfinite(value), step, sim.time(), "energy account", quantity, value);
 }

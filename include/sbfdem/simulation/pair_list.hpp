@@ -60,9 +60,9 @@ class pair_list {
   struct state {
     std::vector<grain_pair> grain_pairs;
     std::vector<keyed_history> wall_histories;
-    std::vector<std::uint32_t> wall_candidates;            // wall k's: [candidate_begin[k], candidate_begin[k + 1])
+    std::vector<std::uint32_t> wall_candidates;  // wall k's: [candidate_begin[k], candidate_begin[k + 1])
     std::vector<std::size_t> wall_candidate_begin{0};
-    std::vector<wall_pose> wall_poses;                     // one per wall of the rebuild
+    std::vector<wall_pose> wall_poses;  // one per wall of the rebuild
     S skin = 0;
     bool stale = true;
   };
@@ -247,7 +247,8 @@ class pair_list {
     candidate_begin_.assign(1, 0);
     wall_poses_.clear();
     point2<S> lo = point2<S>::Constant(std::numeric_limits<S>::infinity()), hi = -lo;
-    for (const typename grain_store<S>::circle& c : store.circles()) lo = lo.cwiseMin(c.centre), hi = hi.cwiseMax(c.centre);
+    for (const typename grain_store<S>::circle& c : store.circles())
+      lo = lo.cwiseMin(c.centre), hi = hi.cwiseMax(c.centre);
     for (const dem::wall<S>& w : walls) {
       for (std::uint32_t i = 0; i < store.size(); ++i)
         if (reaches(w, store.circles()[i], skin_)) candidates_of_walls_.push_back(i);

@@ -19,7 +19,7 @@ struct simulation_params {
   Scalar time_step = Scalar(1e-6);                  // Δt [s]
   point2<Scalar> gravity = point2<Scalar>::Zero();  // [m/s^2]
   ContactModel contact{};                           // normal law, friction, damping
-  Scalar skin = Scalar(-1);  // Verlet buffer [m]; negative: 0.1 x the largest bounding radius
+  Scalar skin = Scalar(-1);                         // Verlet buffer [m]; negative: 0.1 x the largest bounding radius
   // The stable limit is time_step_safety x 2 sqrt(m/k) minimised over the grains (m includes the
   // rotational inertia as I/r^2, k the contact law's stiffness bound): step() refuses a larger
   // fixed Δt; a split that lowers the limit lowers Δt to it (simulation/time_step.hpp).
@@ -29,10 +29,9 @@ struct simulation_params {
 
 // The parameters of basic_simulation<Traits>: its scalar and its contact model.
 template <class Traits>
-using simulation_params_for =
-    simulation_params<typename Traits::scalar_type,
-                      dem::contact_model<typename Traits::contact_law, typename Traits::friction,
-                                         typename Traits::damping>>;
+using simulation_params_for = simulation_params<
+    typename Traits::scalar_type,
+    dem::contact_model<typename Traits::contact_law, typename Traits::friction, typename Traits::damping>>;
 
 template <class Scalar = double, class ContactModel = dem::contact_model<>>
 simulation_params<Scalar, ContactModel> default_simulation_params() {

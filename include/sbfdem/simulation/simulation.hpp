@@ -186,7 +186,8 @@ class basic_simulation {
 
   // ---- walls (wall_set.hpp) ------------------------------------------------------------
   // An infinite wall through a and b, solid on the right of a -> b (grains on the left).
-  wall_id add_half_plane(const vector_type& a, const vector_type& b, const vector_type& velocity = vector_type::Zero()) {
+  wall_id add_half_plane(const vector_type& a, const vector_type& b,
+                         const vector_type& velocity = vector_type::Zero()) {
     return add_wall(a, b, dem::wall_kind::half_plane, velocity);
   }
   // A finite wall from a to b: the solid is the half-strip right of a -> b between a and b.
@@ -250,8 +251,8 @@ class basic_simulation {
   using state_type = simulation_state<S, params_type, model_state_t<breakage_model>>;
   // Everything a resumed run needs to continue bit for bit.
   state_type save_state() const {
-    state_type s{params_, time_, max_moved_, forces_valid_, stats_, energy_, store_.save(), walls_.all(),
-                 pairs_.save(), contacts_, {}};
+    state_type s{params_,       time_,        max_moved_,    forces_valid_, stats_, energy_,
+                 store_.save(), walls_.all(), pairs_.save(), contacts_,     {}};
     if constexpr (has_model_state_v<breakage_model>) s.breakage = breakage_.save_state();
     return s;
   }
@@ -313,11 +314,11 @@ class basic_simulation {
   pair_list<S> pairs_;
   time_step_guard<S> time_step_;
   wall_set<S> walls_;
-  std::vector<dem::body_motion<S>> motions_;  // by dense grain index, for this evaluation
+  std::vector<dem::body_motion<S>> motions_;                          // by dense grain index, for this evaluation
   std::vector<dem::contact_result<S>> grain_results_, wall_results_;  // one per pair
   std::vector<contact_type> contacts_;
   std::vector<dem::overlap_scratch<S>> scratch_;  // one per thread
-  std::vector<S> grain_terms_;  // per-grain terms of this pass, summed in grain order afterwards
+  std::vector<S> grain_terms_;                    // per-grain terms of this pass, summed in grain order afterwards
   // On one thread, grain pairs evaluated before their results are gathered: few enough that the
   // results stay in the L1 cache. Measured on the DEM pile (bench_dem step/1000, callgrind, D1
   // misses): 72.7e6 (8), 73.5e6 (16), 75.7e6 (32), 80.1e6 (64) and 89.4e6 (all at once); 16 has

@@ -81,8 +81,8 @@ class time_step_guard {
     if (!(p.time_step > lim)) return;
     const dem::grain_id who = critical(grains, p.contact).second;
     throw numerical_error("time step " + num(p.time_step) + " s exceeds the stable limit " + num(lim) +
-                          " s (= " + num(p.time_step_safety) + " x critical step, set by grain " +
-                          std::to_string(who) + "); lower time_step or set auto_time_step");
+                          " s (= " + num(p.time_step_safety) + " x critical step, set by grain " + std::to_string(who) +
+                          "); lower time_step or set auto_time_step");
   }
 
   // After a split: Δt is lowered to the limit when above it, in both modes (a split must not stop a

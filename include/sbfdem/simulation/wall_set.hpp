@@ -36,7 +36,8 @@ class wall_set {
   // leaving the set unchanged, unless wall k has id k and finite, distinct end points.
   void restore(std::vector<wall_type> walls) {
     for (std::size_t k = 0; k < walls.size(); ++k) {
-      if (walls[k].id != k) throw invalid_parameter("wall state: wall " + std::to_string(k) + " has id " + std::to_string(walls[k].id));
+      if (walls[k].id != k)
+        throw invalid_parameter("wall state: wall " + std::to_string(k) + " has id " + std::to_string(walls[k].id));
       check_points(walls[k].a, walls[k].b, "wall state (wall " + std::to_string(k) + ")");
     }
     walls_ = std::move(walls);

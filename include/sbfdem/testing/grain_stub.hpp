@@ -17,9 +17,8 @@ namespace sbfdem::testing {
 // (Voigt xx, yy, xy [Pa], tension positive), with sigma_z in plane strain; add contacts with
 // `.contacts.push_back(...)`.
 template <class Scalar>
-breakage::loaded_grain<Scalar> grain_stub(const geometry::convex_polygon<Scalar>& shape,
-                                          const voigt3<Scalar>& stress, std::size_t id = 0,
-                                          std::optional<Scalar> sigma_z = std::nullopt) {
+breakage::loaded_grain<Scalar> grain_stub(const geometry::convex_polygon<Scalar>& shape, const voigt3<Scalar>& stress,
+                                          std::size_t id = 0, std::optional<Scalar> sigma_z = std::nullopt) {
   breakage::loaded_grain<Scalar> g;
   g.id = id;
   g.shape = shape;

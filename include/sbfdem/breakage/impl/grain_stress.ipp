@@ -29,13 +29,14 @@ SBFDEM_KERNEL_DEF void validate(const grain_discretisation& d) {
   }
   if (d.choice == grain_discretisation::rule::corner_graded &&
       (d.layers < 0 || d.layers > 8 || !(d.ratio > 0.0 && d.ratio < 1.0))) {
-    throw invalid_parameter(at + "layers must be 0..8 and ratio in (0, 1) (got " + std::to_string(d.layers) +
-                            ", " + std::to_string(d.ratio) + ")");
+    throw invalid_parameter(at + "layers must be 0..8 and ratio in (0, 1) (got " + std::to_string(d.layers) + ", " +
+                            std::to_string(d.ratio) + ")");
   }
   if (d.choice != grain_discretisation::rule::resolved) return;
   const sbfem::resolved_edges& r = d.resolved;
   if (!(r.tolerance > 0.0 && r.tolerance < 1.0)) {
-    throw invalid_parameter(at + "resolved.tolerance = " + std::to_string(r.tolerance) + " is invalid (must be in (0, 1))");
+    throw invalid_parameter(at + "resolved.tolerance = " + std::to_string(r.tolerance) +
+                            " is invalid (must be in (0, 1))");
   }
   if (r.min_order < 1 || r.max_order > sbfem::max_element_order || r.min_order > r.max_order) {
     throw invalid_parameter(at + "resolved.min_order, max_order must satisfy 1 <= min_order <= max_order <= " +
@@ -58,14 +59,15 @@ SBFDEM_KERNEL_DEF sbfem::edge_layout grain_layout(const geometry::polygon& shape
     }
     case grain_discretisation::rule::corner_graded:
       return sbfem::layout_of(sbfem::corner_graded_edges{d.element_order, d.layers, d.ratio}, shape);
-    case grain_discretisation::rule::uniform: break;
+    case grain_discretisation::rule::uniform:
+      break;
   }
   return sbfem::layout_of(sbfem::runtime_edges{d.element_order, d.elements_per_edge}, shape);
 }
 
 SBFDEM_KERNEL_DEF sbfem::s_element make_grain_element(const geometry::polygon& shape, const sbfem::material& mat,
-                                                     const grain_discretisation& d,
-                                                     const sbfem::element_options& opt) {
+                                                      const grain_discretisation& d,
+                                                      const sbfem::element_options& opt) {
   if (shape.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
   return sbfem::make_element(shape, mat, sbfem::fixed_layout{grain_layout(shape, d)}, sbfem::automatic_decomposition{},
                              std::nullopt, opt);
@@ -87,7 +89,7 @@ SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
 }
 
 SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
-                           Eigen::VectorXd& loads, std::size_t grain) {
+                                      Eigen::VectorXd& loads, std::size_t grain) {
   const int order = mesh.shape.order();
   for (int e = 0; e < mesh.element_count(); ++e) {
     const int ia = mesh.node(e, 0), ib = mesh.node(e, order);

@@ -35,9 +35,9 @@ struct invariant_subspace {
 
 SBFDEM_KERNEL void check_wanted_count(int found, int expected, const char* route) {
   if (found != expected) {
-    throw numerical_error(std::string("S-element (") + route + " route): found " +
-                          std::to_string(found) + " eigenvalues with Re > 1/2, expected " +
-                          std::to_string(expected) + " (Z has lost its +/- pairing)");
+    throw numerical_error(std::string("S-element (") + route + " route): found " + std::to_string(found) +
+                          " eigenvalues with Re > 1/2, expected " + std::to_string(expected) +
+                          " (Z has lost its +/- pairing)");
   }
 }
 
@@ -107,8 +107,8 @@ SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::In
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2> g(s, q);
   g.topRows(p) = -x;
   g.bottomRows(q).setIdentity();
-  const block4 qs = Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2>>(g)
-                        .householderQ();
+  const block4 qs =
+      Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 2>>(g).householderQ();
   for (Eigen::Index j = off; j < m; ++j) {
     double* col = &t(off, j);  // rows off .. off + s - 1 of column j are contiguous
     double c[4];
@@ -179,7 +179,7 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int
 // Solves a' x + x a = b for quasi-upper-triangular a with the given diagonal blocks
 // (Bartels-Stewart; the mass equation of Song 2018, ch. 3, in a non-modal basis).
 SBFDEM_KERNEL Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vector<int>& blocks,
-                                      const Eigen::MatrixXd& b) {
+                                             const Eigen::MatrixXd& b) {
   const Eigen::Index n = a.rows();
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, n);
   std::vector<Eigen::Index> offs;
@@ -196,8 +196,7 @@ SBFDEM_KERNEL Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std
       rhs.noalias() -= a.block(0, oi, oi, si).transpose() * x.block(0, oj, oi, sj);
       rhs.noalias() -= x.block(oi, 0, si, oj) * a.block(0, oj, oj, sj);
       // a_ii' x + x a_jj = rhs  <=>  a_ii' x - x (-a_jj) = rhs
-      x.block(oi, oj, si, sj) =
-          small_sylvester(a.block(oi, oi, si, si).transpose(), -a.block(oj, oj, sj, sj), rhs);
+      x.block(oi, oj, si, sj) = small_sylvester(a.block(oi, oi, si, si).transpose(), -a.block(oj, oj, sj, sj), rhs);
     }
   }
   return x;

@@ -86,7 +86,9 @@ modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dyn
   zt.applyOnTheLeft(qr.householderQ().transpose());
   zt.applyOnTheRight(qr.householderQ());
   const Eigen::Matrix<double, 6, 6> r1 = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
-  modal_basis b{Eigen::MatrixXd(n4, n4 / 2), Eigen::MatrixXd::Zero(n4 / 2, n4 / 2), {1, 1, 1, 1, 1, 1},
+  modal_basis b{Eigen::MatrixXd(n4, n4 / 2),
+                Eigen::MatrixXd::Zero(n4 / 2, n4 / 2),
+                {1, 1, 1, 1, 1, 1},
                 zt.bottomLeftCorner(m, 6).norm() / zm.z.norm()};
   const invariant_subspace sub =
       r > 0 ? positive_subspace(zt.bottomRightCorner(m, m), static_cast<int>(r), s) : invariant_subspace{};
@@ -134,11 +136,9 @@ SBFDEM_KERNEL double basis_condition(const Eigen::MatrixXd& wu, const Eigen::Mat
   return a * b;
 }
 
-
-SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const material& mat,
-                                    const edge_layout& layout, requested_strategy requested,
-                                    double max_condition, const std::optional<vec2>& centre,
-                                    const element_options& opt) {
+SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const material& mat, const edge_layout& layout,
+                                          requested_strategy requested, double max_condition,
+                                          const std::optional<vec2>& centre, const element_options& opt) {
   validate(mat, opt.label);
   if (poly.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
   s_element el;
@@ -160,8 +160,7 @@ SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const m
       el.strategy_ = strategy::eigen;
       el.assemble(decompose(zm, e, eigen_decomposition{}), zm, c.m0, opt);
       if (el.conditioning_ <= max_condition) return el;
-    } catch (const numerical_error&) {
-    }
+    } catch (const numerical_error&) {}
     el.strategy_ = strategy::schur;
     el.assemble(decompose(zm, e, schur_decomposition{}), zm, c.m0, opt);
   } else {
@@ -191,8 +190,8 @@ SBFDEM_KERNEL_DEF Eigen::VectorXd s_element::body_load(const vec2& g) const {
   return m_ * a;  // docs/method.md §1: body loads as M times the translation mode
 }
 
-SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const detail::z_matrix& zm, const Eigen::MatrixXd& m0,
-              const element_options& opt) {
+SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const detail::z_matrix& zm,
+                                           const Eigen::MatrixXd& m0, const element_options& opt) {
   const Eigen::Index n = dof_count(), r = n - 6;
   const Eigen::MatrixXd wu = b.w.topRows(n);
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(wu);
@@ -209,8 +208,8 @@ SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const d
   k_ = pinv.asDiagonal() * (b.w.bottomRows(n) * wu_inv) * pinv.asDiagonal();
   // Wu' M Wu = X with (T+I)' X + X (T+I) = Wu' M0 Wu (Song 2018, ch. 3, in a non-modal basis)
   const Eigen::MatrixXd a = b.t + Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd x = detail::solve_lyapunov(
-      a, b.blocks, wu.transpose() * (zm.p.asDiagonal() * m0 * zm.p.asDiagonal()) * wu);
+  const Eigen::MatrixXd x =
+      detail::solve_lyapunov(a, b.blocks, wu.transpose() * (zm.p.asDiagonal() * m0 * zm.p.asDiagonal()) * wu);
   m_ = pinv.asDiagonal() * (wu_inv.transpose() * x * wu_inv) * pinv.asDiagonal();
   eigenvalues_ = detail::collect_eigenvalues(b);
   gap_ = r > 0 ? eigenvalues_(r - 1).real() : std::numeric_limits<double>::infinity();
@@ -219,8 +218,8 @@ SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const d
   make_flexibility();
 }
 
-SBFDEM_KERNEL_DEF void s_element::separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
-                    const Eigen::VectorXd& p) {
+SBFDEM_KERNEL_DEF void s_element::separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu,
+                                                 const Eigen::MatrixXd& c, const Eigen::VectorXd& p) {
   const Eigen::Index n = dof_count(), r = n - 6;
   Eigen::MatrixXd y(6, r);
   if (r > 0) {

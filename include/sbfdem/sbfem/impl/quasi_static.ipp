@@ -16,7 +16,7 @@
 namespace sbfdem::sbfem {
 
 SBFDEM_KERNEL_DEF void add_point_force(const s_element& el, const vec2& point, const vec2& force, Eigen::VectorXd& f,
-                            double tolerance) {
+                                       double tolerance) {
   if (f.size() != el.dof_count()) {
     throw invalid_parameter("add_point_force: the load vector has " + std::to_string(f.size()) +
                             " entries, the element " + std::to_string(el.dof_count()) + " DOFs");
@@ -51,7 +51,7 @@ SBFDEM_KERNEL_DEF void add_point_force(const s_element& el, const vec2& point, c
 }
 
 SBFDEM_KERNEL_DEF Eigen::VectorXd point_force_loads(const s_element& el, const vec2& point, const vec2& force,
-                                         double tolerance) {
+                                                    double tolerance) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(el.dof_count());
   add_point_force(el, point, force, f, tolerance);
   return f;
@@ -77,8 +77,7 @@ SBFDEM_KERNEL_DEF Eigen::Vector3d net_load(const s_element& el, const Eigen::Vec
 }
 
 SBFDEM_KERNEL_DEF quasi_static_result quasi_static_solve(const s_element& el, const Eigen::VectorXd& forces,
-                                              const rigid_acceleration& acc, bool strict,
-                                              double tolerance) {
+                                                         const rigid_acceleration& acc, bool strict, double tolerance) {
   detail::check_displacements(el, forces, "quasi_static_solve: nodal forces");
   const Eigen::VectorXd f = forces + inertia_load(el, acc);
   if (!f.allFinite()) {
@@ -99,9 +98,9 @@ SBFDEM_KERNEL_DEF quasi_static_result quasi_static_solve(const s_element& el, co
   // Written so that a NaN residual refuses.
   if (strict && !(r.relative_residual <= tolerance)) {
     std::ostringstream s;
-    s << "quasi_static_solve: the load is not self-equilibrated: net force (" << r.residual(0) << ", "
-      << r.residual(1) << "), net moment " << r.residual(2) << " (relative residual " << r.relative_residual
-      << " > " << tolerance << ")";
+    s << "quasi_static_solve: the load is not self-equilibrated: net force (" << r.residual(0) << ", " << r.residual(1)
+      << "), net moment " << r.residual(2) << " (relative residual " << r.relative_residual << " > " << tolerance
+      << ")";
     throw invalid_parameter(s.str());
   }
   r.displacements = el.flexibility() * f;

@@ -2,11 +2,11 @@
 // Stress recovery kernels (stress.hpp). Included by stress.hpp (header-only) or compiled once by
 // <sbfdem/src.hpp> (SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
 #include <Eigen/Core>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 #include "sbfdem/core/config.hpp"
 #include "sbfdem/core/error.hpp"
@@ -150,7 +150,7 @@ SBFDEM_KERNEL_DEF voigt3<double> average_stress(const s_element& el, const Eigen
 }
 
 SBFDEM_KERNEL_DEF std::vector<stress_sample> sampled_stresses(const s_element& el, const Eigen::VectorXd& u,
-                                                   const std::vector<double>& xi_levels) {
+                                                              const std::vector<double>& xi_levels) {
   std::vector<stress_sample> out{{el.scaling_centre(), stress_at_centre(el, u)}};
   for (const double xi : xi_levels) {
     if (!(xi > 0.0 && xi <= 1.0)) {
