@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,29 @@ dem::grain<S> grain_at_rest(const geometry::convex_polygon<S>& world_shape, S de
     g.radius = std::max(g.radius, v[i].norm());
     g.inradius = std::min(g.inradius, cross<S>(v[i], e) / e.norm());
   }
+  return g;
+}
+
+// A grain a user adds, checked first (`where` names it in the message): invalid_parameter for a
+// density that is not positive and finite or a velocity that is not finite, invalid_polygon for
+// fewer than 3 vertices or no area. At rest of its shape, then given its motion and material.
+template <class S>
+dem::grain<S> new_grain(const geometry::convex_polygon<S>& world_shape, S density, int material_id,
+                        const point2<S>& velocity, S angular_velocity, const std::string& where) {
+  if (!(density > 0) || !std::isfinite(density)) {
+    std::ostringstream s;
+    s.precision(6);
+    s << where << ": density must be positive and finite, got " << density;
+    throw invalid_parameter(s.str());
+  }
+  if (world_shape.size() < 3) throw invalid_polygon(where + ": fewer than 3 vertices");
+  if (!velocity.allFinite() || !std::isfinite(angular_velocity))
+    throw invalid_parameter(where + ": velocity not finite");
+  dem::grain<S> g = grain_at_rest(world_shape, density);
+  g.velocity = velocity;
+  g.angular_velocity = angular_velocity;
+  g.material_id = material_id;
+  if (!(g.mass > 0)) throw invalid_polygon(where + ": zero or negative area");
   return g;
 }
 

@@ -2,17 +2,18 @@
 // basic_simulation<Traits>: the DEM host. Rigid convex grains, walls, gravity; SI units per unit
 // thickness. A step is a short pipeline, read top to bottom in step() as Box2D's b2World::Step,
 // over parts that own their state:
-//   integrate the first half: walls move, grains drift    wall_set.hpp, grain_store.hpp
+//   integrate the first half: walls move, grains drift    wall_set.hpp, grain_integration.hpp
 //   update the pairs (broad phase when needed)             pair_list.hpp
-//   evaluate the contacts, one result per pair,            contact_evaluation.hpp, dem/pair_contact.hpp
+//   evaluate the contacts, one result per pair,            contact_pass.hpp: contact_evaluation.hpp,
 //   and gather the results in a fixed order                contact_gather.hpp
-//   integrate the second half, account the walls' work     diagnostics.hpp
+//   accelerate, integrate the second half                  grain_integration.hpp
+//   account the walls' work                                diagnostics.hpp
 //   breakage hook (compiled out for no_breakage), observers.
 // The loops over grains and pairs run under the traits' threading policy (Traits::threads,
 // parallel/serial_threads.hpp): each item writes only its own slot, and every sum is taken
 // afterwards in list order, so the results are bitwise the same for any number of threads.
-// The stable time step belongs to time_step.hpp; energy, momenta and the state hash to
-// diagnostics.hpp.
+// The grains live in grain_store.hpp, the stable time step in time_step.hpp; energy, momenta and
+// the state hash are diagnostics.hpp's; save_state()'s value and its checks are state.hpp's.
 //
 //   sbfdem::simulation sim(sbfdem::default_simulation_params());
 //   auto id = sim.add_grain(polygon, 2650.0);
@@ -22,7 +23,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -35,14 +35,12 @@
 #include "sbfdem/dem/contact_model.hpp"
 #include "sbfdem/dem/grain.hpp"
 #include "sbfdem/dem/integrator.hpp"
-#include "sbfdem/dem/narrow_phase.hpp"
-#include "sbfdem/dem/pair_contact.hpp"
 #include "sbfdem/dem/wall.hpp"
 #include "sbfdem/geometry/polygon.hpp"
 #include "sbfdem/geometry/properties.hpp"
-#include "sbfdem/simulation/contact_evaluation.hpp"
-#include "sbfdem/simulation/contact_gather.hpp"
+#include "sbfdem/simulation/contact_pass.hpp"
 #include "sbfdem/simulation/diagnostics.hpp"
+#include "sbfdem/simulation/grain_integration.hpp"
 #include "sbfdem/simulation/grain_store.hpp"
 #include "sbfdem/simulation/observers.hpp"
 #include "sbfdem/simulation/pair_list.hpp"
@@ -111,17 +109,7 @@ class basic_simulation {
   grain_id add_grain(const polygon_type& world_shape, S density, int material_id = 0,
                      const vector_type& velocity = vector_type::Zero(), S angular_velocity = 0) {
     const std::string where = "add_grain (grain " + std::to_string(store_.next_id()) + ")";
-    if (!(density > 0) || !std::isfinite(density))
-      throw invalid_parameter(where + ": density must be positive and finite, got " + num(density));
-    if (world_shape.size() < 3) throw invalid_polygon(where + ": fewer than 3 vertices");
-    if (!velocity.allFinite() || !std::isfinite(angular_velocity))
-      throw invalid_parameter(where + ": velocity not finite");
-    grain_type g = grain_at_rest(world_shape, density);
-    g.velocity = velocity;
-    g.angular_velocity = angular_velocity;
-    g.material_id = material_id;
-    if (!(g.mass > 0)) throw invalid_polygon(where + ": zero or negative area");
-    const grain_id id = store_.add(std::move(g));
+    const grain_id id = store_.add(new_grain(world_shape, density, material_id, velocity, angular_velocity, where));
     structure_changed();
     ++stats_.grains_added;
     for (const auto& f : observers_.grain_added) f(*this, id);
@@ -260,37 +248,33 @@ class basic_simulation {
   // (invalid_parameter for an inconsistent state, this simulation unchanged). The breakage model
   // keeps its configuration (criterion, split rule, parameters) and takes the saved counters.
   void restore_state(state_type s) {
-    grain_store<S> store;
-    store.restore(std::move(s.grains));
-    pair_list<S> pairs;
-    pairs.restore(std::move(s.pairs), store.size());
-    wall_set<S> walls;
-    walls.restore(std::move(s.walls));
+    simulation_parts<S> parts = restore_parts(s);
     // The model checks its state before it changes anything (and the parts above are aside).
     if constexpr (has_model_state_v<breakage_model>) breakage_.restore_state(std::move(s.breakage));
     params_ = std::move(s.params);
-    store_ = std::move(store);
-    pairs_ = std::move(pairs);
-    walls_ = std::move(walls);
+    store_ = std::move(parts.grains);
+    pairs_ = std::move(parts.pairs);
+    walls_ = std::move(parts.walls);
     contacts_ = std::move(s.contacts);
     stats_ = s.stats;
     energy_ = s.energy;
     time_ = s.time;
     max_moved_ = s.max_moved;
     forces_valid_ = s.forces_valid;
-    time_step_.invalidate();  // the narrow-phase scratch is sized at each evaluation (prepare_scratch)
+    time_step_.invalidate();  // the narrow-phase scratch is sized at each evaluation (contact_pass)
   }
 
   // ---- stepping -------------------------------------------------------------------------
   void step() {
     check_time_step();
     const S dt = params_.time_step;
-    if (!forces_valid_) evaluate_forces(S(0));
-    integrate_first_half(dt);
-    update_pairs();
-    evaluate_and_gather(dt);
+    if (!forces_valid_) evaluate_forces(S(0));  // the first step, or after a change between steps
+    integrate_first_half(dt);                   // walls move, grains drift
+    update_pairs();                             // the broad phase, when one may have left its skin
+    evaluate_contacts(dt);                      // one result per pair, gathered in list order
+    accelerate(dt);                             // body damping, accelerations; contact observers
     integrate_second_half(dt);
-    add_wall_work(energy_, walls_.all(), walls_.forces_before(), dt);
+    add_wall_work(energy_, walls_.all(), walls_.forces_before(), dt);  // account the walls' work
     time_ += dt;
     ++stats_.steps;
     if constexpr (!std::is_same_v<breakage_model, no_breakage>) breakage_.after_step(*this);
@@ -314,28 +298,12 @@ class basic_simulation {
   pair_list<S> pairs_;
   time_step_guard<S> time_step_;
   wall_set<S> walls_;
-  std::vector<dem::body_motion<S>> motions_;                          // by dense grain index, for this evaluation
-  std::vector<dem::contact_result<S>> grain_results_, wall_results_;  // one per pair
+  grain_integration<S> integration_;  // the grains' motions and per-grain terms of a pass
+  contact_pass<S> contact_pass_;      // per-thread scratch, per-pair results
   std::vector<contact_type> contacts_;
-  std::vector<dem::overlap_scratch<S>> scratch_;  // one per thread
-  std::vector<S> grain_terms_;                    // per-grain terms of this pass, summed in grain order afterwards
-  // On one thread, grain pairs evaluated before their results are gathered: few enough that the
-  // results stay in the L1 cache. Measured on the DEM pile (bench_dem step/1000, callgrind, D1
-  // misses): 72.7e6 (8), 73.5e6 (16), 75.7e6 (32), 80.1e6 (64) and 89.4e6 (all at once); 16 has
-  // the fewest instructions of the first three. On more threads every pair is evaluated first.
-  static constexpr std::size_t evaluation_block = 16;
-  // The blocks the threads share (parallel/serial_threads.hpp): pairs and grains.
-  static constexpr std::size_t pair_block = 256, grain_block = 512;
   S time_ = 0;
   S max_moved_ = 0;  // the most any grain may have moved since the last pair rebuild
   bool forces_valid_ = false;
-
-  static std::string num(S x) {
-    std::ostringstream s;
-    s.precision(6);
-    s << x;
-    return s.str();
-  }
 
   void structure_changed() {
     pairs_.invalidate();
@@ -349,44 +317,19 @@ class basic_simulation {
 
   // The force evaluation alone (update_forces, or before the first step).
   void evaluate_forces(S dt) {
-    grain_motions(store_, integrator_, dt, motions_);
+    integration_.motions_now(store_, integrator_, dt);
     update_pairs();
-    evaluate_and_gather(dt);
+    evaluate_contacts(dt);
+    accelerate(dt);
   }
 
   // Walls move (a servo wall at the velocity of its current stress); grains take the first half
   // of the integrator's step, with the work of gravity and of the user forces over it, and their
-  // motion for the force evaluation (in the same pass over the grains; the work terms are summed
-  // in grain order afterwards).
+  // motion for the force evaluation.
   void integrate_first_half(S dt) {
     profiler_.begin(dem::stage::integration);
     walls_.advance(dt);
-    const std::size_t n = store_.size();
-    motions_.resize(n);
-    grain_terms_.resize(3 * n);  // per grain: work of gravity, of the user forces, distance moved
-    threads_.for_blocks(n, grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t i = begin; i < end; ++i) {
-        grain_type& g = store_[i];
-        const vector_type x0 = g.position;
-        const S a0 = g.angle;
-        integrator_.first_half(g, dt);
-        if (!g.position.allFinite() || !std::isfinite(g.angle))
-          throw numerical_error("grain " + std::to_string(g.id) + ": position became non-finite at t = " + num(time_));
-        grain_terms_[3 * i] = g.mass * params_.gravity.dot(g.position - x0);
-        grain_terms_[3 * i + 1] = g.external_force.dot(g.position - x0) + g.external_torque * (g.angle - a0);
-        store_.update_world(i);
-        grain_terms_[3 * i + 2] = store_.moved_since_reference(i);
-        motions_[i] = motion_of(g, integrator_, dt);
-      }
-    });
-    S work_g(0), work_x(0);
-    for (std::size_t i = 0; i < n; ++i) {
-      work_g += grain_terms_[3 * i];
-      work_x += grain_terms_[3 * i + 1];
-      max_moved_ = std::max(max_moved_, grain_terms_[3 * i + 2]);
-    }
-    energy_.work_gravity += work_g;
-    energy_.work_external += work_x;
+    integration_.first_half(store_, integrator_, threads_, params_.gravity, dt, time_, energy_, max_moved_);
     profiler_.end(dem::stage::integration);
   }
 
@@ -401,54 +344,34 @@ class basic_simulation {
     profiler_.end(dem::stage::broad_phase);
   }
 
-  // Every pair evaluated on its own (contact_evaluation.hpp), the results gathered in list order
-  // (contact_gather.hpp): grain pairs (on one thread a block at a time), then the grains near each
-  // wall; then the grains accelerate.
-  void evaluate_and_gather(S dt) {
-    std::vector<grain_type>& grains = store_.grains();
-    const std::size_t thread_count = prepare_scratch();
-    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t i = begin; i < end; ++i) {
-        grains[i].force = grains[i].mass * params_.gravity + grains[i].external_force;
-        grains[i].torque = grains[i].external_torque;
-      }
-    });
+  // Gravity and the user forces, then every pair evaluated on its own and the results gathered in
+  // list order (contact_pass.hpp): grain pairs, then the grains near each wall.
+  void evaluate_contacts(S dt) {
+    contact_pass_.prepare(threads_, store_);
+    integration_.start_forces(store_.grains(), threads_, params_.gravity);
     contacts_.clear();
     energy_.elastic_normal = energy_.elastic_tangential = 0;
     profiler_.begin(dem::stage::grain_contacts);
-    auto& pairs = pairs_.grain_pairs();
-    stats_.narrow_phase_tests += pairs.size();
-    if (thread_count == 1) {
-      grain_results_.resize(evaluation_block);
-      for (std::size_t b = 0; b < pairs.size(); b += evaluation_block) {
-        const std::size_t e = std::min(pairs.size(), b + evaluation_block);
-        evaluate_grain_pairs(params_.contact, store_, motions_, pairs, b, e, scratch_[0], dt, grain_results_.data());
-        gather_grain_pairs(pairs, b, e, grain_results_.data(), grains, energy_, contacts_);
-      }
-    } else {
-      grain_results_.resize(pairs.size());
-      threads_.for_blocks(pairs.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
-        evaluate_grain_pairs(params_.contact, store_, motions_, pairs, begin, end, scratch_[thread], dt,
-                             grain_results_.data() + begin);
-      });
-      gather_grain_pairs(pairs, 0, pairs.size(), grain_results_.data(), grains, energy_, contacts_);
-    }
+    stats_.narrow_phase_tests += pairs_.grain_pairs().size();
+    contact_pass_.grain_pairs(params_.contact, threads_, store_, integration_.motions(), pairs_, dt, energy_,
+                              contacts_);
     profiler_.end(dem::stage::grain_contacts);
     profiler_.begin(dem::stage::wall_contacts);
-    pairs_.find_wall_pairs(store_, walls_.all());
-    wall_results_.resize(pairs_.wall_pairs().size());
-    threads_.for_blocks(wall_results_.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
-      evaluate_wall_pairs(params_.contact, store_, walls_.all(), motions_, pairs_, begin, end, scratch_[thread], dt,
-                          wall_results_);
-    });
-    gather_wall_pairs(pairs_, wall_results_, grains, walls_.all(), energy_, contacts_);
-    pairs_.keep_touching_walls();
+    contact_pass_.wall_pairs(params_.contact, threads_, store_, walls_.all(), integration_.motions(), pairs_, dt,
+                             energy_, contacts_);
     profiler_.end(dem::stage::wall_contacts);
-    accelerate(dt);
     stats_.contacts = contacts_.size();
     stats_.engulfed_contacts = 0;
     for (const contact_type& c : contacts_) stats_.engulfed_contacts += c.engulfed ? 1 : 0;
     stats_.engulfed_pushes += stats_.engulfed_contacts;
+  }
+
+  // Each grain's body damping and accelerations (grain_integration.hpp): the force evaluation is
+  // complete, and the contact observers see every contact.
+  void accelerate(S dt) {
+    profiler_.begin(dem::stage::integration);
+    integration_.accelerate(store_.grains(), threads_, params_.contact.damping, dt, energy_);
+    profiler_.end(dem::stage::integration);
     ++stats_.force_evaluations;
     forces_valid_ = true;
     if (!observers_.contact.empty())
@@ -456,41 +379,9 @@ class basic_simulation {
         for (const auto& f : observers_.contact) f(*this, c);
   }
 
-  // One narrow-phase scratch per thread, each big enough for the largest pair; the thread count.
-  std::size_t prepare_scratch() {
-    const std::size_t thread_count = threads_.thread_count();
-    if (scratch_.size() < thread_count) scratch_.resize(thread_count);
-    for (dem::overlap_scratch<S>& s : scratch_) s.reserve(2 * store_.max_vertices());
-    return thread_count;
-  }
-
-  // Each grain's body damping on its gathered force (with its dissipation, summed in grain order
-  // afterwards), then its accelerations.
-  void accelerate(S dt) {
-    std::vector<grain_type>& grains = store_.grains();
-    profiler_.begin(dem::stage::integration);
-    grain_terms_.resize(grains.size());
-    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t i = begin; i < end; ++i) {
-        grain_type& g = grains[i];
-        const vector_type f0 = g.force, v = motions_[i].velocity_est;
-        const S t0 = g.torque, w = motions_[i].omega_est;
-        params_.contact.damping.body(g.force, g.torque, v, w);
-        grain_terms_[i] = ((f0 - g.force).dot(v) + (t0 - g.torque) * w) * dt;
-        g.acceleration = g.force / g.mass;
-        g.angular_acceleration = g.torque / g.inertia;
-      }
-    });
-    for (std::size_t i = 0; i < grains.size(); ++i) energy_.dissipated_damping += grain_terms_[i];
-    profiler_.end(dem::stage::integration);
-  }
-
   void integrate_second_half(S dt) {
     profiler_.begin(dem::stage::integration);
-    std::vector<grain_type>& grains = store_.grains();
-    threads_.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t i = begin; i < end; ++i) integrator_.second_half(grains[i], dt);
-    });
+    integration_.second_half(store_.grains(), integrator_, threads_, dt);
     profiler_.end(dem::stage::integration);
   }
 };

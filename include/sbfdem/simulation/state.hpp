@@ -5,8 +5,10 @@
 // pair list with every contact's friction history, the contacts of the last evaluation, and the
 // breakage model's state. io/checkpoint.hpp writes it to a file. Everything else of the host
 // (world vertices, the critical-step cache, scratch) is derived from these on restore; observers
-// and the profiler are not state (the program registers its observers again).
+// and the profiler are not state (the program registers its observers again). restore_parts
+// rebuilds the host's parts from a state aside, each checked, for an all-or-nothing restore.
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "sbfdem/core/detection.hpp"
@@ -15,6 +17,7 @@
 #include "sbfdem/simulation/grain_store.hpp"
 #include "sbfdem/simulation/observers.hpp"
 #include "sbfdem/simulation/pair_list.hpp"
+#include "sbfdem/simulation/wall_set.hpp"
 
 namespace sbfdem {
 
@@ -55,5 +58,24 @@ struct simulation_state {
   std::vector<dem::contact<S>> contacts;  // of the last evaluation (read by breakage and output)
   ModelState breakage{};
 };
+
+// The host's parts with state of their own, rebuilt from a simulation_state.
+template <class S>
+struct simulation_parts {
+  grain_store<S> grains;
+  pair_list<S> pairs;
+  wall_set<S> walls;
+};
+
+// The parts of `s` (its grains, pairs and walls moved out of it), each checked: throws
+// invalid_parameter for an inconsistent state, before anything of the host changes.
+template <class S, class Params, class ModelState>
+simulation_parts<S> restore_parts(simulation_state<S, Params, ModelState>& s) {
+  simulation_parts<S> parts;
+  parts.grains.restore(std::move(s.grains));
+  parts.pairs.restore(std::move(s.pairs), parts.grains.size());
+  parts.walls.restore(std::move(s.walls));
+  return parts;
+}
 
 }  // namespace sbfdem
