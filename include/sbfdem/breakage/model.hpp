@@ -8,25 +8,20 @@
 // A check runs in four passes: the grains to check (in storage order), their missing S-elements
 // and then their stresses and verdicts on the simulation's threads (Sim::threads(),
 // parallel/serial_threads.hpp; each grain writes only its own slot), then the splits one at a time
-// in that order, so the outcome is the same for any number of threads.
+// in that order, so the outcome is the same for any number of threads. The configuration and the
+// event are model_params.hpp's, the contact loads and one grain's stress from them model_loads.hpp's,
+// the S-elements model_elements.hpp's.
 //
 //   struct traits : sbfdem::default_traits<> {
 //     using breakage_model = sbfdem::breakage::stress_breakage<sbfdem::breakage::tensile_at_centre<>>;
 //   };
 //   sbfdem::basic_simulation<traits> sim(params, {{4e6}, {}, sbfdem::breakage::default_model_params()});
-#include <Eigen/Core>
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <functional>
-#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -36,60 +31,21 @@
 #include "sbfdem/breakage/fragments.hpp"
 #include "sbfdem/breakage/grain.hpp"
 #include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/breakage/model_elements.hpp"
+#include "sbfdem/breakage/model_loads.hpp"
+#include "sbfdem/breakage/model_params.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/breakage/stats.hpp"
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/core/profiler.hpp"
-#include "sbfdem/dem/contact.hpp"
 #include "sbfdem/dem/grain.hpp"
 #include "sbfdem/geometry/clip.hpp"
 #include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/parallel/serial_threads.hpp"
-#include "sbfdem/sbfem/element.hpp"
-#include "sbfdem/sbfem/line_element.hpp"
-#include "sbfdem/sbfem/material.hpp"
-#include "sbfdem/sbfem/stress.hpp"
 
 namespace sbfdem::breakage {
-
-// What to do when the fragments of a split would be too small for the current time step.
-enum class time_step_rule {
-  refuse_split,      // keep the grain whole this time (it is checked again later)
-  mark_unbreakable,  // keep it whole and never check it again
-  reduce_time_step,  // split; the host then lowers the time step to the new stable limit
-};
-
-// Stages of a stress check, for a benchmark's profiler (the library never reads a clock): `check`
-// spans a whole checking step (it contains the others, splits included); `stress` is the loads,
-// stresses and criterion of every checked grain.
-enum class stage : std::size_t { contacts, elements, stress, split, check, count };
-
-struct model_params {
-  std::size_t check_interval = 1;  // k: stresses are checked every k steps
-  // Elastic constants of every grain's S-element (the density comes from the grain).
-  sbfem::material material{70e9, 0.25, 0.0, sbfem::plane::stress};
-  // Each grain's S-element and load mapping (grain_stress.hpp): the resolved layout by default;
-  // grain_discretisation::uniform() (one linear element per edge) is the pre-issue-11 choice.
-  grain_discretisation discretisation{};
-  fragment_guards<double> guards{};
-  time_step_rule on_unstable_fragments = time_step_rule::refuse_split;
-};
-
-inline model_params default_model_params() { return model_params{}; }
-
-// One breakage, as reported to observers.
-struct breakage_event {
-  dem::grain_id parent = 0;
-  std::array<dem::grain_id, 2> children{};
-  dem::grain<double> parent_state;                          // the parent just before the split
-  double time = 0;                                          // simulation time [s]
-  voigt3<double> stress = voigt3<double>::Zero();           // centre stress, world frame [Pa]
-  decision<double> verdict;                                 // the criterion's decision
-  geometry::line<double> cut{vec2::Zero(), vec2::UnitX()};  // the split line, world frame
-  cut_origin rule = cut_origin::split_rule;                 // which candidate cut made it (fallback_cuts.hpp)
-};
 
 template <class Criterion, class SplitRule = split_by_failure_mode, class Profiler = sbfdem::no_profiler>
 class stress_breakage {
@@ -133,9 +89,7 @@ class stress_breakage {
     state_type s{steps_, stats_, {}, {}};
     for (std::size_t id = 0; id < unbreakable_.size(); ++id)
       if (unbreakable_[id]) s.unbreakable.push_back(dem::grain_id(id));
-    for (const auto& [id, e] : elements_) s.with_elements.push_back(id);
-    s.with_elements.insert(s.with_elements.end(), restored_elements_.begin(), restored_elements_.end());
-    std::sort(s.with_elements.begin(), s.with_elements.end());
+    s.with_elements = elements_.ids();
     return s;
   }
   // Takes the counters and marks of `s`; the configuration (criterion, split rule, parameters)
@@ -149,11 +103,8 @@ class stress_breakage {
     steps_ = s.steps;
     stats_ = s.stats;
     unbreakable_ = std::move(unbreakable);
-    elements_.clear();
-    restored_elements_ = std::unordered_set<dem::grain_id>(s.with_elements.begin(), s.with_elements.end());
-    for (const dem::grain_id id : touched_)
-      if (id < contacts_.size()) contacts_[id].clear();
-    touched_.clear();
+    elements_.restore(s.with_elements);
+    contacts_.clear();
     gathered_at_step_ = ~0ULL;
   }
 
@@ -192,7 +143,7 @@ class stress_breakage {
   template <class Sim>
   std::optional<loaded_grain<double>> try_load(Sim& sim, dem::grain_id id) {
     if (gathered_at_step_ != steps_) gather_contacts(sim);
-    const stress_element* e = element_for(sim.grain(id));
+    const stress_element* e = elements_.get(sim.grain(id), params_, stats_);
     if (!e) return std::nullopt;
     if (scratch_.empty()) scratch_.resize(1);
     ++stats_.stress_evaluations;
@@ -206,88 +157,34 @@ class stress_breakage {
   breakage_stats stats_{};
   Profiler profiler_{};
   std::vector<std::function<void(const breakage_event&)>> observers_;
-  std::unordered_map<dem::grain_id, stress_element> elements_;
+  element_cache elements_;  // model_elements.hpp
   std::vector<bool> unbreakable_;
-  std::vector<std::vector<contact_load<double>>> contacts_;  // by grain id, world frame
-  std::vector<dem::grain_id> touched_;
-  // Per thread: the nodal loads and the loaded grain of the grain it checks.
-  struct check_scratch {
-    Eigen::VectorXd loads;
-    loaded_grain<double> grain;
-  };
+  contact_buckets contacts_;  // of the last gather, by grain id
   // A grain whose criterion holds, with what it saw; `order` is its place in checked_.
   struct pending_split {
     std::size_t order = 0;
     loaded_grain<double> grain;
     decision<double> verdict;
   };
-  std::vector<check_scratch> scratch_;
-  std::vector<dem::grain_id> checked_, unbuilt_;      // this check's grains; those without element
-  std::vector<std::optional<stress_element>> built_;  // by unbuilt_ slot
-  std::vector<std::vector<pending_split>> found_;     // per thread
-  std::vector<pending_split> splits_;                 // in checked_ order
+  std::vector<check_scratch> scratch_;             // one per thread
+  std::vector<dem::grain_id> checked_, unbuilt_;   // this check's grains; those without element
+  std::vector<std::vector<pending_split>> found_;  // per thread
+  std::vector<pending_split> splits_;              // in checked_ order
   unsigned long long steps_ = 0;
   unsigned long long gathered_at_step_ = ~0ULL;  // steps_ when contacts_ was last gathered
-  // Grains whose S-element was built before a restore_state: rebuilt on use without counting.
-  std::unordered_set<dem::grain_id> restored_elements_;
 
   void mark_unbreakable(dem::grain_id id) {
     if (unbreakable_.size() <= id) unbreakable_.resize(id + 1, false);
     unbreakable_[id] = true;
     ++stats_.marked_unbreakable;
-    elements_.erase(id);
-    restored_elements_.erase(id);
+    elements_.drop(id);
   }
 
-  // The contact forces on each grain, bucketed by grain id (buckets reused between checks).
+  // The contact forces on each grain of the host's last evaluation (model_loads.hpp).
   template <class Sim>
   void gather_contacts(const Sim& sim) {
     gathered_at_step_ = steps_;
-    for (const dem::grain_id id : touched_) contacts_[id].clear();
-    touched_.clear();
-    const auto add = [&](const dem::body_ref& b, const vec2& p, const vec2& f) {
-      if (b.kind != dem::body_kind::grain) return;
-      if (contacts_.size() <= b.id) contacts_.resize(b.id + 1);
-      if (contacts_[b.id].empty()) touched_.push_back(b.id);
-      contacts_[b.id].push_back({p, f});
-    };
-    for (const dem::contact<double>& c : sim.contacts()) {
-      const vec2 f = c.force();
-      add(c.first, c.point, f);
-      add(c.second, c.point, -f);
-    }
-  }
-
-  const std::vector<contact_load<double>>& contacts_of(dem::grain_id id) const {
-    static const std::vector<contact_load<double>> none;
-    return id < contacts_.size() ? contacts_[id] : none;
-  }
-
-  // The grain's S-element, built on first use; nullptr when it cannot be built.
-  const stress_element* element_for(const dem::grain<double>& g) {
-    const auto it = elements_.find(g.id);
-    if (it != elements_.end()) return &it->second;
-    std::optional<stress_element> e = try_build(g);
-    if (!e) ++stats_.element_failures;
-    return e ? &add_element(g.id, std::move(*e)) : nullptr;
-  }
-  // The S-element of grain g, or nothing when it cannot be built (a pure function of the grain).
-  std::optional<stress_element> try_build(const dem::grain<double>& g) const {
-    sbfem::material m = params_.material;
-    m.density = g.density;
-    const std::string label = "S-element of grain " + std::to_string(g.id);
-    sbfem::element_options opt;
-    opt.label = label;
-    try {
-      return make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
-    } catch (const numerical_error&) {
-      return std::nullopt;
-    }
-  }
-  // Stores a built S-element; counted unless the grain had one before a restore_state.
-  stress_element& add_element(dem::grain_id id, stress_element e) {
-    if (restored_elements_.erase(id) == 0) ++stats_.elements_built;
-    return elements_.emplace(id, std::move(e)).first->second;
+    contacts_.gather(sim.contacts());
   }
 
   // This check's grains, in storage order: breakable, loaded by a contact and above the
@@ -297,13 +194,13 @@ class stress_breakage {
     checked_.clear();
     unbuilt_.clear();
     for (const dem::grain<double>& g : sim.grains()) {
-      if (is_unbreakable(g.id) || contacts_of(g.id).empty()) continue;
+      if (is_unbreakable(g.id) || contacts_.of(g.id).empty()) continue;
       if (geometry::equivalent_diameter(g.body_shape) < params_.guards.min_size) {
         mark_unbreakable(g.id);
         continue;
       }
       checked_.push_back(g.id);
-      if (elements_.find(g.id) == elements_.end()) unbuilt_.push_back(g.id);
+      if (!elements_.contains(g.id)) unbuilt_.push_back(g.id);
     }
   }
 
@@ -311,23 +208,9 @@ class stress_breakage {
   // element cannot be built is marked unbreakable and not checked.
   template <class Sim>
   void build_elements(const Sim& sim) {
-    if (unbuilt_.empty()) return;
-    built_.assign(unbuilt_.size(), std::nullopt);
-    threads_of(sim).for_blocks(unbuilt_.size(), 1, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t k = begin; k < end; ++k) built_[k] = try_build(sim.grain(unbuilt_[k]));
-    });
-    bool failed = false;
-    for (std::size_t k = 0; k < unbuilt_.size(); ++k) {
-      if (built_[k]) {
-        add_element(unbuilt_[k], std::move(*built_[k]));
-      } else {
-        ++stats_.element_failures;
-        mark_unbreakable(unbuilt_[k]);
-        failed = true;
-      }
-    }
-    built_.clear();
-    if (failed)
+    const std::vector<dem::grain_id> failed = elements_.build(unbuilt_, sim, threads_of(sim), params_, stats_);
+    for (const dem::grain_id id : failed) mark_unbreakable(id);
+    if (!failed.empty())
       checked_.erase(
           std::remove_if(checked_.begin(), checked_.end(), [&](dem::grain_id id) { return is_unbreakable(id); }),
           checked_.end());
@@ -345,7 +228,7 @@ class stress_breakage {
     threads.for_blocks(checked_.size(), check_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
       for (std::size_t k = begin; k < end; ++k) {
         const dem::grain_id id = checked_[k];
-        const loaded_grain<double>& lg = load_into(sim, id, elements_.find(id)->second, scratch_[thread]);
+        const loaded_grain<double>& lg = load_into(sim, id, elements_[id], scratch_[thread]);
         const decision<double> d = criterion_.evaluate(lg);
         if (d.breaks) found_[thread].push_back({k, lg, d});
       }
@@ -377,41 +260,7 @@ class stress_breakage {
   template <class Sim>
   const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
                                         check_scratch& s) const {
-    const dem::grain<double>& g = sim.grain(id);
-    const mat2 r = rotation(g.angle), rt = r.transpose();
-    const vec2 centre = g.position + r * e.element.scaling_centre();
-    s.loads.setZero(e.element.dof_count());
-    for (const contact_load<double>& c : contacts_of(id)) {
-      add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), s.loads, id);
-    }
-    add_dalembert_load(e, g.angular_velocity, s.loads);
-    const stress_pair sp = stress_from_loads(e, s.loads);
-    loaded_grain<double>& lg = s.grain;
-    lg.id = id;
-    lg.shape.assign_valid_ccw(sim.world_vertices(id));
-    lg.centre = centre;
-    lg.size = geometry::equivalent_diameter(g.body_shape);
-    lg.centre_stress = rotate_stress(sp.centre, r);
-    lg.average_stress = rotate_stress(sp.average, r);
-    lg.out_of_plane_stress.reset();
-    if (params_.material.condition == sbfem::plane::strain) {
-      lg.out_of_plane_stress = params_.material.poisson_ratio * (sp.centre[0] + sp.centre[1]);
-    }
-    lg.contacts = contacts_of(id);
-    if constexpr (wants_stress_samples_v<Criterion>) add_samples(g.position, r, e, s);
-    return lg;
-  }
-
-  // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses).
-  // No levels (a criterion_variant holding a centre criterion): no samples, no work.
-  void add_samples(const vec2& position, const mat2& r, const stress_element& e, check_scratch& s) const {
-    s.grain.samples.clear();
-    const std::vector<double> levels = criterion_.sample_levels();
-    if (levels.empty()) return;
-    const Eigen::VectorXd u = e.element.flexibility() * s.loads;
-    for (const sbfem::stress_sample& x : sbfem::sampled_stresses(e.element, u, levels)) {
-      s.grain.samples.push_back({vec2(position + r * x.point), rotate_stress(x.stress, r)});
-    }
+    return load_grain(sim.grain(id), sim.world_vertices(id), contacts_.of(id), e, params_.material, criterion_, s);
   }
 
   // The split rule's cut, then the fallbacks of candidate_cuts, until one passes the guards; a
@@ -471,8 +320,7 @@ class stress_breakage {
     ev.cut = cut.line;
     ev.rule = cut.origin;
     const std::vector<dem::grain_id> children = sim.replace_grain(id, {f.children[0], f.children[1]});
-    elements_.erase(id);
-    restored_elements_.erase(id);
+    elements_.drop(id);
     ev.children = {children[0], children[1]};
     ++stats_.events;
     ++stats_.splits_by_cut[static_cast<std::size_t>(cut.origin)];
