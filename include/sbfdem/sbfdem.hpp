@@ -72,6 +72,8 @@
 #include "sbfdem/io/binary_codec.hpp"
 #include "sbfdem/io/breakage_log.hpp"
 #include "sbfdem/io/checkpoint.hpp"
+#include "sbfdem/io/checkpoint_codec.hpp"
+#include "sbfdem/io/checkpoint_fields.hpp"
 #include "sbfdem/io/checkpoint_file.hpp"
 #include "sbfdem/io/csv.hpp"
 #include "sbfdem/io/gnuplot.hpp"

@@ -2,9 +2,9 @@
 // Where a biaxial test is, beside its simulation's state: the stage, the consolidation's steps,
 // the shearing's cadences and counters, the rows and PSD snapshots so far, the cell's servo memory
 // and lineage, the frames written and the length of series.csv, the warnings and times. A
-// checkpoint holds it as a section of its own (io/checkpoint.hpp); biaxial_test saves and restores
-// it, so that a resumed test continues bit for bit and its files continue without a gap or a
-// duplicate row.
+// checkpoint holds it as a section of its own (io/checkpoint.hpp), its bytes written and read by
+// one field list (io/checkpoint_fields.hpp); biaxial_test saves and restores it, so that a resumed
+// test continues bit for bit and its files continue without a gap or a duplicate row.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,6 +14,7 @@
 #include "sbfdem/experiments/psd.hpp"
 #include "sbfdem/experiments/rectangular_cell.hpp"
 #include "sbfdem/io/binary_codec.hpp"
+#include "sbfdem/io/checkpoint_fields.hpp"
 
 namespace sbfdem::experiments {
 
@@ -38,84 +39,37 @@ struct biaxial_progress {
   std::vector<std::string> warnings;
 };
 
+// The fields of a biaxial_progress, in file order, to write (const) or read
+// (io/checkpoint_fields.hpp).
+template <class C, class Progress>
+void biaxial_progress_fields(C& c, Progress& p) {
+  c.choice(p.stage, 3, "stage");
+  c(p.consolidation.steps), c(p.consolidation.settled), c(p.consolidation.done);
+  c(p.shearing_started), c(p.shear_start_time), c(p.next_row), c(p.next_frame), c(p.next_psd), c(p.shearing_steps);
+  c(p.rows);
+  c.list(p.psd, 24,
+         [](auto& cc, auto& snapshot) { cc(snapshot.first), cc(snapshot.second.sizes), cc(snapshot.second.passing); });
+  c(p.consolidated_porosity), c(p.seconds_consolidation), c(p.seconds_shearing);
+  c(p.cell.integral), c(p.cell.reference_width), c(p.cell.reference_height);
+  c(p.cell.lin.parent), c(p.cell.lin.events);
+  c.list(p.frames, 16, [](auto& cc, auto& frame) { cc(frame.first), cc(frame.second); });
+  c(p.output_seconds), c(p.series_bytes), c(p.warnings);
+}
+
 inline std::vector<unsigned char> encode(const biaxial_progress& p) {
   io::byte_writer w;
-  const auto reals = [&](const std::vector<double>& v) { w.list(v, [&](double x) { w.real(x); }); };
-  w.u8(static_cast<std::uint8_t>(p.stage));
-  w.u64(p.consolidation.steps);
-  w.boolean(p.consolidation.settled);
-  w.u64(p.consolidation.done);
-  w.boolean(p.shearing_started);
-  w.real(p.shear_start_time);
-  w.real(p.next_row);
-  w.real(p.next_frame);
-  w.u64(p.next_psd);
-  w.u64(p.shearing_steps);
-  w.list(p.rows, reals);
-  w.list(p.psd, [&](const std::pair<double, grading>& s) {
-    w.real(s.first);
-    reals(s.second.sizes);
-    reals(s.second.passing);
-  });
-  w.real(p.consolidated_porosity);
-  w.real(p.seconds_consolidation);
-  w.real(p.seconds_shearing);
-  for (double x : p.cell.integral) w.real(x);
-  w.real(p.cell.reference_width);
-  w.real(p.cell.reference_height);
-  w.list(p.cell.lin.parent, [&](std::int64_t x) { w.i64(x); });
-  w.u64(p.cell.lin.events);
-  w.list(p.frames, [&](const std::pair<double, std::string>& f) {
-    w.real(f.first);
-    w.text(f.second);
-  });
-  w.real(p.output_seconds);
-  w.u64(p.series_bytes);
-  w.list(p.warnings, [&](const std::string& s) { w.text(s); });
+  io::field_writer c(w);
+  biaxial_progress_fields(c, p);
   return w.take();
 }
 
 // Throws checkpoint_error naming `source` for bytes of another layout.
 inline biaxial_progress decode_biaxial_progress(const std::vector<unsigned char>& b, const std::string& source) {
   io::byte_reader r(b, "checkpoint '" + source + "' section biaxial");
-  const auto reals = [&] { return r.list<double>(8, [&] { return r.real<double>(); }); };
+  io::field_reader c(r);
   biaxial_progress p;
-  const std::uint8_t stage = r.u8();
-  if (stage > 2) r.fail("stage " + std::to_string(stage));
-  p.stage = static_cast<biaxial_stage>(stage);
-  p.consolidation.steps = static_cast<std::size_t>(r.u64());
-  p.consolidation.settled = r.boolean();
-  p.consolidation.done = static_cast<std::size_t>(r.u64());
-  p.shearing_started = r.boolean();
-  p.shear_start_time = r.real<double>();
-  p.next_row = r.real<double>();
-  p.next_frame = r.real<double>();
-  p.next_psd = static_cast<std::size_t>(r.u64());
-  p.shearing_steps = static_cast<std::size_t>(r.u64());
-  p.rows = r.list<std::vector<double>>(8, reals);
-  p.psd = r.list<std::pair<double, grading>>(24, [&] {
-    std::pair<double, grading> s;
-    s.first = r.real<double>();
-    s.second.sizes = reals();
-    s.second.passing = reals();
-    return s;
-  });
-  p.consolidated_porosity = r.real<double>();
-  p.seconds_consolidation = r.real<double>();
-  p.seconds_shearing = r.real<double>();
-  for (double& x : p.cell.integral) x = r.real<double>();
-  p.cell.reference_width = r.real<double>();
-  p.cell.reference_height = r.real<double>();
-  p.cell.lin.parent = r.list<std::int64_t>(8, [&] { return r.i64(); });
-  p.cell.lin.events = static_cast<std::size_t>(r.u64());
-  p.frames = r.list<std::pair<double, std::string>>(16, [&] {
-    const double t = r.real<double>();
-    return std::pair<double, std::string>(t, r.text());
-  });
-  p.output_seconds = r.real<double>();
-  p.series_bytes = r.u64();
-  p.warnings = r.list<std::string>(8, [&] { return r.text(); });
-  r.expect_end();
+  biaxial_progress_fields(c, p);
+  c.expect_end();
   return p;
 }
 
