@@ -7,9 +7,11 @@ target_link_libraries(sbfdem_test_main PUBLIC sbfdem_compiled doctest::doctest)
 sbfdem_test_options(sbfdem_test_main)
 
 # One file per module: tests/test_<module>.cpp becomes the executable test_<module>, registered
-# with CTest as <module>. In a Release build the test programs compile at -O2 instead of -O3: 16 %
-# less compile time (test_dem_contact: 14.6 against 17.4 s), the same results (no fast-math, and
-# contraction is off); the library's kernels (sbfdem_compiled) stay at the build type's flags.
+# with CTest as <module>. In a Release build the test programs compile at -O1 instead of -O3: the
+# same results (no fast-math, and contraction is off) for less compile time, which CI pays more
+# often than run time (test_checkpoint: 46.2 s of CPU to compile at -O2, 33.1 s at -O1; it runs in
+# 1.07 s and 1.47 s; -O2 saved 16 % against -O3). The library's kernels (sbfdem_compiled) and the
+# `sbfdem` program stay at the build type's flags.
 file(GLOB SBFDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # test_parallel runs the host under parallel::openmp_threads: only where OpenMP is found.
 if(NOT TARGET sbfdem::openmp)
@@ -23,7 +25,7 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   target_link_libraries(${name} PRIVATE sbfdem_test_main sbfdem_compiled doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   sbfdem_test_options(${name})
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O2>)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   add_test(NAME ${module} COMMAND ${name})
   # tests/test_cli_<command>.cpp drive the `sbfdem` program, found through SBFDEM_CLI_PATH.
   if(module MATCHES "^cli_")

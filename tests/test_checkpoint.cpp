@@ -382,10 +382,11 @@ TEST_CASE("biaxial test resumed bit for bit: stopped in the consolidation and in
   // Under the sanitizers (about 25x slower) only the stop in the shearing (2 of the 3 runs): the
   // same save/restore code; the stop in the consolidation is asserted by the Release build.
   if (sbfdem_test::sanitized) stops.erase(stops.begin());
-  for (const auto& [name, at] : stops) {
+  for (const auto& stop : stops) {
+    const char* name = stop.first;  // not a structured binding: CAPTURE's lambda captures it
     CAPTURE(name);
     const fs::path d = dir.path / name;
-    const ex::biaxial_result r = stop_and_resume(d, at, 40);
+    const ex::biaxial_result r = stop_and_resume(d, stop.second, 40);
     CHECK(r.state_hash == whole.state_hash);
     CHECK(r.consolidation_steps == whole.consolidation_steps);
     CHECK(r.shearing_steps == whole.shearing_steps);

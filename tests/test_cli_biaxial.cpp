@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "sanitizer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,11 +21,14 @@ std::string write(const fs::path& p, const std::string& text) {
 TEST_CASE("sbfdem biaxial runs a tiny configuration and lists what it wrote") {
   const scratch_dir tmp("test_cli_biaxial_run");
   const fs::path& d = tmp.path();
+  // Under the sanitizer (tests/sanitizer.hpp) one linear element per edge: the resolved default
+  // made this file take 48 s there; the output, not the stress, is under test.
+  const std::string elements = sbfdem_test::sanitized ? R"(, "discretisation": "uniform")" : "";
   const std::string cfg = write(d / "tiny.json", R"({
     "biaxial": {"specimen": {"width": 0.12, "height": 0.12, "seed": 2},
                 "strain_rate": 4.0, "target_axial_strain": 0.02,
                 "output": {"vtk_frames": 2, "plots": false, "psd_strains": [0.0, 0.02]}},
-    "breakage": {"check_interval": 50}
+    "breakage": {"check_interval": 50)" + elements + R"(}
   })");
   const cli_result o = cli("biaxial " + cfg + " --out " + (d / "out").string());
   INFO(o.output);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "sanitizer.hpp"
 
 extern char** environ;
 
@@ -194,15 +195,27 @@ TEST_CASE("a full disk (/dev/full) ends the run with status 1 naming the file") 
 
 TEST_CASE("crush --resume: continued from its last checkpoint to the same curve, fragments and state hash") {
   const scratch_dir dir("cli_checkpoint");  // cli_runner.hpp
-  const fs::path config = source_root() / "tests" / "regression" / "crush_short.json";
+  fs::path config = source_root() / "tests" / "regression" / "crush_short.json";
+  // Checkpoints every 100 000 steps of the 270 318; the run ends, and is then resumed from its last
+  // checkpoint (step 200 000, after the splits near steps 7 700 and 74 600: ten fragments are
+  // restored) as if it had been killed after it: the rows written since are cut off and written
+  // again. Under the sanitizer (tests/sanitizer.hpp) the platen moves ten times faster with one
+  // linear element per edge: 16 122 steps and 7 splits, the last three after the checkpoint at step
+  // 15 000, so that case resumes before splits (the full case took 100 s of the sanitizer job).
+  std::string every = "100000";
+  if (sbfdem_test::sanitized) {
+    json c = json_of(config);
+    c["crush"]["platen_speed"] = 0.1;
+    c["breakage"]["discretisation"] = "uniform";
+    config = dir.path() / "fast.json";
+    std::ofstream(config) << c.dump();
+    every = "15000";
+  }
   const fs::path whole = dir.path() / "whole", stopped = dir.path() / "stopped";
   cli_result r = cli("crush " + q(config) + " --out " + q(whole) + " --quiet");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  // Checkpoints every 100 000 steps of the 155 471; the run ends, and is then resumed from its last
-  // checkpoint (before the last splits, near step 114 000) as if it had been killed after it: the
-  // rows written since are cut off and written again.
-  r = cli("crush " + q(config) + " --out " + q(stopped) + " --quiet --checkpoint-every 100000");
+  r = cli("crush " + q(config) + " --out " + q(stopped) + " --quiet --checkpoint-every " + every);
   REQUIRE(r.status == 0);
   REQUIRE(fs::exists(stopped / "checkpoint.sbfck"));
   r = cli("crush --resume " + q(stopped) + " --quiet");

@@ -44,9 +44,11 @@ std::string final_hash(const std::string& command, const fs::path& input, const 
 }  // namespace
 
 TEST_CASE("the example scenes end in their recorded state hashes") {
-  for (const auto& [scene, hash] : recorded().at("scenes").items()) {
+  for (const auto& item : recorded().at("scenes").items()) {
+    const std::string scene = item.key();  // not a structured binding: CAPTURE's lambda captures it
     CAPTURE(scene);
-    CHECK(final_hash("run", source_root / "examples" / "scenes" / (scene + ".json"), scene) == hash.get<std::string>());
+    CHECK(final_hash("run", source_root / "examples" / "scenes" / (scene + ".json"), scene) ==
+          item.value().get<std::string>());
   }
 }
 
@@ -58,7 +60,9 @@ TEST_CASE("a short biaxial test with breakage ends in its recorded state hash" *
         recorded().at("biaxial_short").get<std::string>());
 }
 
-TEST_CASE("a short single-grain crushing run ends in its recorded state hash") {
+// Skipped under the sanitizers too: 270 318 steps with the resolved S-element (1.5 s of CPU in
+// Release, about a minute there); the crushing code runs there in cli_crush and cli_checkpoint.
+TEST_CASE("a short single-grain crushing run ends in its recorded state hash" * doctest::skip(sbfdem_test::sanitized)) {
   CHECK(final_hash("crush", source_root / "tests" / "regression" / "crush_short.json", "crush") ==
         recorded().at("crush_short").get<std::string>());
 }

@@ -20,11 +20,13 @@
 namespace ex = sbfdem::experiments;
 
 namespace {
-// About 100 grains of 10-40 mm, sheared fast to 6 % (a few seconds).
+// About 100 grains of 10-40 mm, sheared fast to 6 % (a few seconds). Under the sanitizer
+// (tests/sanitizer.hpp) an 0.11 m square of about half the grains: the same code paths at half the
+// DEM work (the 0.16 m specimen took 170 s of the sanitizer job in this file).
 ex::biaxial_params small_test() {
   ex::biaxial_params p;
-  p.specimen.width = 0.16;
-  p.specimen.height = 0.16;
+  p.specimen.width = sbfdem_test::sanitized ? 0.11 : 0.16;
+  p.specimen.height = p.specimen.width;
   p.specimen.seed = 3;
   p.specimen.initial_porosity = 0;  // dense, with slow servo walls, as this test was tuned
   p.consolidation.max_wall_speed = 0.05;
@@ -87,7 +89,7 @@ TEST_CASE("small biaxial test with and without breakage") {
                     << peak_phi(broken) << " at " << 100 * rigid.peak_axial_strain << " and "
                     << 100 * broken.peak_axial_strain << " %; events " << broken.breakage_events << ", B_r "
                     << broken.hardin_br);
-  REQUIRE(broken.initial_grains >= 60);
+  REQUIRE(broken.initial_grains >= (sbfdem_test::sanitized ? 25 : 60));
   std::vector<const ex::biaxial_result*> runs{&broken};
   if (!sbfdem_test::sanitized) runs.push_back(&rigid);
   for (const ex::biaxial_result* r : runs) {
@@ -160,6 +162,7 @@ TEST_CASE("single-grain crushing: breaks, keeps area, and the load scales with t
   ex::breakage_settings b;
   b.random_strength = false;
   b.check_interval = 1;
+  if (sbfdem_test::sanitized) b.discretisation = sbfdem::breakage::grain_discretisation::rule::uniform;
   const ex::crush_result r1 = ex::run_crush<ex::breakable_biaxial_traits>(c, ex::make_breakage_model(b, c.size_cut));
   b.cohesion *= 2;
   b.tensile_strength *= 2;
@@ -181,6 +184,8 @@ TEST_CASE("single-grain crushing breaks at the load the criterion and the grain'
   ex::breakage_settings b;
   b.random_strength = false;
   b.check_interval = 1;
+  // Under the sanitizer one linear element per edge (its numbers are in the comment at the end).
+  if (sbfdem_test::sanitized) b.discretisation = sbfdem::breakage::grain_discretisation::rule::uniform;
   // The centre-stress factor: the same grain at rest between two platens that overlap it by the
   // same small depth (so the two forces balance and no d'Alembert load enters).
   const sbfdem::geometry::polygon grain = ex::crush_grain(c);

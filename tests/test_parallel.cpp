@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/strength.hpp"
@@ -94,6 +95,9 @@ run_result crush(std::size_t threads, int cols, int steps) {
   b::model_params mp = b::default_model_params();
   mp.guards.min_size = 0.004;
   mp.on_unstable_fragments = b::time_step_rule::reduce_time_step;
+  // Under the sanitizer one linear element per edge: the resolved S-elements (built for every grain
+  // checked) made this test 356 s there; threading, not the element layout, is what it checks.
+  if (sbfdem_test::sanitized) mp.discretisation = b::grain_discretisation::uniform();
   const b::tensile_at_centre<double> criterion{2e3, {cell, 3.0, true, 5}};
   sbfdem::basic_simulation<traits> sim(p, typename traits::breakage_model(criterion, {}, mp));
   if constexpr (std::is_same_v<Threads, par::openmp_threads>) sim.threads().threads = threads;

@@ -27,20 +27,23 @@ if(SBFDEM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SBFDEM_FUZZ=ON needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # The readers and the library's kernels (sbfdem_src.cpp, in the separate-compilation mode so that
-  # the reader translation units do not compile them again), all instrumented and compiled once, in
-  # parallel; assertions stay on (no NDEBUG), so a failed Eigen or libstdc++ check is a crash.
+  # The readers and the library's kernels, all instrumented (assertions stay on: no NDEBUG, so a
+  # failed Eigen or libstdc++ check is a crash). The kernels are the program's sbfdem_compiled
+  # itself, instrumented here for coverage as well: a build with the sanitizer flags everywhere and
+  # SBFDEM_FUZZ=ON (the sanitizer job of .ci/run) compiles them once for its tests and its fuzzers.
+  # Whatever links sbfdem_compiled then links the sanitizer runtimes.
   set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                  -D_GLIBCXX_ASSERTIONS -O1 -gline-tables-only)
-  add_library(sbfdem_fuzz_checks OBJECT ${SBFDEM_FUZZ_CHECKS} ${PROJECT_BINARY_DIR}/sbfdem_src.cpp)
-  target_link_libraries(sbfdem_fuzz_checks PUBLIC sbfdem::sbfdem nlohmann_json::nlohmann_json)
-  target_compile_definitions(sbfdem_fuzz_checks PUBLIC SBFDEM_SEPARATE_COMPILATION)
+  target_compile_options(sbfdem_compiled PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
+  target_link_options(sbfdem_compiled INTERFACE -fsanitize=address,undefined)
+  add_library(sbfdem_fuzz_checks OBJECT ${SBFDEM_FUZZ_CHECKS})
+  target_link_libraries(sbfdem_fuzz_checks PUBLIC sbfdem_compiled nlohmann_json::nlohmann_json)
   target_include_directories(sbfdem_fuzz_checks PRIVATE ${PROJECT_SOURCE_DIR}/examples/sbfdem)
   target_compile_options(sbfdem_fuzz_checks PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
   sbfdem_project_options(sbfdem_fuzz_checks)
   foreach(command IN ITEMS run element biaxial crush)
     add_executable(fuzz_${command} fuzz_target.cpp $<TARGET_OBJECTS:sbfdem_fuzz_checks>)
-    target_link_libraries(fuzz_${command} PRIVATE sbfdem::sbfdem nlohmann_json::nlohmann_json)
+    target_link_libraries(fuzz_${command} PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
     target_compile_definitions(fuzz_${command} PRIVATE SBFDEM_FUZZ_READER="${command}")
     target_compile_options(fuzz_${command} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
     target_link_options(fuzz_${command} PRIVATE -fsanitize=fuzzer,address,undefined)
