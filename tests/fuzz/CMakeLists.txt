@@ -29,12 +29,13 @@ if(SBFDEM_FUZZ)
   endif()
   # The readers and the library's kernels, all instrumented (assertions stay on: no NDEBUG, so a
   # failed Eigen or libstdc++ check is a crash). The kernels are the program's sbfdem_compiled
-  # itself, instrumented here for coverage as well: a build with the sanitizer flags everywhere and
-  # SBFDEM_FUZZ=ON (the sanitizer job of .ci/run) compiles them once for its tests and its fuzzers.
-  # Whatever links sbfdem_compiled then links the sanitizer runtimes.
+  # itself, instrumented here for edge coverage as well (not for libFuzzer's comparison tracing,
+  # a call at every comparison, which the tests linking it would pay too): a build with the
+  # sanitizer flags everywhere and SBFDEM_FUZZ=ON (the sanitizer job of .ci/run) compiles them
+  # once for its tests and its fuzzers. Whatever links sbfdem_compiled links the sanitizer runtimes.
   set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                  -D_GLIBCXX_ASSERTIONS -O1 -gline-tables-only)
-  target_compile_options(sbfdem_compiled PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
+  target_compile_options(sbfdem_compiled PRIVATE ${fuzz_flags} -fsanitize-coverage=inline-8bit-counters,pc-table)
   target_link_options(sbfdem_compiled INTERFACE -fsanitize=address,undefined)
   add_library(sbfdem_fuzz_checks OBJECT ${SBFDEM_FUZZ_CHECKS})
   target_link_libraries(sbfdem_fuzz_checks PUBLIC sbfdem_compiled nlohmann_json::nlohmann_json)
