@@ -147,6 +147,42 @@ TEST_CASE("default breakage discretisation: loads off the nodes against a refine
   }
 }
 
+// The breakage model's path (make_grain_stress_element, add_contact, stress_from_contacts: no mass
+// matrix, no K^+, O(contacts) per check) against the full element and the nodal loads
+// (add_point_load, add_dalembert_load, stress_from_loads), for contacts inside the grain on several
+// elements and a spinning grain.
+TEST_CASE("stress from contact sums equals the nodal-load path of the full element") {
+  const sbfdem::geometry::polygon pentagon({{0, 0}, {2, -0.2}, {2.6, 1.1}, {1.2, 2.0}, {-0.3, 1.2}});
+  const auto hexagon = sbfdem::testing::regular_polygon<double>(6, 1.0, pi / 2);
+  for (const sbfdem::geometry::polygon* poly : {&pentagon, &hexagon}) {
+    const b::grain_discretisation d = b::default_model_params().discretisation;
+    const s::material mat{30e9, 0.25, 2650, s::plane::strain};
+    const b::stress_element full = b::make_stress_element(b::make_grain_element(*poly, mat, d));
+    const b::stress_element lean = b::make_grain_stress_element(*poly, mat, d);
+    CHECK_FALSE(lean.element.has_mass_matrix());
+    CHECK(lean.mass == doctest::Approx(full.mass).epsilon(1e-14));
+    CHECK(lean.inertia == doctest::Approx(full.inertia).epsilon(1e-14));
+    const vec2 c = full.element.scaling_centre();
+    // Contacts just inside the boundary (in the overlap), at several places, not in equilibrium.
+    std::vector<std::pair<vec2, vec2>> contacts;
+    for (std::size_t i = 0; i < poly->size(); ++i) {
+      const vec2 p = poly->vertex(i) + (0.15 + 0.13 * double(i)) * (poly->vertex(i + 1) - poly->vertex(i));
+      contacts.push_back({0.98 * (p - c), vec2(std::cos(1.0 + double(i)), std::sin(2.0 * double(i)))});
+    }
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(full.element.dof_count());
+    b::contact_sums sums;
+    for (const auto& [p, force] : contacts) {
+      b::add_point_load(full.element.mesh(), p, force, f, 0);
+      b::add_contact(lean, p, force, sums, 0);
+    }
+    b::add_dalembert_load(full, 3.7, f);
+    const b::stress_pair ref = b::stress_from_loads(full, f), got = b::stress_from_contacts(lean, sums, 3.7);
+    // Measured: 3.0e-16 .. 2.4e-15.
+    CHECK(relative_error(got.centre, ref.centre) < 5e-15);
+    CHECK(relative_error(got.average, ref.average) < 5e-15);
+  }
+}
+
 TEST_CASE("average stress of contact loads on the boundary equals the Love formula of the contacts") {
   const sbfdem::geometry::polygon poly({{0, 0}, {2, -0.2}, {2.6, 1.1}, {1.2, 2.0}, {-0.3, 1.2}});
   const b::stress_element e = element_of(poly);

@@ -411,6 +411,41 @@ TEST_CASE("eigen and Schur strategies agree; identities and patch test on random
   }
 }
 
+// element_options::mass_matrix / flexibility = false (the breakage model's stress checks): M times
+// the four rigid fields from six columns of the Lyapunov solution, and the centre-stress map from
+// three solves, against the full M and K^+ of the same element; the full matrices are refused.
+TEST_CASE("an element built without M and K^+: the rigid inertia loads and the centre map of the full build") {
+  const geometry::polygon p = poly({{0, 0}, {2, -0.2}, {2.6, 1.1}, {1.2, 2.0}, {-0.3, 1.2}});
+  const material mat{3.0, 0.3, 1.5, plane::strain};
+  element_options lean;
+  lean.mass_matrix = false;
+  lean.flexibility = false;
+  for (const runtime_edges disc : {runtime_edges{1, 1}, runtime_edges{3, 2}, runtime_edges{5, 1}}) {
+    CAPTURE(disc.element_order);
+    const s_element full = make_element(p, mat, disc);
+    const s_element part = make_element(p, mat, disc, automatic_decomposition{}, std::nullopt, lean);
+    MatrixXd fields(full.dof_count(), 4);
+    for (std::size_t i = 0; i < full.relative_nodes().size(); ++i) {
+      const vec2& x = full.relative_nodes()[i];
+      fields.row(2 * i) << 1, 0, -x.y(), x.x();
+      fields.row(2 * i + 1) << 0, 1, x.x(), x.y();
+    }
+    // Measured: 2.9e-16 .. 3.4e-15 (inertia loads), 2.9e-16 .. 3.6e-16 (centre map), 2.4e-16 .. 2.9e-15
+    // (body and d'Alembert loads); K and the full path's inertia loads are the same bits.
+    CHECK(rel(part.rigid_inertia_loads(), full.mass() * fields) < 7e-15);
+    CHECK(rel(full.rigid_inertia_loads(), full.mass() * fields) == 0.0);
+    CHECK(rel(part.centre_stress_per_force(), full.centre_stress_per_force()) < 1e-15);
+    CHECK(rel(part.stiffness(), full.stiffness()) == 0.0);
+    CHECK(rel(part.body_load(vec2(0.3, -9.8)), full.body_load(vec2(0.3, -9.8))) < 6e-15);
+    const rigid_acceleration acc{vec2(0.4, -0.7), 1.3, 0.9};
+    CHECK(rel(inertia_load(part, acc), inertia_load(full, acc)) < 6e-15);
+    CHECK_FALSE(part.has_mass_matrix());
+    CHECK_THROWS_AS((void)part.mass(), invalid_parameter);
+    CHECK_THROWS_AS((void)part.flexibility(), invalid_parameter);
+    CHECK_THROWS_AS((void)part.critical_time_step(), invalid_parameter);
+  }
+}
+
 TEST_CASE("stress field: the volume integral of the recovered stress equals the Love formula of K u") {
   const geometry::polygon p = poly({vec2(0, 0), vec2(2, -0.3), vec2(2.6, 1.0), vec2(1.2, 2.0), vec2(-0.4, 1.1)});
   const s_element el = make_element(p, material{5.0, 0.3, 1.0, plane::stress}, runtime_edges{2, 2});

@@ -79,15 +79,26 @@ SBFDEM_KERNEL sbfem::s_element make_grain_element(const geometry::polygon& shape
                                                   const sbfem::element_options& opt = {});
 
 // An S-element with what a stress check needs from its mass matrix: the inertia loads of the four
-// rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r].
+// rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r],
+// and their centre and average stresses (for stress_from_contacts).
 struct stress_element {
   sbfem::s_element element;
   Eigen::Matrix<double, Eigen::Dynamic, 4> inertia_loads;
   double mass = 0;     // tx' M tx = rho A [kg/m]
   double inertia = 0;  // r⊥' M r⊥ = rho J [kg m^2/m]
+  Eigen::Matrix<double, 3, 4> centre_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();   // S M [tx ty r⊥ r]
+  Eigen::Matrix<double, 3, 4> average_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();  // Love of the same
 };
 
 SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);
+
+// The breakage model's stress element of a grain shape: make_grain_element without the full mass
+// matrix (the d'Alembert load needs only M times the rigid fields) and, unless `flexibility`
+// (a criterion that samples stresses away from the centre), without K^+: the same centre stress
+// for less than the full build (benchmarks/RESULTS.md, "Cost of the resolved S-element").
+SBFDEM_KERNEL stress_element make_grain_stress_element(const geometry::polygon& shape, const sbfem::material& mat,
+                                                       const grain_discretisation& d, sbfem::element_options opt = {},
+                                                       bool flexibility = false);
 
 // Adds the consistent nodal forces of a point force `f` acting at `p` (body frame, relative to the
 // scaling centre) to `loads`. Unlike sbfem::add_point_force (a point on the boundary), `p` may lie
@@ -113,6 +124,27 @@ struct stress_pair {
 // (sbfem::love_stress, docs/method.md §1). Equal to sbfem::quasi_static_solve for self-equilibrated
 // loads, without its displacement solve.
 SBFDEM_KERNEL stress_pair stress_from_loads(const stress_element& s, const Eigen::VectorXd& loads);
+
+// The running sums of a grain's contact forces (body frame, relative to the scaling centre) for
+// stress_from_contacts: sum of S N_i(s) F (S the centre map), of x_b (x) F (x_b = sum N_i x_i, the
+// force's place on the boundary; Love), the net force and the net moment about the centre.
+struct contact_sums {
+  voigt3<double> centre = voigt3<double>::Zero();
+  voigt3<double> love = voigt3<double>::Zero();
+  vec2 force = vec2::Zero();
+  double moment = 0;
+};
+
+// Adds the force `f` at `p` (placed on the boundary as add_point_load does) to `sums`: O(order)
+// after the element is found, instead of touching all 2n nodal loads.
+SBFDEM_KERNEL void add_contact(const stress_element& s, const vec2& p, const vec2& f, contact_sums& sums,
+                               std::size_t grain);
+
+// Centre and average stress of the summed contacts plus their d'Alembert load: the same as
+// add_point_load for each contact, add_dalembert_load and stress_from_loads (linear in the loads),
+// in O(1) from centre_per_acceleration and average_per_acceleration.
+SBFDEM_KERNEL stress_pair stress_from_contacts(const stress_element& s, const contact_sums& sums,
+                                               double angular_velocity);
 
 // A Voigt stress given in a frame rotated by the rotation matrix `r`, expressed in the fixed
 // frame: R sigma R'.

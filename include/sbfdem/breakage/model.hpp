@@ -279,7 +279,7 @@ class stress_breakage {
     sbfem::element_options opt;
     opt.label = label;
     try {
-      return make_stress_element(make_grain_element(g.body_shape, m, params_.discretisation, opt));
+      return make_grain_stress_element(g.body_shape, m, params_.discretisation, opt, wants_stress_samples_v<Criterion>);
     } catch (const numerical_error&) {
       return std::nullopt;
     }

@@ -1,7 +1,8 @@
 #pragma once
 // Decomposition strategies for the Z matrix of an S-element: the invariant subspace of the
-// eigenvalues with positive real part, either from eigenvectors (Eigen::EigenSolver) or from an
-// ordered real Schur form (no eigenvectors; robust for repeated eigenvalues, Song CMAME 2004).
+// eigenvalues with positive real part, from one real Schur form, either by eigenvectors (back
+// substitution, for the wanted eigenvalues only) or by reordering it (no eigenvectors; robust for
+// repeated eigenvalues, Song CMAME 2004).
 // The strategies are tags; their kernels are in impl/decomposition.ipp, compiled with the element.
 
 namespace sbfdem::sbfem {

@@ -34,6 +34,13 @@ struct element_options {
   // Refuse (numerical_error) when the conditioning measure of the used basis exceeds this.
   double max_condition = 1e13;
   std::string_view label = "S-element";
+  // The full mass matrix (mass(), critical_time_step()). Without it the build computes only M times
+  // the four rigid fields (rigid_inertia_loads(): all that the d'Alembert and body loads need), from
+  // six columns of the Lyapunov solution instead of all 2n (docs/method.md §1.6).
+  bool mass_matrix = true;
+  // The full pseudo-inverse K^+ (flexibility(): displacements, sampled stresses). Without it only
+  // the 3 x 2n centre-stress map D eps_c K^+ is computed, from three solves instead of 2n.
+  bool flexibility = true;
 };
 
 namespace detail {
@@ -84,7 +91,15 @@ class s_element {
   // sorted by descending real part: ..., 1 (x4), 0 (x2).
   const Eigen::VectorXcd& eigenvalues() const noexcept { return eigenvalues_; }
   const Eigen::MatrixXd& stiffness() const noexcept { return k_; }
-  const Eigen::MatrixXd& mass() const noexcept { return m_; }
+  // Throws invalid_parameter when the element was built without it (element_options::mass_matrix).
+  const Eigen::MatrixXd& mass() const {
+    if (!has_mass_matrix()) throw invalid_parameter(label_ + ": built without its mass matrix (element_options)");
+    return m_;
+  }
+  bool has_mass_matrix() const noexcept { return m_.size() > 0 || dof_count() == 0; }
+  // M [tx ty r_perp r] (2n x 4): the inertia loads of unit rigid accelerations, translations x and y,
+  // angular acceleration about the centre (r_perp = e_z x r) and the centripetal field (r).
+  const Eigen::Matrix<double, Eigen::Dynamic, 4>& rigid_inertia_loads() const noexcept { return rigid_inertia_; }
   // Which decomposition was used, and the 1-norm condition number of the column-normalised
   // displacement-mode basis it produced (a large value means untrustworthy K and M).
   strategy strategy_used() const noexcept { return strategy_; }
@@ -99,8 +114,13 @@ class s_element {
   const Eigen::Matrix<double, 3, Eigen::Dynamic>& centre_stress_per_force() const noexcept {
     return centre_stress_force_;
   }
-  // Pseudo-inverse of K (rigid modes removed): u = K^+ f is orthogonal to the rigid modes.
-  const Eigen::MatrixXd& flexibility() const noexcept { return k_plus_; }
+  // Pseudo-inverse of K (rigid modes removed): u = K^+ f is orthogonal to the rigid modes. Throws
+  // invalid_parameter when the element was built without it (element_options::flexibility).
+  const Eigen::MatrixXd& flexibility() const {
+    if (k_plus_.size() == 0 && dof_count() > 0)
+      throw invalid_parameter(label_ + ": built without its flexibility K^+ (element_options)");
+    return k_plus_;
+  }
   // Orthonormal basis of the three rigid modes (translations x, y; rotation about the centre).
   const Eigen::Matrix<double, Eigen::Dynamic, 3>& rigid_modes() const noexcept { return rigid_; }
 
@@ -138,8 +158,13 @@ class s_element {
   SBFDEM_KERNEL void separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& c,
                                     const Eigen::VectorXd& p);
 
-  // K^+ = (K + a R R')^-1 - R R'/a for the orthonormal rigid modes R, and the centre-stress map.
-  SBFDEM_KERNEL void make_flexibility();
+  // K^+ = (K + a R R')^-1 - R R'/a for the orthonormal rigid modes R (when `full`), and the
+  // centre-stress map D eps_c K^+.
+  SBFDEM_KERNEL void make_flexibility(bool full);
+
+  // M, or only M [tx ty r_perp r] (docs/method.md §1.6), from the Lyapunov equation of the basis.
+  SBFDEM_KERNEL void make_mass(const detail::modal_basis& b, const Eigen::MatrixXd& wu, const Eigen::MatrixXd& wu_inv,
+                               const Eigen::MatrixXd& m0_scaled, const Eigen::VectorXd& pinv, bool full);
 
   vec2 centre_ = vec2::Zero();
   boundary_mesh mesh_;
@@ -152,6 +177,8 @@ class s_element {
   double conditioning_ = 0.0, gap_ = 0.0;
   Eigen::Matrix<double, 3, Eigen::Dynamic> centre_strain_, centre_stress_force_;
   Eigen::Matrix<double, Eigen::Dynamic, 3> rigid_;
+  Eigen::Matrix<double, Eigen::Dynamic, 4> rigid_inertia_;
+  std::string label_;
   Eigen::MatrixXd phi_r_, t_r_, c_r_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> exact_coefficients_;
   std::vector<int> higher_blocks_;

@@ -75,43 +75,95 @@ SBFDEM_KERNEL_DEF sbfem::s_element make_grain_element(const geometry::polygon& s
 
 SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
   const Eigen::Index n = element.dof_count();
-  Eigen::Matrix<double, Eigen::Dynamic, 4> fields(n, 4);
+  Eigen::VectorXd tx = Eigen::VectorXd::Zero(n), r_perp(n);
   for (Eigen::Index i = 0; i < n / 2; ++i) {
     const vec2& x = element.relative_nodes()[static_cast<std::size_t>(i)];
-    fields.row(2 * i) << 1, 0, -x.y(), x.x();
-    fields.row(2 * i + 1) << 0, 1, x.x(), x.y();
+    tx(2 * i) = 1;
+    r_perp.segment<2>(2 * i) << -x.y(), x.x();
   }
   stress_element s{std::move(element), {}, 0, 0};
-  s.inertia_loads = s.element.mass() * fields;
-  s.mass = fields.col(0).dot(s.inertia_loads.col(0));
-  s.inertia = fields.col(2).dot(s.inertia_loads.col(2));
+  s.inertia_loads = s.element.rigid_inertia_loads();
+  s.mass = tx.dot(s.inertia_loads.col(0));
+  s.inertia = r_perp.dot(s.inertia_loads.col(2));
+  s.centre_per_acceleration = s.element.centre_stress_per_force() * s.inertia_loads;
+  for (Eigen::Index k = 0; k < 4; ++k) {
+    s.average_per_acceleration.col(k) = sbfem::love_stress(s.element, Eigen::VectorXd(s.inertia_loads.col(k)));
+  }
   return s;
 }
 
-SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
-                                      Eigen::VectorXd& loads, std::size_t grain) {
+SBFDEM_KERNEL_DEF stress_element make_grain_stress_element(const geometry::polygon& shape, const sbfem::material& mat,
+                                                           const grain_discretisation& d, sbfem::element_options opt,
+                                                           bool flexibility) {
+  opt.mass_matrix = false;
+  opt.flexibility = flexibility;
+  return make_stress_element(make_grain_element(shape, mat, d, opt));
+}
+
+namespace detail {
+// Where a force at p (body frame) acts on the boundary: the element whose sector holds p and the
+// parameter t in [0, 1] of p / xi(p) along it (docs/method.md §1).
+struct boundary_place {
+  int element = 0;
+  double t = 0;
+};
+
+SBFDEM_KERNEL boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const vec2& p, std::size_t grain) {
   const int order = mesh.shape.order();
   for (int e = 0; e < mesh.element_count(); ++e) {
-    const int ia = mesh.node(e, 0), ib = mesh.node(e, order);
-    const vec2& a = mesh.nodes[static_cast<std::size_t>(ia)];
-    const vec2& b = mesh.nodes[static_cast<std::size_t>(ib)];
+    const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(e, 0))];
+    const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(e, order))];
     if (cross<double>(a, p) < 0 || cross<double>(p, b) < 0) continue;
     const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
-    const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
-    if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
-      loads.segment<2>(2 * ia) += (1 - t) * f;
-      loads.segment<2>(2 * ib) += t * f;
-      return;
-    }
-    double n[sbfem::max_element_order + 1];
-    mesh.shape.values(2 * t - 1, n);
-    for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n[j] * f;
-    return;
+    return {e, (p / xi - a).dot(b - a) / (b - a).squaredNorm()};
   }
   throw numerical_error("grain " + std::to_string(grain) +
                         ": a contact point lies at the scaling centre or outside every sector; "
                         "it cannot be placed on the S-element boundary");
+}
+}  // namespace detail
+
+SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
+                                      Eigen::VectorXd& loads, std::size_t grain) {
+  const int order = mesh.shape.order();
+  const detail::boundary_place at = detail::place_on_boundary(mesh, p, grain);
+  const double t = at.t;
+  if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
+    loads.segment<2>(2 * mesh.node(at.element, 0)) += (1 - t) * f;
+    loads.segment<2>(2 * mesh.node(at.element, 1)) += t * f;
+    return;
+  }
+  double n[sbfem::max_element_order + 1];
+  mesh.shape.values(2 * t - 1, n);
+  for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(at.element, j)) += n[j] * f;
+}
+
+SBFDEM_KERNEL_DEF void add_contact(const stress_element& s, const vec2& p, const vec2& f, contact_sums& sums,
+                                   std::size_t grain) {
+  const sbfem::boundary_mesh& mesh = s.element.mesh();
+  const int order = mesh.shape.order();
+  const detail::boundary_place at = detail::place_on_boundary(mesh, p, grain);
+  double n[sbfem::max_element_order + 1] = {1 - at.t, at.t};
+  if (order > 1) mesh.shape.values(2 * at.t - 1, n);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic>& map = s.element.centre_stress_per_force();
+  vec2 xb = vec2::Zero();
+  for (int j = 0; j <= order; ++j) {
+    const int k = mesh.node(at.element, j);
+    sums.centre += n[j] * (map.col(2 * k) * f.x() + map.col(2 * k + 1) * f.y());
+    xb += n[j] * mesh.nodes[static_cast<std::size_t>(k)];
+  }
+  sums.love += voigt3<double>(xb.x() * f.x(), xb.y() * f.y(), 0.5 * (xb.x() * f.y() + xb.y() * f.x()));
+  sums.force += f;
+  sums.moment += cross<double>(xb, f);
+}
+
+SBFDEM_KERNEL_DEF stress_pair stress_from_contacts(const stress_element& s, const contact_sums& sums,
+                                                   double angular_velocity) {
+  const Eigen::Vector4d acc(sums.force.x() / s.mass, sums.force.y() / s.mass, sums.moment / s.inertia,
+                            -angular_velocity * angular_velocity);
+  return {sums.centre - s.centre_per_acceleration * acc,
+          sums.love / s.element.area() - s.average_per_acceleration * acc};
 }
 
 SBFDEM_KERNEL_DEF void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {

@@ -41,36 +41,6 @@ SBFDEM_KERNEL void check_wanted_count(int found, int expected, const char* route
   }
 }
 
-// Eigenvectors of the wanted eigenvalues as a real basis: [Re v, Im v] for a complex pair, with
-// the block [[a, b], [-b, a]] for lambda = a + ib.
-SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eigen_decomposition) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(a, true);
-  if (es.info() != Eigen::Success) throw numerical_error("S-element: EigenSolver did not converge");
-  const Eigen::VectorXcd& lam = es.eigenvalues();
-  const Eigen::MatrixXcd& v = es.eigenvectors();
-  int found = 0;
-  for (Eigen::Index i = 0; i < lam.size(); ++i) found += lam(i).real() > wanted_threshold ? 1 : 0;
-  check_wanted_count(found, r, "eigen");
-  invariant_subspace s{Eigen::MatrixXd(a.rows(), r), Eigen::MatrixXd::Zero(r, r), {}};
-  int c = 0;
-  for (Eigen::Index i = 0; i < lam.size(); ++i) {
-    if (!(lam(i).real() > wanted_threshold) || lam(i).imag() < 0.0) continue;
-    const int size = lam(i).imag() > 0.0 ? 2 : 1;
-    const double scale = 1.0 / v.col(i).norm();
-    s.basis.col(c) = scale * v.col(i).real();
-    s.t(c, c) = lam(i).real();
-    if (size == 2) {
-      s.basis.col(c + 1) = scale * v.col(i).imag();
-      s.t(c + 1, c + 1) = lam(i).real();
-      s.t(c, c + 1) = lam(i).imag();
-      s.t(c + 1, c) = -lam(i).imag();
-    }
-    s.blocks.push_back(size);
-    c += size;
-  }
-  return s;
-}
-
 // Small blocks (at most 2 x 2) and their Kronecker systems, without heap allocation.
 using small_block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
 
@@ -130,23 +100,127 @@ SBFDEM_KERNEL void swap_blocks(Eigen::MatrixXd& t, Eigen::MatrixXd& u, Eigen::In
   t.block(off + q, off, p, q).setZero();
 }
 
+// The real Schur form a = u t u' (Eigen::RealSchur) with the sizes (1 or 2) of t's diagonal
+// blocks: computed once and shared by both routes (the automatic strategy falls back from the
+// eigenvectors to the ordered Schur form without a second decomposition).
+struct schur_form {
+  Eigen::MatrixXd t, u;
+  std::vector<int> sizes;
+};
+
+SBFDEM_KERNEL schur_form real_schur(const Eigen::MatrixXd& a) {
+  const Eigen::RealSchur<Eigen::MatrixXd> rs(a, true);
+  if (rs.info() != Eigen::Success) throw numerical_error("S-element: RealSchur did not converge");
+  schur_form f{rs.matrixT(), rs.matrixU(), {}};
+  const Eigen::Index m = f.t.rows();
+  for (Eigen::Index k = 0; k < m;) {
+    const int size = (k + 1 < m && f.t(k + 1, k) != 0.0) ? 2 : 1;
+    f.sizes.push_back(size);
+    k += size;
+  }
+  return f;
+}
+
 SBFDEM_KERNEL double block_real_part(const Eigen::MatrixXd& t, Eigen::Index off, int size) {
   return size == 1 ? t(off, off) : 0.5 * (t(off, off) + t(off + 1, off + 1));
 }
 
-// Real Schur form a = u t u', reordered so the wanted eigenvalues lead; the basis is the leading
-// r Schur vectors (Song CMAME 2004; the ordering as LAPACK dtrsen).
-SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition) {
-  const Eigen::RealSchur<Eigen::MatrixXd> rs(a, true);
-  if (rs.info() != Eigen::Success) throw numerical_error("S-element: RealSchur did not converge");
-  Eigen::MatrixXd t = rs.matrixT(), u = rs.matrixU();
-  const Eigen::Index m = t.rows();
-  std::vector<int> sizes;
-  for (Eigen::Index k = 0; k < m;) {
-    const int size = (k + 1 < m && t(k + 1, k) != 0.0) ? 2 : 1;
-    sizes.push_back(size);
-    k += size;
+// Solves (t_bb - mu I) y = rhs for a diagonal block b (size 1 or 2) of t at `off` and a complex mu,
+// perturbing a (near-)singular pivot to `small` as LAPACK dtrevc does.
+SBFDEM_KERNEL void solve_shifted_block(const Eigen::MatrixXd& t, Eigen::Index off, int size, std::complex<double> mu,
+                                       double small, std::complex<double>* y) {
+  const auto guard = [small](std::complex<double> d) { return std::abs(d) < small ? std::complex<double>(small) : d; };
+  if (size == 1) {
+    y[0] /= guard(t(off, off) - mu);
+    return;
   }
+  const std::complex<double> a = t(off, off) - mu, b = t(off, off + 1), c = t(off + 1, off),
+                             d = t(off + 1, off + 1) - mu;
+  const std::complex<double> det = guard(a * d - b * c), y0 = y[0];
+  y[0] = (d * y0 - b * y[1]) / det;
+  y[1] = (a * y[1] - c * y0) / det;
+}
+
+// Eigenvectors of the wanted eigenvalues (Re > 1/2) from the Schur form, by back substitution in t
+// (as LAPACK dtrevc, with its pivot perturbation and overflow scaling) for those only, mapped by
+// u: a real basis [Re v, Im v] for a complex pair, with the block [[a, b], [-b, a]] for
+// lambda = a + ib. Nearly repeated eigenvalues give a nearly singular basis, which the element
+// measures (conditioning) and the automatic strategy answers with the ordered Schur form.
+SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, eigen_decomposition) {
+  const Eigen::MatrixXd& t = f.t;
+  const Eigen::Index m = t.rows();
+  const double small =
+      std::max(std::numeric_limits<double>::epsilon() * t.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  std::vector<Eigen::Index> offs;
+  int found = 0;
+  Eigen::Index o = 0;
+  for (const int size : f.sizes) {
+    offs.push_back(o);
+    found += block_real_part(t, o, size) > wanted_threshold ? size : 0;
+    o += size;
+  }
+  check_wanted_count(found, r, "eigen");
+  invariant_subspace s{Eigen::MatrixXd(m, r), Eigen::MatrixXd::Zero(r, r), {}};
+  Eigen::VectorXcd x(m);
+  Eigen::VectorXd xr(m), xi(m);
+  int c = 0;
+  for (std::size_t b = 0; b < f.sizes.size(); ++b) {
+    const Eigen::Index k = offs[b], size = f.sizes[b];
+    if (!(block_real_part(t, k, size) > wanted_threshold)) continue;
+    std::complex<double> mu = t(k, k);
+    Eigen::Index len = k + 1;
+    x.head(len).setZero();
+    x(k) = 1.0;
+    if (size == 2) {  // (t_kk - mu) x_k + t_k,k+1 x_k+1 = 0 for mu = a + ib, b > 0
+      const double a = 0.5 * (t(k, k) + t(k + 1, k + 1)), h = 0.5 * (t(k, k) - t(k + 1, k + 1));
+      mu = std::complex<double>(a, std::sqrt(std::max(0.0, -(h * h + t(k, k + 1) * t(k + 1, k)))));
+      len = k + 2;
+      x(k) = t(k, k + 1);
+      x(k + 1) = mu - t(k, k);
+    }
+    for (std::size_t bb = b; bb-- > 0;) {  // the blocks above, bottom-up
+      const Eigen::Index ob = offs[bb], z = f.sizes[bb], tail = len - ob - z;
+      xr.head(tail) = x.segment(ob + z, tail).real();
+      xi.head(tail) = x.segment(ob + z, tail).imag();
+      Eigen::Vector2d rr = Eigen::Vector2d::Zero(), ri = Eigen::Vector2d::Zero();
+      rr.head(z) = -t.block(ob, ob + z, z, tail) * xr.head(tail);
+      ri.head(z) = -t.block(ob, ob + z, z, tail) * xi.head(tail);
+      std::complex<double> y[2] = {{rr(0), ri(0)}, {rr(1), ri(1)}};
+      solve_shifted_block(t, ob, static_cast<int>(z), mu, small, y);
+      x(ob) = y[0];
+      if (z == 2) x(ob + 1) = y[1];
+      const double big = std::max(std::abs(y[0]), std::abs(y[1]));
+      if (big > 1e100) x.head(len) /= big;  // overflow control
+    }
+    xr.head(len) = x.head(len).real();
+    xi.head(len) = x.head(len).imag();
+    s.basis.col(c) = f.u.leftCols(len) * xr.head(len);
+    s.t(c, c) = mu.real();
+    if (size == 2) {
+      s.basis.col(c + 1) = f.u.leftCols(len) * xi.head(len);
+      s.t(c + 1, c + 1) = mu.real();
+      s.t(c, c + 1) = mu.imag();
+      s.t(c + 1, c) = -mu.imag();
+    }
+    s.basis.middleCols(c, size) /= s.basis.middleCols(c, size).norm();
+    s.blocks.push_back(static_cast<int>(size));
+    c += static_cast<int>(size);
+  }
+  return s;
+}
+
+// The same from the matrix (Eigen::RealSchur first).
+SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, eigen_decomposition e) {
+  return positive_subspace(real_schur(a), r, e);
+}
+
+// The Schur form reordered so the wanted eigenvalues lead; the basis is the leading r Schur
+// vectors (Song CMAME 2004; the ordering as LAPACK dtrsen).
+SBFDEM_KERNEL invariant_subspace positive_subspace(schur_form f, int r, schur_decomposition) {
+  Eigen::MatrixXd& t = f.t;
+  Eigen::MatrixXd& u = f.u;
+  std::vector<int>& sizes = f.sizes;
+  const Eigen::Index m = t.rows();
   // Bubble each wanted block up past the unwanted ones before it.
   std::vector<char> wanted;
   Eigen::Index off = 0;
@@ -176,19 +250,26 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int
   return s;
 }
 
+// The same from the matrix (Eigen::RealSchur first).
+SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition s) {
+  return positive_subspace(real_schur(a), r, s);
+}
+
 // Solves a' x + x a = b for quasi-upper-triangular a with the given diagonal blocks
-// (Bartels-Stewart; the mass equation of Song 2018, ch. 3, in a non-modal basis).
+// (Bartels-Stewart; the mass equation of Song 2018, ch. 3, in a non-modal basis). With b of
+// c < n columns (c at a block boundary), the c leading columns of x: column block j needs only the
+// columns before it.
 SBFDEM_KERNEL Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& a, const std::vector<int>& blocks,
                                              const Eigen::MatrixXd& b) {
-  const Eigen::Index n = a.rows();
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, n);
+  const Eigen::Index n = a.rows(), c = b.cols();
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, c);
   std::vector<Eigen::Index> offs;
   Eigen::Index o = 0;
   for (const int s : blocks) {
     offs.push_back(o);
     o += s;
   }
-  for (std::size_t j = 0; j < blocks.size(); ++j) {
+  for (std::size_t j = 0; j < blocks.size() && offs[j] < c; ++j) {
     const Eigen::Index oj = offs[j], sj = blocks[j];
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const Eigen::Index oi = offs[i], si = blocks[i];

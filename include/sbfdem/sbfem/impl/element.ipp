@@ -71,35 +71,53 @@ SBFDEM_KERNEL Eigen::Matrix<double, Eigen::Dynamic, 6> known_modes(const boundar
   return e;
 }
 
-// Everything after the decomposition: W = [E, Q2 Y], T = [[D, T12], [0, T22]] with Z W = W T.
+// Everything after the decomposition: W = [E, Q3 Y], T = [[D, T12], [0, T22]] with Z W = W T.
 struct modal_basis {
   Eigen::MatrixXd w, t;
   std::vector<int> blocks;
-  double zt21 = 0.0;  // |Q2' Z Q1| / |Z|: how exactly the known modes are invariant
+  double zt21 = 0.0;  // |Q2' Z Q1, Q3' Z Q1, Q2' Z Q3| / |Z|: how exactly the known modes are invariant
 };
 
-template <class Strategy>
-modal_basis decompose(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dynamic, 6>& e, const Strategy& s) {
-  const Eigen::Index n4 = zm.z.rows(), m = n4 - 6, r = n4 / 2 - 6;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(e);
-  Eigen::MatrixXd zt = zm.z;  // Q' Z Q with the six Householder reflectors of Q = [Q1, Q2]
-  zt.applyOnTheLeft(qr.householderQ().transpose());
-  zt.applyOnTheRight(qr.householderQ());
-  const Eigen::Matrix<double, 6, 6> r1 = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
-  modal_basis b{Eigen::MatrixXd(n4, n4 / 2),
-                Eigen::MatrixXd::Zero(n4 / 2, n4 / 2),
-                {1, 1, 1, 1, 1, 1},
-                zt.bottomLeftCorner(m, 6).norm() / zm.z.norm()};
-  const invariant_subspace sub =
-      r > 0 ? positive_subspace(zt.bottomRightCorner(m, m), static_cast<int>(r), s) : invariant_subspace{};
+// Z is Hamiltonian (J Z symmetric, J = [[0, I], [-I, 0]]), so J e is a left eigenvector for -lambda
+// of every right eigenvector e for lambda: the six known modes E also give the left invariant
+// subspace J E of the unwanted 0 (x2) and -1 (x4), orthogonal to E (the modes are isotropic,
+// u_i' q_j = q_i' u_j). With Q = [Q1, Q2, Q3] from the QR of [E, J E], Q' Z Q has zero blocks
+// Q2' Z Q1, Q3' Z Q1 and Q2' Z Q3, and only the (2n - 12) x (2n - 12) block Q3' Z Q3 is decomposed.
+struct deflated_z {
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr;  // of [E, J E]
+  Eigen::MatrixXd zt;                        // Q' Z Q
+  double leak = 0.0;                         // |Q2' Z Q1, Q3' Z Q1, Q2' Z Q3| / |Z|
+  Eigen::Index size() const noexcept { return zt.rows() - 12; }
+  Eigen::Ref<const Eigen::MatrixXd> block() const { return zt.bottomRightCorner(size(), size()); }
+};
+
+SBFDEM_KERNEL deflated_z deflate_known_modes(const z_matrix& zm, const Eigen::Matrix<double, Eigen::Dynamic, 6>& e) {
+  const Eigen::Index n4 = zm.z.rows(), n = n4 / 2;
+  Eigen::Matrix<double, Eigen::Dynamic, 12> ej(n4, 12);
+  ej.leftCols<6>() = e;
+  ej.topRightCorner(n, 6) = e.bottomRows(n);  // J e = [q; -u]
+  ej.bottomRightCorner(n, 6) = -e.topRows(n);
+  deflated_z d{Eigen::HouseholderQR<Eigen::MatrixXd>(ej), zm.z, 0.0};
+  d.zt.applyOnTheLeft(d.qr.householderQ().transpose());
+  d.zt.applyOnTheRight(d.qr.householderQ());
+  d.leak = std::hypot(d.zt.bottomLeftCorner(n4 - 6, 6).norm(), d.zt.block(6, 12, 6, n4 - 12).norm()) / zm.z.norm();
+  return d;
+}
+
+// W = [E, Q3 Y] and T for the invariant subspace Y of the deflated block (positive_subspace).
+SBFDEM_KERNEL modal_basis basis_of(const deflated_z& d, const Eigen::Matrix<double, Eigen::Dynamic, 6>& e,
+                                   const invariant_subspace& sub) {
+  const Eigen::Index n = d.zt.rows() / 2, m = d.size(), r = n - 6;
+  const Eigen::Matrix<double, 6, 6> r1 = d.qr.matrixQR().topLeftCorner<6, 6>().triangularView<Eigen::Upper>();
+  modal_basis b{Eigen::MatrixXd(2 * n, n), Eigen::MatrixXd::Zero(n, n), {1, 1, 1, 1, 1, 1}, d.leak};
   b.w.leftCols<6>() = e;
   b.t.diagonal().segment<4>(2).setOnes();
   if (r > 0) {  // a 3-node (triangle) element has only the six known modes
-    b.w.rightCols(r).topRows<6>().setZero();
+    b.w.rightCols(r).topRows<12>().setZero();
     b.w.rightCols(r).bottomRows(m) = sub.basis;
-    b.w.rightCols(r).applyOnTheLeft(qr.householderQ());  // Q2 Y
+    b.w.rightCols(r).applyOnTheLeft(d.qr.householderQ());  // Q3 Y
     b.t.topRightCorner(6, r) =
-        r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(zt.topRightCorner(6, m) * sub.basis));
+        r1.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd(d.zt.topRightCorner(6, m) * sub.basis));
     b.t.bottomRightCorner(r, r) = sub.t;
   }
   b.blocks.insert(b.blocks.end(), sub.blocks.begin(), sub.blocks.end());
@@ -155,19 +173,26 @@ SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const m
   const coefficient_matrices c = coefficients(el.mesh_, el.d_, mat.density);
   const z_matrix zm = build_z(c);
   const Eigen::Matrix<double, Eigen::Dynamic, 6> e = known_modes(el.mesh_, zm);
+  const deflated_z d = deflate_known_modes(zm, e);
+  const int r = el.dof_count() - 6;
+  const schur_form f = r > 0 ? real_schur(d.block()) : schur_form{};  // shared by both routes
+  const auto basis = [&](strategy s) {
+    if (r == 0) return basis_of(d, e, invariant_subspace{});
+    return basis_of(d, e,
+                    s == strategy::eigen ? positive_subspace(f, r, eigen_decomposition{})
+                                         : positive_subspace(f, r, schur_decomposition{}));
+  };
   if (requested == requested_strategy::automatic) {
     try {
       el.strategy_ = strategy::eigen;
-      el.assemble(decompose(zm, e, eigen_decomposition{}), zm, c.m0, opt);
+      el.assemble(basis(strategy::eigen), zm, c.m0, opt);
       if (el.conditioning_ <= max_condition) return el;
     } catch (const numerical_error&) {}
     el.strategy_ = strategy::schur;
-    el.assemble(decompose(zm, e, schur_decomposition{}), zm, c.m0, opt);
+    el.assemble(basis(strategy::schur), zm, c.m0, opt);
   } else {
     el.strategy_ = requested == requested_strategy::eigen ? strategy::eigen : strategy::schur;
-    el.assemble(el.strategy_ == strategy::eigen ? decompose(zm, e, eigen_decomposition{})
-                                                : decompose(zm, e, schur_decomposition{}),
-                zm, c.m0, opt);
+    el.assemble(basis(el.strategy_), zm, c.m0, opt);
   }
   return el;
 }
@@ -176,7 +201,8 @@ SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const m
 
 SBFDEM_KERNEL_DEF double s_element::critical_time_step() const {
   if (material_.density == 0.0) return std::numeric_limits<double>::infinity();
-  const Eigen::MatrixXd ks = 0.5 * (k_ + k_.transpose()), ms = 0.5 * (m_ + m_.transpose());
+  const Eigen::MatrixXd& m = mass();
+  const Eigen::MatrixXd ks = 0.5 * (k_ + k_.transpose()), ms = 0.5 * (m + m.transpose());
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(ks, ms, Eigen::EigenvaluesOnly);
   if (ges.info() != Eigen::Success) {
     throw numerical_error("S-element: the mass matrix is not positive definite");
@@ -185,6 +211,7 @@ SBFDEM_KERNEL_DEF double s_element::critical_time_step() const {
 }
 
 SBFDEM_KERNEL_DEF Eigen::VectorXd s_element::body_load(const vec2& g) const {
+  if (!has_mass_matrix()) return rigid_inertia_.leftCols<2>() * g;  // M [tx ty] g
   Eigen::VectorXd a(dof_count());
   for (Eigen::Index i = 0; i < a.size() / 2; ++i) a.segment<2>(2 * i) = g;
   return m_ * a;  // docs/method.md §1: body loads as M times the translation mode
@@ -206,16 +233,40 @@ SBFDEM_KERNEL_DEF void s_element::assemble(const detail::modal_basis& b, const d
   const Eigen::VectorXd pinv = zm.p.cwiseInverse();
   // K = Phi_q Phi_u^-1, undoing the preconditioning (docs/method.md §1, step 5)
   k_ = pinv.asDiagonal() * (b.w.bottomRows(n) * wu_inv) * pinv.asDiagonal();
-  // Wu' M Wu = X with (T+I)' X + X (T+I) = Wu' M0 Wu (Song 2018, ch. 3, in a non-modal basis)
-  const Eigen::MatrixXd a = b.t + Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd x =
-      detail::solve_lyapunov(a, b.blocks, wu.transpose() * (zm.p.asDiagonal() * m0 * zm.p.asDiagonal()) * wu);
-  m_ = pinv.asDiagonal() * (wu_inv.transpose() * x * wu_inv) * pinv.asDiagonal();
+  make_mass(b, wu, wu_inv, zm.p.asDiagonal() * m0 * zm.p.asDiagonal(), pinv, opt.mass_matrix);
   eigenvalues_ = detail::collect_eigenvalues(b);
   gap_ = r > 0 ? eigenvalues_(r - 1).real() : std::numeric_limits<double>::infinity();
   higher_blocks_.assign(b.blocks.begin() + 6, b.blocks.end());
   separate_modes(b, wu, wu_inv * pinv.asDiagonal(), zm.p);
-  make_flexibility();
+  make_flexibility(opt.flexibility);
+  label_ = std::string(opt.label);
+}
+
+SBFDEM_KERNEL_DEF void s_element::make_mass(const detail::modal_basis& b, const Eigen::MatrixXd& wu,
+                                            const Eigen::MatrixXd& wu_inv, const Eigen::MatrixXd& m0_scaled,
+                                            const Eigen::VectorXd& pinv, bool full) {
+  const Eigen::Index n = dof_count();
+  // Wu' M Wu = X with (T+I)' X + X (T+I) = Wu' M0 Wu (Song 2018, ch. 3, in a non-modal basis)
+  const Eigen::MatrixXd a = b.t + Eigen::MatrixXd::Identity(n, n);
+  if (full) {
+    const Eigen::MatrixXd x = detail::solve_lyapunov(a, b.blocks, wu.transpose() * m0_scaled * wu);
+    m_ = pinv.asDiagonal() * (wu_inv.transpose() * x * wu_inv) * pinv.asDiagonal();
+    Eigen::Matrix<double, Eigen::Dynamic, 4> fields(n, 4);
+    for (Eigen::Index i = 0; i < n / 2; ++i) {
+      const vec2& x_i = mesh_.nodes[static_cast<std::size_t>(i)];
+      fields.row(2 * i) << 1, 0, -x_i.y(), x_i.x();
+      fields.row(2 * i + 1) << 0, 1, x_i.x(), x_i.y();
+    }
+    rigid_inertia_ = m_ * fields;
+    return;
+  }
+  // The rigid fields are known modes: P^-1 [tx ty r_perp r] = Wu [e0, e1, e5, e2 + e3] (known_modes),
+  // so M [tx ty r_perp r] = P^-1 Wu^-T X [e0, e1, e5, e2 + e3] needs only X's six leading columns.
+  const Eigen::MatrixXd x6 = detail::solve_lyapunov(a, b.blocks, wu.transpose() * (m0_scaled * wu.leftCols<6>()));
+  Eigen::Matrix<double, Eigen::Dynamic, 4> xs(n, 4);
+  xs << x6.col(0), x6.col(1), x6.col(5), x6.col(2) + x6.col(3);
+  rigid_inertia_ = pinv.asDiagonal() * (wu_inv.transpose() * xs);
+  m_.resize(0, 0);
 }
 
 SBFDEM_KERNEL_DEF void s_element::separate_modes(const detail::modal_basis& b, const Eigen::MatrixXd& wu,
@@ -239,7 +290,7 @@ SBFDEM_KERNEL_DEF void s_element::separate_modes(const detail::modal_basis& b, c
   phi_r_ = p.asDiagonal() * (wu.rightCols(r) + wu.leftCols<6>() * y);
 }
 
-SBFDEM_KERNEL_DEF void s_element::make_flexibility() {
+SBFDEM_KERNEL_DEF void s_element::make_flexibility(bool full) {
   const Eigen::Index n = dof_count();
   Eigen::Matrix<double, Eigen::Dynamic, 3> rigid(n, 3);
   for (Eigen::Index i = 0; i < n / 2; ++i) {
@@ -252,8 +303,17 @@ SBFDEM_KERNEL_DEF void s_element::make_flexibility() {
   const double alpha = ks.trace() / static_cast<double>(n);
   const Eigen::MatrixXd rr = rigid_ * rigid_.transpose();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(ks + alpha * rr);
-  k_plus_ = ldlt.solve(Eigen::MatrixXd::Identity(n, n)) - rr / alpha;
-  centre_stress_force_ = d_ * centre_strain_ * k_plus_;
+  if (full) {
+    k_plus_ = ldlt.solve(Eigen::MatrixXd::Identity(n, n)) - rr / alpha;
+    centre_stress_force_ = d_ * centre_strain_ * k_plus_;
+    return;
+  }
+  // D eps_c K^+ = ((K + a R R')^-1 (D eps_c)')' - (D eps_c R) R' / a, both inverses symmetric.
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> s = d_ * centre_strain_;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> g =
+      ldlt.solve(Eigen::Matrix<double, Eigen::Dynamic, 3>(s.transpose()));
+  centre_stress_force_ = g.transpose() - (s * rigid_) * rigid_.transpose() / alpha;
+  k_plus_.resize(0, 0);
 }
 
 }  // namespace sbfdem::sbfem

@@ -58,6 +58,10 @@ SBFDEM_KERNEL_DEF Eigen::VectorXd point_force_loads(const s_element& el, const v
 }
 
 SBFDEM_KERNEL_DEF Eigen::VectorXd inertia_load(const s_element& el, const rigid_acceleration& acc) {
+  if (!el.has_mass_matrix()) {  // the same field from M [tx ty r_perp r]
+    const Eigen::Vector4d w(acc.linear.x(), acc.linear.y(), acc.angular, -acc.angular_velocity * acc.angular_velocity);
+    return -(el.rigid_inertia_loads() * w);
+  }
   Eigen::VectorXd a(el.dof_count());
   for (std::size_t i = 0; i < el.relative_nodes().size(); ++i) {
     const vec2& r = el.relative_nodes()[i];
