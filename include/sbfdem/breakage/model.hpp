@@ -157,7 +157,7 @@ class stress_breakage {
   breakage_stats stats_{};
   Profiler profiler_{};
   std::vector<std::function<void(const breakage_event&)>> observers_;
-  element_cache elements_;  // model_elements.hpp
+  element_cache elements_{wants_stress_samples_v<Criterion>};  // model_elements.hpp
   std::vector<bool> unbreakable_;
   contact_buckets contacts_;  // of the last gather, by grain id
   // A grain whose criterion holds, with what it saw; `order` is its place in checked_.

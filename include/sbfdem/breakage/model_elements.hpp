@@ -25,15 +25,19 @@ namespace sbfdem::breakage {
 
 class element_cache {
  public:
+  // `flexibility`: the elements keep K^+ (a criterion that samples stresses away from the centre;
+  // make_grain_stress_element).
+  explicit element_cache(bool flexibility = false) : flexibility_(flexibility) {}
+
   // The S-element of grain g, or nothing when it cannot be built.
-  static std::optional<stress_element> try_build(const dem::grain<double>& g, const model_params& p) {
+  std::optional<stress_element> try_build(const dem::grain<double>& g, const model_params& p) const {
     sbfem::material m = p.material;
     m.density = g.density;
     const std::string label = "S-element of grain " + std::to_string(g.id);
     sbfem::element_options opt;
     opt.label = label;
     try {
-      return make_stress_element(make_grain_element(g.body_shape, m, p.discretisation, opt));
+      return make_grain_stress_element(g.body_shape, m, p.discretisation, opt, flexibility_);
     } catch (const numerical_error&) {
       return std::nullopt;
     }
@@ -103,6 +107,7 @@ class element_cache {
     return elements_.emplace(id, std::move(e)).first->second;
   }
 
+  bool flexibility_ = false;
   std::unordered_map<dem::grain_id, stress_element> elements_;
   std::unordered_set<dem::grain_id> restored_;        // grains with an element before a restore
   std::vector<std::optional<stress_element>> built_;  // by slot of build()'s ids
