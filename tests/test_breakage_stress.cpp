@@ -206,6 +206,32 @@ TEST_CASE("d'Alembert load: a single force gives a = F/m and alpha = T/I and bal
     CHECK(st.average[k] == doctest::Approx(q.average_stress[k]).epsilon(1e-9).scale(q.average_stress.norm()));
 }
 
+TEST_CASE("a contact point at the scaling centre loads the boundary where its force enters the grain") {
+  // A fragment pushed wholly into another body gets the push-out force through its centroid: the
+  // load goes along its line of action to the boundary point it enters by (along -f). For a force
+  // towards the centre from vertex 2 that point is vertex 2 itself (statically equivalent).
+  const auto poly = sbfdem::testing::regular_polygon<double>(6, 0.01, 0.2);
+  const b::stress_element e = element_of(poly);
+  const vec2 c = e.element.scaling_centre(), v2 = poly[2] - c, f = -4.0 * v2 / v2.norm();
+  Eigen::VectorXd at_centre = Eigen::VectorXd::Zero(e.element.dof_count()), at_vertex = at_centre;
+  b::add_point_load(e.element.mesh(), vec2::Zero(), f, at_centre, 5);
+  b::add_point_load(e.element.mesh(), v2, f, at_vertex, 5);
+  CHECK((at_centre - at_vertex).norm() < 1e-12 * f.norm());
+  const auto [force, moment] = resultant(e, at_centre);
+  CHECK((force - f).norm() < 1e-12 * f.norm());
+  CHECK(std::abs(moment) < 1e-12 * f.norm() * 0.01);
+  // A zero force adds nothing, wherever it is; a point that is not finite is refused naming the grain.
+  Eigen::VectorXd none = Eigen::VectorXd::Zero(e.element.dof_count());
+  b::add_point_load(e.element.mesh(), vec2::Zero(), vec2::Zero(), none, 5);
+  CHECK(none.norm() == 0);
+  const vec2 nan_point(std::nan(""), 0.0);
+  CHECK_THROWS_WITH_AS(b::add_point_load(e.element.mesh(), nan_point, f, none, 5),
+                       doctest::Contains("grain 5: the contact point (nan, 0) relative to the scaling centre, force ("),
+                       sbfdem::numerical_error);
+  CHECK_THROWS_WITH_AS(b::add_point_load(e.element.mesh(), v2, vec2(std::nan(""), 1.0), none, 5),
+                       doctest::Contains("), is not finite"), sbfdem::numerical_error);
+}
+
 TEST_CASE("rotate_stress turns the principal directions by the frame angle") {
   const voigt3<double> body(2.0, -1.0, 0.5);
   const double a = 0.7;

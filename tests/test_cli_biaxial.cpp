@@ -77,6 +77,12 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
       {R"({"biaxial": {"output": {"vtk_frames": -2}}})",
        "biaxial.output.vtk_frames: must be an integer in [0, 10000], got -2"},
       {R"({"biaxial": )", "not valid JSON at byte 13"},
+      // Walls too fast for the time step of the smallest piece, a shearing too slow to end.
+      {R"({"biaxial": {"strain_rate": 1000}})",
+       "biaxial.strain_rate: 1000 /s lets the side walls move at 12500 m/s (25 x strain_rate x height), "},
+      {R"({"biaxial": {"consolidation": {"max_wall_speed": 1000}}})",
+       "biaxial.consolidation.max_wall_speed: 1000 m/s moves a wall "},
+      {R"({"biaxial": {"strain_rate": 1e-300}})", "biaxial.strain_rate: 1e-300 /s takes at least "},
   };
   int k = 0;
   for (const auto& c : cases) {

@@ -227,6 +227,9 @@ TEST_CASE("duplicate keys and input that is not strict JSON are refused") {
 
 TEST_CASE("an input larger than the limit is refused without being parsed") {
   refused("crush", "[" + std::string(17 << 20, ' ') + "]", "more than the input limit of 16777216 bytes");
+  // The element's input on standard input: read no further than the limit.
+  refused("element", "[" + std::string(17 << 20, ' ') + "]",
+          "standard input: more than the input limit of 16777216 bytes");
 }
 
 TEST_CASE("--check reads and checks the whole input, prints ok and runs nothing") {

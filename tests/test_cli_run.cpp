@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -389,18 +391,61 @@ TEST_CASE("invalid polygons are refused naming the grain") {
   CHECK(dart.output.find("vertex") != std::string::npos);  // the validator names the vertex
 }
 
-TEST_CASE("a run whose state is not finite stops with exit status 1 naming the grain, no summary") {
+TEST_CASE("a spin whose energy overflows is refused before the run, naming the field") {
   // omega = 1e160 rad/s on grain 1 (I = 1000/6 kg m^2/m): every coordinate finite, the kinetic
-  // energy I omega^2 / 2 overflows. Refused before the run (the field named) or stopped by the
-  // state check at the first output (step and quantity named); either way exit 1, no summary.json
-  // (refused() checks it) and never a summary with null in it.
-  const cli_result r = refused("spin", [](json& s) { s["grains"][1]["angular_velocity"] = 1e160; });
-  CHECK(r.status == 1);
+  // energy I omega^2 / 2 overflows; beyond the reader's bound of 1e8 rad/s.
+  check_refused(refused("spin", [](json& s) { s["grains"][1]["angular_velocity"] = 1e160; }),
+                "grains[1].angular_velocity: must be in [-1e+08, 1e+08] [rad/s], got 1e+160");
+}
+
+TEST_CASE("a run whose state becomes non-finite stops with exit status 1 naming the step, grain and quantity") {
+  // No scene the reader accepts overflows, so the state is made to: a unit square flies freely at
+  // 0.3125 m/s for 20 steps with a checkpoint at step 10; in the checkpoint its velocity becomes
+  // 1e200 m/s (finite, the checksum recomputed), and the resumed run's kinetic energy m v^2 / 2 is
+  // infinite at its first output (step 15). The run must stop there, exit 1, write no summary.
+  const fs::path dir = out_dir("non_finite");
+  fs::create_directories(dir);
+  const json scene = {
+      {"grains", {{{"vertices", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}}, {"density", 1000}, {"velocity", {0.3125, 0}}}}},
+      {"contact", {{"law", "area_penalty"}, {"area_stiffness", 1e6}, {"tangential_stiffness", 1e6}}},
+      {"time_step", 1e-3},
+      {"steps", 20},
+      {"output", {{"every", 5}}}};
+  std::ofstream(dir / "scene.json") << scene.dump();
+  const std::string run = "run \"" + (dir / "scene.json").string() + "\" --out \"" + (dir / "out").string() + "\"";
+  REQUIRE(cli(run + " --checkpoint-every 10").status == 0);
+  const fs::path ck = dir / "out" / "checkpoint.sbfck";
+  std::string bytes;
+  {
+    std::ifstream in(ck, std::ios::binary);
+    REQUIRE(in.good());
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  REQUIRE(bytes.size() > 8);
+  const auto word = [](auto x) {  // little-endian bytes, as io/binary_codec.hpp stores numbers
+    std::uint64_t u = 0;
+    std::memcpy(&u, &x, 8);
+    std::string w(8, '\0');
+    for (int k = 0; k < 8; ++k) w[k] = static_cast<char>((u >> (8 * k)) & 0xff);
+    return w;
+  };
+  int replaced = 0;
+  for (std::size_t at = bytes.find(word(0.3125)); at != std::string::npos; at = bytes.find(word(0.3125), at + 8)) {
+    bytes.replace(at, 8, word(1e200));
+    ++replaced;
+  }
+  REQUIRE(replaced > 0);
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64 of everything before the checksum
+  for (std::size_t k = 0; k + 8 < bytes.size(); ++k) h = (h ^ static_cast<unsigned char>(bytes[k])) * 1099511628211ull;
+  bytes.replace(bytes.size() - 8, 8, word(h));
+  std::ofstream(ck, std::ios::binary) << bytes;
+  fs::remove(dir / "out" / "summary.json");
+  const cli_result r = cli(run + " --resume \"" + ck.string() + "\"");
   INFO("output: " << r.output);
-  const bool by_reader = r.output.find("sbfdem run: grains[1].angular_velocity") != std::string::npos;
-  const bool by_state =
-      r.output.find("sbfdem run: step 0 (t = 0 s): grain 1: kinetic energy is not finite (inf)") != std::string::npos;
-  CHECK((by_reader || by_state));
+  CHECK(r.status == 1);
+  CHECK(r.output.find("sbfdem run: step 15 (t = 0.015 s): grain 0: kinetic energy is not finite (inf)") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out" / "summary.json"));
 }
 
 TEST_CASE("scenes that would blow up are refused before they start") {

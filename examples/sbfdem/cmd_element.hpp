@@ -352,7 +352,7 @@ inline int command(int argc, char** argv) {
     throw sbfdem::config_error(
         "usage: sbfdem element [--check | --print-default-config | --print-fields] < INPUT.json (JSON on standard "
         "input)");
-  const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
+  const std::string text = sbfdem::cli::read_text_stream(std::cin, "standard input");
   const json out = run_text(text);
   std::cout << (check ? std::string("ok") : out.dump()) << "\n";
   return 0;

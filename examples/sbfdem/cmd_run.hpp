@@ -31,6 +31,7 @@
 #include "scene.hpp"
 #include "scene_input.hpp"
 #include "scene_output.hpp"
+#include "step_error.hpp"
 
 namespace sbfdem_cli::run {
 
@@ -149,6 +150,8 @@ std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_d
     if (states) states->close();
     walls.close();
     if (log) log->close();
+  } catch (const sbfdem::numerical_error& e) {
+    throw cli::at_step(sim, e);
   } catch (const sbfdem::io_error& e) {
     if (checkpointed == 0) throw;
     throw sbfdem::io_error(std::string(e.what()) + "; the last checkpoint (step " + std::to_string(checkpointed) +

@@ -11,6 +11,7 @@
 #include "checkpoint_options.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/io/checkpoint.hpp"
+#include "step_error.hpp"
 
 namespace sbfdem::cli {
 
@@ -37,7 +38,13 @@ auto run_with_checkpoints(Test& test, Sim& sim, const checkpoint_options& o, con
     }
     return stop;
   });
-  auto r = test.run();
+  auto r = [&] {
+    try {
+      return test.run();
+    } catch (const numerical_error& e) {
+      throw at_step(sim, e);
+    }
+  }();
   if (!test.stopped()) return r;
   std::cout << "stopped by " << stop_signal_name() << " after step " << sim.stats().steps << "; checkpoint " << path
             << "\nresume with: sbfdem " << command << " --resume " << dir << "\n";

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <fstream>
 #include <ios>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -138,17 +139,23 @@ inline input_json parse_input(std::string_view text, const std::string& source, 
   return builder.take();
 }
 
+// The text of stream `in` (named `source` in messages), refused when larger than the input limit:
+// at most one byte beyond it is read.
+inline std::string read_text_stream(std::istream& in, const std::string& source, const input_limits& limits = {}) {
+  std::string text(limits.max_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > limits.max_bytes)
+    throw config_error(source + ": more than the input limit of " + std::to_string(limits.max_bytes) + " bytes");
+  return text;
+}
+
 // The text of the file at `path` (`what` it is, for a message), refused when larger than the
 // input limit.
 inline std::string read_text_file(const std::string& path, const std::string& what, const input_limits& limits = {}) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw config_error("cannot read the " + what + " '" + path + "'");
-  std::string text(limits.max_bytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > limits.max_bytes)
-    throw config_error(path + ": more than the input limit of " + std::to_string(limits.max_bytes) + " bytes");
-  return text;
+  return read_text_stream(in, path, limits);
 }
 
 }  // namespace sbfdem::cli

@@ -93,7 +93,10 @@ SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);
 // scaling centre) to `loads`. Unlike sbfem::add_point_force (a point on the boundary), `p` may lie
 // inside the grain (a DEM contact point): it is moved along the ray from the centre onto the boundary
 // (the scaled boundary coordinate xi = 1) and the force is shared by the shape functions there
-// (docs/method.md §1: (1-s)F and sF for a 2-node element). `grain` names the grain in errors.
+// (docs/method.md §1: (1-s)F and sF for a 2-node element). A point at the centre is moved along
+// -f instead (its line of action: the same resultant and moment); a zero force adds nothing (a grain
+// wholly in a wall's solid, docs/method.md §2.2). Throws numerical_error naming `grain` for a point
+// or force that is not finite.
 SBFDEM_KERNEL void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                                   Eigen::VectorXd& loads, std::size_t grain);
 

@@ -265,12 +265,9 @@ class biaxial_test {
   }
 
  private:
-  // The side-wall servo of the shearing. After the peak a small specimen dilates with side walls
-  // several times faster than the platens, and a proportional servo leaves a standing error that
-  // grows with the wall speed. Largest sigma3 error over the recorded rows, 0.16 m specimen of the
-  // tests at 0.5 /s: P control with the speed limit 2.5 eps_rate H0 (before 2026-12-19) 13.5 %;
-  // limit 25 eps_rate H0: 2.2 %; and PI with kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
-  static constexpr double side_speed_factor = 25;     // speed limit / (eps_rate H0) [-]
+  // The side-wall servo of the shearing (speed limit: side_speed_factor, biaxial_params.hpp).
+  // Largest sigma3 error over the recorded rows, 0.16 m specimen of the tests at 0.5 /s: PI with
+  // kappa = 0.005: 0.59 %, 0.02: 0.34 % (the setting).
   static constexpr double side_integral_gain = 0.05;  // kappa of the PI servo [-]
 
   void start_stage_clock() {

@@ -2,12 +2,15 @@
 // The parameters of the biaxial test (experiments/biaxial.hpp): the specimen, the contact model,
 // the loading, the consolidation criteria and the output, with the check that refuses a set that
 // cannot make a test.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 #include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
+#include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/contact_model.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
 
@@ -143,6 +146,32 @@ inline void validate_contact(const experiment_contact& c, const std::string& pat
                             interval::number(c.friction.tangential_stiffness));
 }
 
+// The side walls' servo speed limit in the shearing, over eps_rate H0 (the platens' relative speed).
+// After the peak a small specimen dilates with side walls several times faster than the platens, and
+// a proportional servo leaves a standing error that grows with the wall speed. Largest sigma3 error
+// over the recorded rows, 0.16 m specimen of the tests at 0.5 /s: P control with the limit 2.5
+// eps_rate H0 (before 2026-12-19) 13.5 %; limit 25 eps_rate H0: 2.2 %.
+inline constexpr double side_speed_factor = 25;
+
+// The most a wall or platen may travel in one time step, as a fraction of the size of the smallest
+// piece a test holds. A contact builds its force over many steps; a wall that moves a tenth of a
+// fragment per step presses it in a few steps wholly into its solid, where the contact has no
+// boundary left to act on (measured with the crushing test: 300 m/s, 12 % of a fragment per step,
+// benchmarks/RESULTS.md "Fuzzing").
+inline constexpr double max_wall_travel_per_step = 0.01;
+
+// The most steps a test may take (as `sbfdem run`): beyond it a run does not end in any useful time.
+inline constexpr double max_test_steps = 1e9;
+
+// The host's time step for a disc of diameter d over d: time_step_fraction x 2 sqrt(m_eff / k) / d
+// (docs/method.md §2.6) with m_eff = I / r^2 = m / 2 = density pi d^2 / 8 and k = max(the law's bound
+// at d, k_t), without forming m_eff (no underflow for a tiny d). A grain of another shape of the
+// same area has a smaller m_eff and a larger bound, so a smaller step: this is an upper bound.
+inline double disc_time_step_over_size(const biaxial_params& b, double d) {
+  const double k = std::max(b.contact.law.stiffness_bound(d, d / 2), b.contact.friction.stiffness());
+  return b.time_step_fraction * 2 * std::sqrt(b.density * sbfdem::pi / 8 / k);
+}
+
 // Refuses parameters that cannot make a test, naming the dotted field (`path` prefixes them):
 // every described range, then the rules between fields.
 inline void validate(const biaxial_params& b, const std::string& path = "biaxial") {
@@ -165,6 +194,26 @@ inline void validate(const biaxial_params& b, const std::string& path = "biaxial
   need(inertia > 1e-290, "density",
        "with grains of " + interval::number(d_min) + " m the rotational inertia density d_min^4 / 10 = " +
            interval::number(inertia) + " underflows (must be > 1e-290)");
+  // The walls' speeds against the smallest piece (a fragment of size_cut) and its time step: the
+  // servo walls at most max_wall_speed; in the shearing the platens at 0.5 strain_rate x height each
+  // and the side walls at most side_speed_factor x strain_rate x height.
+  const auto travel = [&](double speed) { return speed * disc_time_step_over_size(b, b.size_cut); };
+  const double side_speed = side_speed_factor * b.strain_rate * b.specimen.height;
+  need(travel(side_speed) <= max_wall_travel_per_step, "strain_rate",
+       interval::number(b.strain_rate) + " /s lets the side walls move at " + interval::number(side_speed) + " m/s (" +
+           interval::number(side_speed_factor) + " x strain_rate x height), " + interval::number(travel(side_speed)) +
+           " of the smallest piece (size_cut " + interval::number(b.size_cut) + " m) per time step; the bound is " +
+           interval::number(max_wall_travel_per_step));
+  need(travel(b.consolidation.max_wall_speed) <= max_wall_travel_per_step, "consolidation.max_wall_speed",
+       interval::number(b.consolidation.max_wall_speed) + " m/s moves a wall " +
+           interval::number(travel(b.consolidation.max_wall_speed)) + " of the smallest piece (size_cut " +
+           interval::number(b.size_cut) + " m) per time step; the bound is " +
+           interval::number(max_wall_travel_per_step));
+  // The shearing's steps, at the time step of the smallest grain (fragments only lower it).
+  const double steps = b.target_axial_strain / (b.strain_rate * d_min * disc_time_step_over_size(b, d_min));
+  need(steps <= max_test_steps, "strain_rate",
+       interval::number(b.strain_rate) + " /s takes at least " + interval::number(steps) +
+           " time steps to the target axial strain; the bound is " + interval::number(max_test_steps));
 }
 
 }  // namespace sbfdem::experiments

@@ -57,23 +57,6 @@ struct breakable_crush_traits : crush_traits {
   using breakage_model = default_breakage_model;
 };
 
-// The grain of a crushing test, in world coordinates, resting on y = 0.
-inline geometry::polygon crush_grain(const crush_params& c) {
-  std::vector<vec2> v = c.vertices;
-  if (v.empty()) {
-    for (std::size_t k = 0; k < c.sides; ++k) {
-      const double t = 2 * sbfdem::pi * (double(k) + 0.5) / double(c.sides);
-      v.emplace_back(0.5 * c.diameter * std::cos(t), 0.5 * c.diameter * std::sin(t));
-    }
-  }
-  geometry::polygon p(v, "crush.grain");
-  double y0 = p[0].y();
-  for (const vec2& q : p) y0 = std::min(y0, q.y());
-  std::vector<vec2> moved;
-  for (const vec2& q : p) moved.push_back(q - vec2(0, y0));
-  return geometry::polygon::from_valid_ccw(std::move(moved));
-}
-
 // Runs one crushing test with the traits' breakage model.
 template <class Traits>
 class crush_test {

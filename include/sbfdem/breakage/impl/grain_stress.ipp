@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 #include "sbfdem/breakage/grain_stress.hpp"
@@ -90,15 +91,29 @@ SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
 
 SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                                       Eigen::VectorXd& loads, std::size_t grain) {
+  const auto refuse = [&](const char* why) {
+    std::ostringstream m;
+    m << "grain " << grain << ": the contact point (" << p.x() << ", " << p.y() << ") relative to the scaling centre, "
+      << "force (" << f.x() << ", " << f.y() << "), " << why;
+    throw numerical_error(m.str());
+  };
+  if (!(p.allFinite() && f.allFinite())) refuse("is not finite");
+  if (f.x() == 0 && f.y() == 0) return;  // nothing to add (a grain wholly in a wall's solid feels nothing)
+  // A point at the centre (within round-off of the element's size) has no ray of its own: the force's
+  // line of action passes the centre and meets the boundary where the force enters the grain, along
+  // -f (statically equivalent: the same resultant and moment). A deep overlap puts it there: a
+  // fragment pushed wholly into another body gets the push-out force through its centroid.
+  const double size = mesh.nodes.front().norm();
+  const vec2 q = p.norm() <= 1e-12 * size ? vec2(-size * f.stableNormalized()) : p;
   const int order = mesh.shape.order();
   for (int e = 0; e < mesh.element_count(); ++e) {
     const int ia = mesh.node(e, 0), ib = mesh.node(e, order);
     const vec2& a = mesh.nodes[static_cast<std::size_t>(ia)];
     const vec2& b = mesh.nodes[static_cast<std::size_t>(ib)];
-    if (cross<double>(a, p) < 0 || cross<double>(p, b) < 0) continue;
-    const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // docs/method.md §1
+    if (cross<double>(a, q) < 0 || cross<double>(q, b) < 0) continue;
+    const double xi = cross<double>(q, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
-    const double t = (p / xi - a).dot(b - a) / (b - a).squaredNorm();
+    const double t = (q / xi - a).dot(b - a) / (b - a).squaredNorm();
     if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
       loads.segment<2>(2 * ia) += (1 - t) * f;
       loads.segment<2>(2 * ib) += t * f;
@@ -109,9 +124,7 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
     for (int j = 0; j <= order; ++j) loads.segment<2>(2 * mesh.node(e, j)) += n[j] * f;
     return;
   }
-  throw numerical_error("grain " + std::to_string(grain) +
-                        ": a contact point lies at the scaling centre or outside every sector; "
-                        "it cannot be placed on the S-element boundary");
+  refuse("cannot be placed on the S-element boundary");
 }
 
 SBFDEM_KERNEL_DEF void add_dalembert_load(const stress_element& s, double angular_velocity, Eigen::VectorXd& loads) {
