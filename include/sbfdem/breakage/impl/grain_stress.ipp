@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 #include "sbfdem/breakage/grain_stress.hpp"
@@ -108,26 +109,46 @@ struct boundary_place {
   double t = 0;
 };
 
-SBFDEM_KERNEL boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const vec2& p, std::size_t grain) {
+SBFDEM_KERNEL [[noreturn]] void refuse_contact_point(const vec2& p, const vec2& f, std::size_t grain, const char* why) {
+  std::ostringstream m;
+  m << "grain " << grain << ": the contact point (" << p.x() << ", " << p.y() << ") relative to the scaling centre, "
+    << "force (" << f.x() << ", " << f.y() << "), " << why;
+  throw numerical_error(m.str());
+}
+
+// Whether the force f at p adds anything: false for a zero force (a grain wholly in a wall's solid
+// feels nothing); a non-finite point or force is refused.
+SBFDEM_KERNEL bool acts(const vec2& p, const vec2& f, std::size_t grain) {
+  if (!(p.allFinite() && f.allFinite())) refuse_contact_point(p, f, grain, "is not finite");
+  return !(f.x() == 0 && f.y() == 0);
+}
+
+// A point at the centre (within round-off of the element's size) has no ray of its own: the force's
+// line of action passes the centre and meets the boundary where the force enters the grain, along
+// -f (statically equivalent: the same resultant and moment). A deep overlap puts it there: a
+// fragment pushed wholly into another body gets the push-out force through its centroid.
+SBFDEM_KERNEL boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
+                                               std::size_t grain) {
+  const double size = mesh.nodes.front().norm();
+  const vec2 q = p.norm() <= 1e-12 * size ? vec2(-size * f.stableNormalized()) : p;
   const int order = mesh.shape.order();
   for (int e = 0; e < mesh.element_count(); ++e) {
     const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(e, 0))];
     const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(e, order))];
-    if (cross<double>(a, p) < 0 || cross<double>(p, b) < 0) continue;
-    const double xi = cross<double>(p, b - a) / cross<double>(a, b);  // docs/method.md §1
+    if (cross<double>(a, q) < 0 || cross<double>(q, b) < 0) continue;
+    const double xi = cross<double>(q, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
-    return {e, (p / xi - a).dot(b - a) / (b - a).squaredNorm()};
+    return {e, (q / xi - a).dot(b - a) / (b - a).squaredNorm()};
   }
-  throw numerical_error("grain " + std::to_string(grain) +
-                        ": a contact point lies at the scaling centre or outside every sector; "
-                        "it cannot be placed on the S-element boundary");
+  refuse_contact_point(p, f, grain, "cannot be placed on the S-element boundary");
 }
 }  // namespace detail
 
 SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
                                       Eigen::VectorXd& loads, std::size_t grain) {
+  if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
-  const detail::boundary_place at = detail::place_on_boundary(mesh, p, grain);
+  const detail::boundary_place at = detail::place_on_boundary(mesh, p, f, grain);
   const double t = at.t;
   if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
     loads.segment<2>(2 * mesh.node(at.element, 0)) += (1 - t) * f;
@@ -142,8 +163,9 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
 SBFDEM_KERNEL_DEF void add_contact(const stress_element& s, const vec2& p, const vec2& f, contact_sums& sums,
                                    std::size_t grain) {
   const sbfem::boundary_mesh& mesh = s.element.mesh();
+  if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
-  const detail::boundary_place at = detail::place_on_boundary(mesh, p, grain);
+  const detail::boundary_place at = detail::place_on_boundary(mesh, p, f, grain);
   double n[sbfem::max_element_order + 1] = {1 - at.t, at.t};
   if (order > 1) mesh.shape.values(2 * at.t - 1, n);
   const Eigen::Matrix<double, 3, Eigen::Dynamic>& map = s.element.centre_stress_per_force();
