@@ -12,7 +12,10 @@ foreach(source IN LISTS SBFDEM_BENCH_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   if(name STREQUAL "bench_grain_element")
-    # Times the S-element kernels one by one (sbfem::detail::): header-only, with the flags of sbfdem_compiled.
+    # Times the S-element kernels one by one (sbfem::detail::): header-only, with the flags of
+    # sbfdem_compiled. Built on request only (`--target bench_grain_element`): compiling the
+    # kernels once more costs 115 s of CPU, an eighth of the test command's build.
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
     target_link_libraries(${name} PRIVATE sbfdem::sbfdem)
     sbfdem_test_options(${name})
   else()

@@ -37,7 +37,7 @@ using sbfdem::vec2;
 using sbfdem::geometry::polygon;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 const sb::material mat{50e9, 0.25, 2650, sb::plane::strain};
 
 double cpu_seconds() {

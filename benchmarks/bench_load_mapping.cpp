@@ -45,7 +45,7 @@ using sbfdem::vec2;
 using sbfdem::voigt3;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
+using sbfdem::pi;
 const sb::material mat{1.0, 0.25, 1.0, sb::plane::stress};
 
 struct polygon_case {

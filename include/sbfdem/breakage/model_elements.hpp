@@ -29,8 +29,10 @@ class element_cache {
   // make_grain_stress_element).
   explicit element_cache(bool flexibility = false) : flexibility_(flexibility) {}
 
-  // The S-element of grain g, or nothing when it cannot be built.
-  std::optional<stress_element> try_build(const dem::grain<double>& g, const model_params& p) const {
+  // The S-element of grain g, or nothing when it cannot be built. A template (as get()), so that a
+  // header-only translation unit compiles the S-element kernels only where a model is used.
+  template <class Grain>
+  std::optional<stress_element> try_build(const Grain& g, const model_params& p) const {
     sbfem::material m = p.material;
     m.density = g.density;
     const std::string label = "S-element of grain " + std::to_string(g.id);
@@ -49,7 +51,8 @@ class element_cache {
 
   // Grain g's element, built on first use (counted in `stats`: elements_built or element_failures);
   // nullptr when it cannot be built.
-  const stress_element* get(const dem::grain<double>& g, const model_params& p, breakage_stats& stats) {
+  template <class Grain>
+  const stress_element* get(const Grain& g, const model_params& p, breakage_stats& stats) {
     const auto it = elements_.find(g.id);
     if (it != elements_.end()) return &it->second;
     std::optional<stress_element> e = try_build(g, p);

@@ -92,7 +92,7 @@ struct overlap_area_penalty {
   normal_response<S> push_out(const overlap<S>& ov, const point2<S>& c, point2<S> out) const {
     if (!(out.squaredNorm() > 0)) out = point2<S>(1, 0);  // coincident centroids: any fixed direction
     const S k(area_stiffness);
-    const S length = S(2) * std::sqrt(ov.area / S(3.14159265358979323846));
+    const S length = S(2) * std::sqrt(ov.area / S(sbfdem::pi));
     normal_response<S> r;
     r.force = (k * ov.area * length / out.norm()) * out;
     r.torque = cross<S>(point2<S>(ov.centroid - c), r.force);

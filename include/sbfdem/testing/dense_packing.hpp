@@ -46,7 +46,7 @@ inline dense_packing hexagon_packing(std::size_t cols, std::size_t rows, double 
       const vec2 centre(w / 2 + w * double(c) + (row % 2 ? w / 2 : 0.0), r + 1.5 * r * double(row));
       std::vector<vec2> v;
       for (int i = 0; i < 6; ++i) {
-        const double a = (2 * i + 1) * 3.14159265358979323846 / 6;
+        const double a = (2 * i + 1) * sbfdem::pi / 6;
         v.push_back(centre + r * (1 + squeeze) * vec2(std::cos(a), std::sin(a)));
       }
       out.grains.push_back(geometry::convex_polygon<double>::from_valid_ccw(std::move(v)));
