@@ -57,20 +57,13 @@ void biaxial_progress_fields(C& c, Progress& p) {
 }
 
 inline std::vector<unsigned char> encode(const biaxial_progress& p) {
-  io::byte_writer w;
-  io::field_writer c(w);
-  biaxial_progress_fields(c, p);
-  return w.take();
+  return io::encode_section(p, [](auto& c, auto& v) { biaxial_progress_fields(c, v); });
 }
 
 // Throws checkpoint_error naming `source` for bytes of another layout.
 inline biaxial_progress decode_biaxial_progress(const std::vector<unsigned char>& b, const std::string& source) {
-  io::byte_reader r(b, "checkpoint '" + source + "' section biaxial");
-  io::field_reader c(r);
-  biaxial_progress p;
-  biaxial_progress_fields(c, p);
-  c.expect_end();
-  return p;
+  return io::decode_section<biaxial_progress>(b, "checkpoint '" + source + "' section biaxial",
+                                              [](auto& c, auto& v) { biaxial_progress_fields(c, v); });
 }
 
 }  // namespace sbfdem::experiments

@@ -134,38 +134,24 @@ void model_state_fields(C& c, ModelState& m) {
 // The "simulation" section of a state.
 template <class State>
 std::vector<unsigned char> encode_state(const State& s) {
-  byte_writer w;
-  field_writer c(w);
-  detail::state_fields(c, s);
-  return w.take();
+  return encode_section(s, [](auto& c, auto& v) { detail::state_fields(c, v); });
 }
 // Throws checkpoint_error naming `source` for bytes that are not such a section.
 template <class State>
 State decode_state(const std::vector<unsigned char>& bytes, const std::string& source) {
-  byte_reader r(bytes, "checkpoint '" + source + "' section simulation");
-  field_reader c(r);
-  State s;
-  detail::state_fields(c, s);
-  c.expect_end();
-  return s;
+  return decode_section<State>(bytes, "checkpoint '" + source + "' section simulation",
+                               [](auto& c, auto& v) { detail::state_fields(c, v); });
 }
 
 // The "breakage" section: a breakage model's state.
 template <class ModelState>
 std::vector<unsigned char> encode_model_state(const ModelState& m) {
-  byte_writer w;
-  field_writer c(w);
-  detail::model_state_fields(c, m);
-  return w.take();
+  return encode_section(m, [](auto& c, auto& v) { detail::model_state_fields(c, v); });
 }
 template <class ModelState>
 ModelState decode_model_state(const std::vector<unsigned char>& bytes, const std::string& source) {
-  byte_reader r(bytes, "checkpoint '" + source + "' section breakage");
-  field_reader c(r);
-  ModelState m;
-  detail::model_state_fields(c, m);
-  c.expect_end();
-  return m;
+  return decode_section<ModelState>(bytes, "checkpoint '" + source + "' section breakage",
+                                    [](auto& c, auto& v) { detail::model_state_fields(c, v); });
 }
 
 }  // namespace sbfdem::io

@@ -296,4 +296,23 @@ void field_reader::described(P& p) {
   describe(dr, p);
 }
 
+// A section's bytes from the field list `fields(visitor, value)`, and back: the reader refuses bytes
+// that are not such a section (checkpoint_error naming `where`).
+template <class T, class Fields>
+std::vector<unsigned char> encode_section(const T& value, Fields fields) {
+  byte_writer w;
+  field_writer c(w);
+  fields(c, value);
+  return w.take();
+}
+template <class T, class Fields>
+T decode_section(const std::vector<unsigned char>& bytes, const std::string& where, Fields fields) {
+  byte_reader r(bytes, where);
+  field_reader c(r);
+  T value;
+  fields(c, value);
+  c.expect_end();
+  return value;
+}
+
 }  // namespace sbfdem::io
