@@ -398,6 +398,35 @@ TEST_CASE("a spin whose energy overflows is refused before the run, naming the f
                 "grains[1].angular_velocity: must be in [-1e+08, 1e+08] [rad/s], got 1e+160");
 }
 
+TEST_CASE("a grain or wall faster than 1 % of the smallest grain per step is refused before the run") {
+  // two_squares.json: unit squares (equivalent diameter d = 2 / sqrt(pi) = 1.128 m), Δt = 2e-5 s,
+  // so the bound max_travel_per_step d / Δt is 0.01 x 1.128 / 2e-5 = 564.2 m/s.
+  check_refused(refused("fast_grain",
+                        [](json& s) {
+                          s["grains"][0]["velocity"] = {1000, 0};
+                        }),
+                "grains[0].velocity: 1000 m/s travels 0.0177245 of the smallest grain (equivalent diameter 1.12838 m)"
+                " per time step (2e-05 s); the bound is 0.01, i.e. at most 564.19 m/s at this time step");
+  // The rotation counts: |v| + |ω| r = 0.5 + 1000 x sqrt(0.5) = 707.6 m/s (r: the bounding radius).
+  check_refused(refused("fast_spin", [](json& s) { s["grains"][1]["angular_velocity"] = 1000; }),
+                "grains[1].velocity: 707.607 m/s travels");
+  check_refused(
+      refused("fast_wall",
+              [](json& s) {
+                s["walls"] = {{{"type", "half_plane"}, {"a", {5, 0}}, {"b", {5, 1}}, {"velocity", {-600, 0}}}};
+              }),
+      "walls[0].velocity: 600 m/s travels");
+  // Just below the bound the scene passes the checks (run --check builds it without a step).
+  json scene = read_json(scenes() / "two_squares.json");
+  scene["grains"][0]["velocity"] = {560, 0};
+  const fs::path dir = out_dir("travel_ok");
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << scene.dump(1);
+  const cli_result ok = cli("run \"" + (dir / "scene.json").string() + "\" --check");
+  INFO("output: " << ok.output);
+  CHECK(ok.status == 0);
+}
+
 TEST_CASE("a run whose state becomes non-finite stops with exit status 1 naming the step, grain and quantity") {
   // No scene the reader accepts overflows, so the state is made to: a unit square flies freely at
   // 0.3125 m/s for 20 steps with a checkpoint at step 10; in the checkpoint its velocity becomes

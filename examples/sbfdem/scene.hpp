@@ -1,13 +1,15 @@
 #pragma once
 // A scene of `sbfdem run` ready to build: read (scene_input.hpp), checked field by field and
 // between fields, its grains validated as polygons, and put into a simulation by prepare(), which
-// refuses an unstable time step, a run too long, and grains overlapping at the start. check_scene()
-// does all of it without running a step (`sbfdem run --check`, the fuzz target).
+// refuses an unstable time step, a run too long, a body too fast for the time step, and grains
+// overlapping at the start. check_scene() does all of it without running a step (`sbfdem run
+// --check`, the fuzz target).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -215,6 +217,40 @@ inline std::uint64_t step_count(const scene& s, double dt) {
   return static_cast<std::uint64_t>(n);
 }
 
+// Refuses a grain or a wall that starts faster than max_travel_per_step of the smallest grain per
+// time step (sbfdem/simulation/time_step.hpp): it would be pressed through a grain, or pass it, in
+// a few steps. A grain's speed counts its rotation (|v| + |ω| r, r its bounding radius); a servo
+// wall counts at its speed limit, and one without a limit is not bounded before the run.
+template <class Sim>
+void check_travel_per_step(const Sim& sim, const scene& s) {
+  namespace geometry = sbfdem::geometry;
+  const std::size_t n = sim.grain_count();
+  if (n == 0) return;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+    smallest =
+        std::min(smallest, geometry::equivalent_diameter(sim.grain(static_cast<sbfdem::dem::grain_id>(i)).body_shape));
+  const double dt = sim.params().time_step, bound = sbfdem::max_travel_per_step * smallest / dt;
+  const auto check = [&](const std::string& path, double speed) {
+    if (speed <= bound) return;
+    fail(path, interval::number(speed) + " m/s travels " + interval::number(speed * dt / smallest) +
+                   " of the smallest grain (equivalent diameter " + interval::number(smallest) + " m) per time step (" +
+                   interval::number(dt) + " s); the bound is " + interval::number(sbfdem::max_travel_per_step) +
+                   ", i.e. at most " + interval::number(bound) + " m/s at this time step");
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& g = sim.grain(static_cast<sbfdem::dem::grain_id>(i));
+    check(item("grains", i) + ".velocity", g.velocity.norm() + std::abs(g.angular_velocity) * g.radius);
+  }
+  for (std::size_t k = 0; k < s.walls.size(); ++k) {
+    const wall_spec& w = s.walls[k];
+    if (w.servo)
+      check(item("walls", k) + ".servo.max_speed", w.servo->max_speed);
+    else
+      check(item("walls", k) + ".velocity", w.velocity.norm());
+  }
+}
+
 // Puts the scene's grains and walls into `sim` and refuses it if unstable, too long or overlapping.
 template <class Sim>
 void prepare(Sim& sim, const scene& s) {
@@ -231,6 +267,7 @@ void prepare(Sim& sim, const scene& s) {
     fail("time_step", std::string(e.what()) + " (in the scene: \"time_step\": \"auto\")");
   }
   (void)step_count(s, sim.params().time_step);
+  check_travel_per_step(sim, s);
   check_initial_overlaps(sim, s.overlap_tolerance);
 }
 

@@ -13,6 +13,7 @@
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/contact_model.hpp"
 #include "sbfdem/experiments/voronoi_specimen.hpp"
+#include "sbfdem/simulation/time_step.hpp"
 
 namespace sbfdem::experiments {
 
@@ -153,13 +154,6 @@ inline void validate_contact(const experiment_contact& c, const std::string& pat
 // eps_rate H0 (before 2026-12-19) 13.5 %; limit 25 eps_rate H0: 2.2 %.
 inline constexpr double side_speed_factor = 25;
 
-// The most a wall or platen may travel in one time step, as a fraction of the size of the smallest
-// piece a test holds. A contact builds its force over many steps; a wall that moves a tenth of a
-// fragment per step presses it in a few steps wholly into its solid, where the contact has no
-// boundary left to act on (measured with the crushing test: 300 m/s, 12 % of a fragment per step,
-// benchmarks/RESULTS.md "Fuzzing").
-inline constexpr double max_wall_travel_per_step = 0.01;
-
 // The most steps a test may take (as `sbfdem run`): beyond it a run does not end in any useful time.
 inline constexpr double max_test_steps = 1e9;
 
@@ -199,16 +193,15 @@ inline void validate(const biaxial_params& b, const std::string& path = "biaxial
   // and the side walls at most side_speed_factor x strain_rate x height.
   const auto travel = [&](double speed) { return speed * disc_time_step_over_size(b, b.size_cut); };
   const double side_speed = side_speed_factor * b.strain_rate * b.specimen.height;
-  need(travel(side_speed) <= max_wall_travel_per_step, "strain_rate",
+  need(travel(side_speed) <= max_travel_per_step, "strain_rate",
        interval::number(b.strain_rate) + " /s lets the side walls move at " + interval::number(side_speed) + " m/s (" +
            interval::number(side_speed_factor) + " x strain_rate x height), " + interval::number(travel(side_speed)) +
            " of the smallest piece (size_cut " + interval::number(b.size_cut) + " m) per time step; the bound is " +
-           interval::number(max_wall_travel_per_step));
-  need(travel(b.consolidation.max_wall_speed) <= max_wall_travel_per_step, "consolidation.max_wall_speed",
+           interval::number(max_travel_per_step));
+  need(travel(b.consolidation.max_wall_speed) <= max_travel_per_step, "consolidation.max_wall_speed",
        interval::number(b.consolidation.max_wall_speed) + " m/s moves a wall " +
            interval::number(travel(b.consolidation.max_wall_speed)) + " of the smallest piece (size_cut " +
-           interval::number(b.size_cut) + " m) per time step; the bound is " +
-           interval::number(max_wall_travel_per_step));
+           interval::number(b.size_cut) + " m) per time step; the bound is " + interval::number(max_travel_per_step));
   // The shearing's steps, at the time step of the smallest grain (fragments only lower it).
   const double steps = b.target_axial_strain / (b.strain_rate * d_min * disc_time_step_over_size(b, d_min));
   need(steps <= max_test_steps, "strain_rate",

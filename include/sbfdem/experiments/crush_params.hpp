@@ -129,12 +129,12 @@ inline void validate(const crush_params& c, const std::string& path = "crush") {
                             " m^2 the mass " + interval::number(mass) + " kg/m or the rotational inertia " +
                             interval::number(rotational) + " kg m^2/m underflows (must be > 1e-290)");
   const double travel = platen_travel_per_step(c, grain);
-  if (!(travel <= max_wall_travel_per_step)) {
-    const double allowed = c.platen_speed * max_wall_travel_per_step / travel;
+  if (!(travel <= max_travel_per_step)) {
+    const double allowed = c.platen_speed * max_travel_per_step / travel;
     throw invalid_parameter(path + ".platen_speed: " + interval::number(c.platen_speed) + " m/s moves the platen " +
                             interval::number(travel) + " of the smallest piece (d_eq " +
                             interval::number(smallest_piece_of(c, grain).size) + " m) per time step; the bound is " +
-                            interval::number(max_wall_travel_per_step) + " (at most " + interval::number(allowed) +
+                            interval::number(max_travel_per_step) + " (at most " + interval::number(allowed) +
                             " m/s with this grain, contact and time step)");
   }
   double height = 0;

@@ -21,6 +21,13 @@
 
 namespace sbfdem {
 
+// The most a wall, a platen or a grain may travel in one time step, as a fraction of the size
+// (equivalent diameter) of the smallest grain or piece it may meet. A contact builds its force over
+// many steps; a body that moves a tenth of a fragment per step presses it in a few steps wholly
+// into its solid, where the contact has no boundary left to act on (measured with the crushing
+// test: 300 m/s, 12 % of a fragment per step, benchmarks/RESULTS.md "Fuzzing").
+inline constexpr double max_travel_per_step = 0.01;
+
 template <class S>
 class time_step_guard {
  public:
