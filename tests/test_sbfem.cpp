@@ -659,6 +659,23 @@ TEST_CASE("hard cases: identities and patch test, or a clear error") {
       CHECK(rel(t * b.stiffness() * t.transpose(), b.stiffness()) < 1e-10);
     }
   }
+  SUBCASE(
+      "repeated complex eigenvalue pairs (regular 7-gon, order 4): the eigen route is refused, automatic is Schur") {
+    // Back substitution loses the invariant subspace for a repeated complex pair: before the
+    // guard the eigen route gave this element a stiffness 44 % off the Schur route's (relative
+    // residual 1.4e-4 of Z's invariance, condition number only 195), and a centre-stress error of
+    // 5 % for a vertex load with the breakage model's default layout.
+    const geometry::polygon p = regular(7, 1.0);
+    CHECK_THROWS_WITH_AS(make_element(p, mat, runtime_edges{4, 1}, eigen_decomposition{}),
+                         doctest::Contains("do not span an invariant subspace"), numerical_error);
+    const s_element a = make_element(p, mat, runtime_edges{4, 1});
+    const s_element b = make_element(p, mat, runtime_edges{4, 1}, schur_decomposition{});
+    CHECK(a.strategy_used() == strategy::schur);
+    CHECK(rel(a.stiffness(), a.stiffness().transpose()) < 1e-12);
+    CHECK(rel(a.stiffness(), b.stiffness()) < 1e-14);
+    check_identities(p, a, 1e-11);
+    patch_test(a, 1e-10);
+  }
   SUBCASE("sliver of aspect ratio 1e3") {
     const geometry::polygon p = poly({vec2(0, 0), vec2(1000, 0), vec2(1000, 1), vec2(0, 1)});
     const s_element el = make_element(p, mat);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -141,6 +142,22 @@ SBFDEM_KERNEL void solve_shifted_block(const Eigen::MatrixXd& t, Eigen::Index of
   y[1] = (a * y[1] - c * y0) / det;
 }
 
+// The eigen route's guard: t x = x t_x must hold for the computed basis x (Schur coordinates, unit
+// column blocks) to rounding. Back substitution loses it for a repeated complex pair (regular
+// polygons of higher order, e.g. a 7-gon with order 4: relative residual 1e-2 and a stiffness
+// 44 % off, at a condition number of only 195), so a residual above 1e-10 is refused
+// (numerical_error), and the automatic strategy takes the ordered Schur form instead.
+SBFDEM_KERNEL void check_invariance(const Eigen::MatrixXd& t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& tx) {
+  if (x.cols() == 0) return;
+  const double residual = (t * x - x * tx).norm() / (t.norm() * x.norm());
+  if (!(residual <= 1e-10)) {
+    char what[48];
+    std::snprintf(what, sizeof what, "relative residual %.2e", residual);
+    throw numerical_error(std::string("S-element (eigen route): the eigenvectors do not span an invariant subspace (") +
+                          what + "; repeated complex eigenvalues?)");
+  }
+}
+
 // Eigenvectors of the wanted eigenvalues (Re > 1/2) from the Schur form, by back substitution in t
 // (as LAPACK dtrevc, with its pivot perturbation and overflow scaling) for those only, mapped by
 // u: a real basis [Re v, Im v] for a complex pair, with the block [[a, b], [-b, a]] for
@@ -161,6 +178,7 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, e
   }
   check_wanted_count(found, r, "eigen");
   invariant_subspace s{Eigen::MatrixXd(m, r), Eigen::MatrixXd::Zero(r, r), {}};
+  Eigen::MatrixXd xs = Eigen::MatrixXd::Zero(m, r);  // the basis in Schur coordinates
   Eigen::VectorXcd x(m);
   Eigen::VectorXd xr(m), xi(m);
   int c = 0;
@@ -194,18 +212,20 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, e
     }
     xr.head(len) = x.head(len).real();
     xi.head(len) = x.head(len).imag();
-    s.basis.col(c) = f.u.leftCols(len) * xr.head(len);
+    xs.col(c).head(len) = xr.head(len);
     s.t(c, c) = mu.real();
     if (size == 2) {
-      s.basis.col(c + 1) = f.u.leftCols(len) * xi.head(len);
+      xs.col(c + 1).head(len) = xi.head(len);
       s.t(c + 1, c + 1) = mu.real();
       s.t(c, c + 1) = mu.imag();
       s.t(c + 1, c) = -mu.imag();
     }
-    s.basis.middleCols(c, size) /= s.basis.middleCols(c, size).norm();
+    xs.middleCols(c, size) /= xs.middleCols(c, size).norm();
     s.blocks.push_back(static_cast<int>(size));
     c += static_cast<int>(size);
   }
+  check_invariance(t, xs, s.t);
+  s.basis.noalias() = f.u * xs;
   return s;
 }
 
