@@ -1,7 +1,9 @@
 // Box2D 2.4.1 on the same pile as bench_dem (benchmarks/dem_pile.hpp: same polygons, density,
 // gravity, friction, box): time per step at equal N, with the touching contact count. Box2D is an
 // impulse-based rigid-body solver (default 8 velocity / 3 position iterations, Δt = 1/60 s),
-// sleeping off so that every body is solved in every step as in the DEM. Built only when CMake
+// sleeping off so that every body is solved in every step as in the DEM; continuous collision
+// (time of impact) on as Box2D's default (`box2d_step/N`) or off (`box2d_step_no_ccd/N`,
+// b2World::SetContinuousPhysics(false), what a user would choose for a dense pile). Built only when CMake
 // finds box2d (Debian libbox2d-dev); it is not a dependency of sbfdem.
 #include <benchmark/benchmark.h>
 #include <box2d/box2d.h>
@@ -10,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem_pile.hpp"
@@ -27,14 +30,16 @@ struct box2d_pile {
   }
 };
 
-// Built and settled (300 steps = 5 s for N <= 1e4, 120 for N = 1e5) once per N.
-box2d_pile& settled(std::size_t n) {
-  static std::map<std::size_t, box2d_pile> cache;
-  box2d_pile& p = cache[n];
+// Built and settled (300 steps = 5 s for N <= 1e4, 120 for N = 1e5) once per N and setting of
+// continuous collision.
+box2d_pile& settled(std::size_t n, bool continuous) {
+  static std::map<std::pair<std::size_t, bool>, box2d_pile> cache;
+  box2d_pile& p = cache[{n, continuous}];
   if (p.world) return p;
   const bench::pile pile = bench::make_pile(n);
   p.world = std::make_unique<b2World>(b2Vec2(0.0f, -float(pile.gravity)));
   p.world->SetAllowSleeping(false);
+  p.world->SetContinuousPhysics(continuous);
   const b2BodyDef ground_def;
   b2Body* ground = p.world->CreateBody(&ground_def);
   const float w = float(pile.width), h = float(2 * pile.width + 10);
@@ -67,8 +72,8 @@ box2d_pile& settled(std::size_t n) {
 
 std::size_t steps_for(std::size_t n) { return n <= 100 ? 1000 : n <= 1000 ? 200 : n <= 10000 ? 40 : 10; }
 
-void step(benchmark::State& state, std::size_t n) {
-  box2d_pile& p = settled(n);
+void step(benchmark::State& state, std::size_t n, bool continuous) {
+  box2d_pile& p = settled(n, continuous);
   for (auto _ : state) p.world->Step(time_step, 8, 3);
   const double steps = double(state.iterations());
   state.counters["grains"] = double(n);
@@ -76,15 +81,18 @@ void step(benchmark::State& state, std::size_t n) {
   state.counters["steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
   state.counters["grain_steps_per_s"] = benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
   state.counters["dt"] = time_step;
+  state.counters["continuous"] = continuous ? 1 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (std::size_t n : {100, 1000, 10000, 100000})
-    benchmark::RegisterBenchmark(("box2d_step/" + std::to_string(n)).c_str(), step, n)
-        ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
-        ->Unit(benchmark::kMicrosecond);
+  for (const bool continuous : {true, false})
+    for (std::size_t n : {100, 1000, 10000, 100000})
+      benchmark::RegisterBenchmark(((continuous ? "box2d_step/" : "box2d_step_no_ccd/") + std::to_string(n)).c_str(),
+                                   [n, continuous](benchmark::State& s) { step(s, n, continuous); })
+          ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
+          ->Unit(benchmark::kMicrosecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

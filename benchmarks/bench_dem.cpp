@@ -88,6 +88,17 @@ pile_simulation& settled(std::size_t n) {
   return *sim;
 }
 
+// Google Benchmark's CSV reporter takes its columns from the first run and aborts on a counter
+// that a later run adds: every benchmark here reports this one set (0 where it does not apply).
+void complete_counters(benchmark::State& state) {
+  static const char* const names[] = {
+      "grains",   "contacts", "rebuilds_per_step", "steps_per_s",       "grain_steps_per_s", "contacts_per_s",
+      "dt",       "threads",  "broad_phase_us",    "grain_contacts_us", "wall_contacts_us",  "integration_us",
+      "other_us", "step_us",  "candidates",        "touching"};
+  for (const char* name : names)
+    if (state.counters.find(name) == state.counters.end()) state.counters[name] = 0;
+}
+
 // Steps per measured repetition: a few seconds at most per N.
 std::size_t steps_for(std::size_t n) { return n <= 100 ? 4000 : n <= 1000 ? 1000 : n <= 10000 ? 200 : 40; }
 
@@ -108,6 +119,8 @@ void step(benchmark::State& state, std::size_t n) {
   state.counters["grain_steps_per_s"] = benchmark::Counter(steps * double(n), benchmark::Counter::kIsRate);
   state.counters["contacts_per_s"] = benchmark::Counter(contacts, benchmark::Counter::kIsRate);
   state.counters["dt"] = sim.params().time_step;
+  state.counters["threads"] = double(sim.threads().thread_count());
+  complete_counters(state);
 }
 
 // Wall time per step on `threads` threads (the same bits on any count), as step() reports.
@@ -116,7 +129,6 @@ void step_threads(benchmark::State& state, std::size_t n, std::size_t threads) {
   const std::size_t before = sim.threads().threads;
   sim.threads().threads = threads;
   step(state, n);
-  state.counters["threads"] = double(threads);
   sim.threads().threads = before;
 }
 
@@ -142,6 +154,9 @@ void step_stages(benchmark::State& state, std::size_t n) {
   }
   state.counters["other_us"] = (total - staged) * per_step;
   state.counters["step_us"] = total * per_step;
+  state.counters["grains"] = double(n);
+  state.counters["threads"] = double(sim.threads().thread_count());
+  complete_counters(state);
 }
 
 // The pile's current world state as the host's narrow phase sees it.
@@ -174,6 +189,7 @@ struct snapshot {
     state.counters["grains"] = double(views.size());
     state.counters["candidates"] = double(candidates.size());
     state.counters["touching"] = double(touching);
+    complete_counters(state);
   }
 };
 

@@ -5,6 +5,7 @@
 // order of every floating-point sum is that of the lists, never that of the evaluation, so results
 // are bitwise the same however the evaluation is scheduled.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "sbfdem/dem/contact.hpp"
@@ -40,6 +41,43 @@ void gather_grain_pairs(const std::vector<typename pair_list<S>::grain_pair>& pa
     a.torque += r.torque_first;
     b.force -= f;
     b.torque += r.torque_second;
+    add_energy(energy, r);
+    contacts.push_back(r.record);
+  }
+}
+
+// The grains' side of gather_grain_pairs, grain by grain (dense indices [begin, end)): each grain
+// adds the results of its own pairs in list order (pair_list::incidence), the same operations in
+// the same order as gather_grain_pairs, so the same bits; grains are independent, so any range of
+// them runs on its own thread. results[k] belongs to pairs[k].
+template <class S>
+void gather_grain_forces(const std::vector<typename pair_list<S>::grain_pair>& pairs,
+                         const typename pair_list<S>::incidence& incident, std::size_t begin, std::size_t end,
+                         const dem::contact_result<S>* results, std::vector<dem::grain<S>>& grains) {
+  for (std::size_t i = begin; i < end; ++i) {
+    dem::grain<S>& g = grains[i];
+    for (std::uint32_t j = incident.begin[i]; j < incident.begin[i + 1]; ++j) {
+      const std::uint32_t k = incident.pairs[j];
+      const dem::contact_result<S>& r = results[k];
+      if (!r.touching) continue;
+      if (pairs[k].first == i) {
+        g.force += r.record.force();
+        g.torque += r.torque_first;
+      } else {
+        g.force -= r.record.force();
+        g.torque += r.torque_second;
+      }
+    }
+  }
+}
+
+// The rest of gather_grain_pairs, in list order: the energies and the contact list.
+template <class S>
+void gather_grain_records(std::size_t count, const dem::contact_result<S>* results, dem::energy_account<S>& energy,
+                          std::vector<dem::contact<S>>& contacts) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const dem::contact_result<S>& r = results[k];
+    if (!r.touching) continue;
     add_energy(energy, r);
     contacts.push_back(r.record);
   }

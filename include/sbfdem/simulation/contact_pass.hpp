@@ -34,7 +34,8 @@ class contact_pass {
 
   // The grain pairs: evaluated, then gathered in list order into the grains' forces and torques,
   // `energy` and `contacts`. On one thread a block of `evaluation_block` pairs at a time (its results
-  // stay in the L1 cache), on more every pair first.
+  // stay in the L1 cache); on more every pair first, then the forces grain by grain on the threads
+  // (each grain its own pairs in list order: the same sums) and the energies and contact list.
   template <class Model, class Threads>
   void grain_pairs(const Model& model, const Threads& threads, grain_store<S>& store,
                    const std::vector<dem::body_motion<S>>& motions, pair_list<S>& list, S dt,
@@ -54,7 +55,11 @@ class contact_pass {
       evaluate_grain_pairs(model, store, motions, pairs, begin, end, scratch_[thread], dt,
                            grain_results_.data() + begin);
     });
-    gather_grain_pairs(pairs, 0, pairs.size(), grain_results_.data(), store.grains(), energy, contacts);
+    const typename pair_list<S>::incidence& incident = list.grain_incidence(store.size());
+    threads.for_blocks(store.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
+      gather_grain_forces(pairs, incident, begin, end, grain_results_.data(), store.grains());
+    });
+    gather_grain_records(pairs.size(), grain_results_.data(), energy, contacts);
   }
 
   // The grain–wall pairs of this step (found here, pair_list::find_wall_pairs): evaluated, gathered
@@ -81,6 +86,8 @@ class contact_pass {
   static constexpr std::size_t evaluation_block = 16;
   // The pairs per block the threads share (parallel/serial_threads.hpp).
   static constexpr std::size_t pair_block = 256;
+  // The grains per block of the gather.
+  static constexpr std::size_t grain_block = 512;
 
   std::size_t thread_count_ = 1;
   std::vector<dem::overlap_scratch<S>> scratch_;                      // one per thread

@@ -89,6 +89,7 @@ class pair_list {
     stale_ = s.stale;
     wall_pairs_.clear();
     wall_begin_.assign(1, 0);
+    incidence_stale_ = true;
   }
 
   // Grains were added or removed: the next update rebuilds.
@@ -129,6 +130,7 @@ class pair_list {
       if (j < pairs_.size() && pairs_[j].key == s.key) s.history = pairs_[j].history;
     }
     pairs_.swap(buffer_);
+    incidence_stale_ = true;
     find_wall_candidates(store, walls);
     store.set_reference();
     stale_ = false;
@@ -136,6 +138,19 @@ class pair_list {
 
   std::vector<grain_pair>& grain_pairs() noexcept { return pairs_; }
   const std::vector<grain_pair>& grain_pairs() const noexcept { return pairs_; }
+
+  // Each grain's candidate pairs, for a gather grain by grain: the pairs of dense index i are
+  // grain_pairs()[pairs[k]] for k in [begin[i], begin[i + 1]), in list order.
+  struct incidence {
+    std::vector<std::uint32_t> begin{0};
+    std::vector<std::uint32_t> pairs;
+  };
+  // The incidence of the current list over `grains` dense indices (rebuilt after the list changed:
+  // O(pairs + grains), a counting sort).
+  const incidence& grain_incidence(std::size_t grains) {
+    if (incidence_stale_ || incidence_.begin.size() != grains + 1) build_incidence(grains);
+    return incidence_;
+  }
 
   // This step's grain–wall pairs, wall by wall, grains in storage order: a grain is a candidate
   // when its bounding circle reaches the wall's solid. Each starts with the history it had while
@@ -203,9 +218,24 @@ class pair_list {
     }
     std::sort(pairs_.begin(), pairs_.end(), by_key<grain_pair>);
     std::sort(touching_walls_.begin(), touching_walls_.end(), by_key<keyed_history>);
+    incidence_stale_ = true;
   }
 
  private:
+  void build_incidence(std::size_t grains) {
+    std::vector<std::uint32_t>& begin = incidence_.begin;
+    begin.assign(grains + 1, 0);
+    for (const grain_pair& p : pairs_) ++begin[p.first + 1], ++begin[p.second + 1];
+    for (std::size_t i = 0; i < grains; ++i) begin[i + 1] += begin[i];
+    incidence_.pairs.resize(begin.back());
+    next_.assign(begin.begin(), begin.end() - 1);
+    for (std::uint32_t k = 0; k < pairs_.size(); ++k) {
+      incidence_.pairs[next_[pairs_[k].first]++] = k;
+      incidence_.pairs[next_[pairs_[k].second]++] = k;
+    }
+    incidence_stale_ = false;
+  }
+
   static std::uint64_t pair_key(grain_id a, grain_id b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
   }
@@ -293,8 +323,11 @@ class pair_list {
   std::vector<keyed_history> touching_walls_;
   std::vector<dem::aabb<S>> inflated_;
   std::vector<dem::index_pair> candidates_;
+  incidence incidence_;
+  std::vector<std::uint32_t> next_;  // scratch of build_incidence
   S skin_ = 0;
   bool stale_ = true;
+  bool incidence_stale_ = true;
 };
 
 }  // namespace sbfdem
