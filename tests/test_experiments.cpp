@@ -1,10 +1,13 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sbfdem/experiments/breakage_indices.hpp"
 #include "sbfdem/experiments/grain_size.hpp"
@@ -158,6 +161,33 @@ TEST_CASE("specimen: tiles the box, convex CCW cells, within the grading, reprod
     sp.seed = 7;
     CHECK(other.grains[0].vertices() != s.grains[0].vertices());
   }
+}
+
+TEST_CASE("specimen: cells numbered along a Hilbert curve, so neighbours in space get nearby ids") {
+  // The curve on a 16 x 16 grid visits every cell once, each step to an edge neighbour.
+  constexpr std::uint32_t n = 16;
+  std::vector<int> x_at(n * n, -1), y_at(n * n, -1);
+  for (std::uint32_t x = 0; x < n; ++x)
+    for (std::uint32_t y = 0; y < n; ++y) {
+      const std::uint64_t d = ex::detail::hilbert_distance(n, x, y);
+      REQUIRE(d < n * n);
+      CHECK(x_at[d] == -1);
+      x_at[d] = int(x), y_at[d] = int(y);
+    }
+  int jumps = 0;
+  for (std::size_t d = 1; d < n * n; ++d)
+    jumps += std::abs(x_at[d] - x_at[d - 1]) + std::abs(y_at[d] - y_at[d - 1]) != 1;
+  CHECK(jumps == 0);
+  // Consecutive grains of a specimen lie about a grain size apart (d = 10..40 mm), where the seed
+  // order (largest first, anywhere in the box) puts them about 0.1 m apart, as two random points of
+  // the box; measured 0.016 m.
+  const ex::specimen s = ex::generate_voronoi_specimen(small_specimen(7));
+  double sum = 0;
+  for (std::size_t i = 1; i < s.grains.size(); ++i)
+    sum += (g::centroid(s.grains[i]) - g::centroid(s.grains[i - 1])).norm();
+  const double mean = sum / double(s.grains.size() - 1);
+  CAPTURE(mean);
+  CHECK(mean < 0.04);
 }
 
 TEST_CASE("loose specimen: the porosity asked for, the same grains spread and turned, none overlapping") {

@@ -1,6 +1,6 @@
 #pragma once
 // The breakage model: the `breakage_model` policy of basic_simulation. Every k steps, for each
-// breakable grain: contact forces -> nodal loads on its S-element (+ d'Alembert load) -> centre
+// breakable grain: contact forces -> running sums on its S-element (+ d'Alembert load) -> centre
 // and average stress -> criterion -> split rule (then fallback cuts, fallback_cuts.hpp) -> guarded
 // fragments -> replace_grain; stats() counts hits, splits by cut and refusals by reason. S-elements
 // are built lazily, once per grain (the body-frame shape never changes), and only for grains
@@ -256,7 +256,7 @@ class stress_breakage {
   // Grains per block of the stress pass (a check costs about a microsecond).
   static constexpr std::size_t check_block = 64;
 
-  // Contacts -> nodal loads (body frame) -> stress, filled into s.grain (world frame).
+  // Contacts -> stress on the S-element (body frame), filled into s.grain (world frame).
   template <class Sim>
   const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
                                         check_scratch& s) const {

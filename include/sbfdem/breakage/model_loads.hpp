@@ -1,9 +1,9 @@
 #pragma once
 // What the breakage model's stress check reads of the host: the contact forces of its last force
 // evaluation on each grain (contact_buckets, by grain id, the buckets reused between checks), and
-// one grain's stress from them (load_grain): contacts -> nodal loads on its S-element (body frame)
+// one grain's stress from them (load_grain): contacts -> running sums on its S-element (body frame)
 // + d'Alembert load -> centre and average stress (grain_stress.hpp, docs/method.md §1), filled into
-// the loaded_grain the criterion sees (world frame).
+// the loaded_grain the criterion sees (world frame); nodal loads only for sampled stresses.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -52,42 +52,51 @@ class contact_buckets {
   std::vector<dem::grain_id> touched_;                    // the ids with loads
 };
 
-// One thread's scratch of a grain check: the nodal loads and the loaded grain.
+// One thread's scratch of a grain check: the nodal loads (only for stress samples) and the loaded
+// grain.
 struct check_scratch {
   Eigen::VectorXd loads;
   loaded_grain<double> grain;
 };
 
 // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses), at
-// the criterion's sample levels. No levels (a criterion_variant holding a centre criterion): no
-// samples, no work.
+// the criterion's sample levels: the nodal loads of the contacts (body frame, about `centre`) and
+// their d'Alembert load are assembled for that. No levels (a criterion_variant holding a centre
+// criterion): no samples, no work.
 template <class Criterion>
-void add_stress_samples(const Criterion& criterion, const vec2& position, const mat2& r, const stress_element& e,
-                        check_scratch& s) {
+void add_stress_samples(const Criterion& criterion, const dem::grain<double>& g, const vec2& centre, const mat2& r,
+                        const std::vector<contact_load<double>>& contacts, const stress_element& e, check_scratch& s) {
   s.grain.samples.clear();
   const std::vector<double> levels = criterion.sample_levels();
   if (levels.empty()) return;
+  const mat2 rt = r.transpose();
+  s.loads.setZero(e.element.dof_count());
+  for (const contact_load<double>& c : contacts) {
+    add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), s.loads, g.id);
+  }
+  add_dalembert_load(e, g.angular_velocity, s.loads);
   const Eigen::VectorXd u = e.element.flexibility() * s.loads;
   for (const sbfem::stress_sample& x : sbfem::sampled_stresses(e.element, u, levels)) {
-    s.grain.samples.push_back({vec2(position + r * x.point), rotate_stress(x.stress, r)});
+    s.grain.samples.push_back({vec2(g.position + r * x.point), rotate_stress(x.stress, r)});
   }
 }
 
-// Grain `g` (world vertices `world`) on its S-element `e` under `contacts`: contacts -> nodal loads
-// (body frame) -> stress, filled into s.grain (world frame), with the stress samples when
-// `criterion` declares them (criterion.hpp). `material` gives the out-of-plane stress in plane strain.
+// Grain `g` (world vertices `world`) on its S-element `e` under `contacts`: centre and average
+// stress from the running sums of the contacts (body frame; add_contact, O(contacts), no nodal
+// load vector) and their d'Alembert load, filled into s.grain (world frame), with the stress
+// samples when `criterion` declares them (criterion.hpp). `material` gives the out-of-plane
+// stress in plane strain.
 template <class Criterion>
 const loaded_grain<double>& load_grain(const dem::grain<double>& g, const std::vector<vec2>& world,
                                        const std::vector<contact_load<double>>& contacts, const stress_element& e,
                                        const sbfem::material& material, const Criterion& criterion, check_scratch& s) {
   const mat2 r = rotation(g.angle), rt = r.transpose();
   const vec2 centre = g.position + r * e.element.scaling_centre();
-  s.loads.setZero(e.element.dof_count());
+  contact_sums sums;
   for (const contact_load<double>& c : contacts) {
-    add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), s.loads, g.id);
+    add_contact(e, vec2(rt * (c.point - centre)), vec2(rt * c.force), sums, g.id);
   }
-  add_dalembert_load(e, g.angular_velocity, s.loads);
-  const stress_pair sp = stress_from_loads(e, s.loads);
+  const stress_pair sp = stress_from_contacts(e, sums, g.angular_velocity);
   loaded_grain<double>& lg = s.grain;
   lg.id = g.id;
   lg.shape.assign_valid_ccw(world);
@@ -100,7 +109,7 @@ const loaded_grain<double>& load_grain(const dem::grain<double>& g, const std::v
     lg.out_of_plane_stress = material.poisson_ratio * (sp.centre[0] + sp.centre[1]);
   }
   lg.contacts = contacts;
-  if constexpr (wants_stress_samples_v<Criterion>) add_stress_samples(criterion, g.position, r, e, s);
+  if constexpr (wants_stress_samples_v<Criterion>) add_stress_samples(criterion, g, centre, r, contacts, e, s);
   return lg;
 }
 

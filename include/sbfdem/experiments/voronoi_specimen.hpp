@@ -9,7 +9,9 @@
 // specimen (initial_porosity) the grains are spread apart (centroids scaled away from the box
 // origin, which keeps convex neighbours disjoint: each pair moves apart along the normal of a
 // line separating them) over a box grown to the porosity asked for, and each is turned by a random
-// angle (halved while it would overlap): consolidation then makes a disordered packing.
+// angle (halved while it would overlap): consolidation then makes a disordered packing. Last, the
+// grains (cell k holds grain k) are numbered along a Hilbert curve through their centroids, so that
+// neighbours in space are neighbours in memory.
 #include <Eigen/Geometry>
 #include <boost/polygon/voronoi.hpp>
 
@@ -20,6 +22,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sbfdem/core/describe.hpp"
@@ -323,6 +326,47 @@ inline void loosen(const specimen_params& sp, double grain_area, std::mt19937_64
     }
   }
 }
+
+// The distance along the Hilbert curve of the cell (x, y) of an n x n grid, n a power of 2 (the
+// iterative form of Warren, "Hacker's Delight" 2nd ed., ch. 16: the curve's quadrant at each
+// level, then the sub-square turned into the curve's frame).
+inline std::uint64_t hilbert_distance(std::uint32_t n, std::uint32_t x, std::uint32_t y) {
+  std::uint64_t d = 0;
+  for (std::uint32_t s = n / 2; s > 0; s /= 2) {
+    const std::uint32_t rx = (x & s) > 0 ? 1 : 0, ry = (y & s) > 0 ? 1 : 0;
+    d += std::uint64_t(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) x = n - 1 - x, y = n - 1 - y;
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+// The grains in the order of their centroids along a Hilbert curve over the box (a 2^16 grid),
+// ties in the order given: neighbours in space get nearby ids, so the host's pair loop reads grain
+// data that is close in memory (benchmarks/RESULTS.md, issue 13). Grain k is the offset of
+// cells[k] (the cells without a grain come after them); the cells follow their grains.
+inline void order_along_hilbert_curve(specimen& s) {
+  constexpr std::uint32_t n = 1u << 16;
+  const auto grid = [&](double v, double size) {
+    return std::uint32_t(std::clamp(v / size * double(n), 0.0, double(n - 1)));
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(s.grains.size());
+  for (std::size_t i = 0; i < s.grains.size(); ++i) {
+    const vec2 c = geometry::centroid(s.grains[i]);
+    key[i] = {hilbert_distance(n, grid(c.x(), s.width), grid(c.y(), s.height)), i};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<geometry::polygon> grains, cells;
+  for (const auto& k : key) {
+    grains.push_back(std::move(s.grains[k.second]));
+    cells.push_back(std::move(s.cells[k.second]));
+  }
+  for (std::size_t i = s.grains.size(); i < s.cells.size(); ++i) cells.push_back(std::move(s.cells[i]));
+  s.grains.swap(grains);
+  s.cells.swap(cells);
+}
 }  // namespace detail
 
 // Generates a specimen (see the file comment). Throws invalid_parameter naming the bad field.
@@ -368,13 +412,23 @@ inline specimen generate_voronoi_specimen(const specimen_params& sp) {
   out.width = sp.width;
   out.height = sp.height;
   out.box_area = sp.width * sp.height;
-  for (const geometry::polygon& c : out.cells) {
+  std::vector<geometry::polygon> no_grain;  // cells whose offset is empty: after the others
+  std::vector<geometry::polygon> with_grain;
+  for (geometry::polygon& c : out.cells) {
     geometry::polygon g = offset_inward(c, 0.5 * sp.gap);
-    if (!g.empty()) out.grains.push_back(std::move(g));
+    if (g.empty()) {
+      no_grain.push_back(std::move(c));
+      continue;
+    }
+    out.grains.push_back(std::move(g));
+    with_grain.push_back(std::move(c));
   }
+  out.cells = std::move(with_grain);
+  for (geometry::polygon& c : no_grain) out.cells.push_back(std::move(c));
   double grain_area = 0;
   for (const geometry::polygon& g : out.grains) grain_area += geometry::area(g);
   if (sp.initial_porosity > 0) detail::loosen(sp, grain_area, rng, out);
+  detail::order_along_hilbert_curve(out);
   out.porosity = 1 - grain_area / out.box_area;
   out.cell_grading = psd_by_area(size_samples(out.cells), log_sieves(d_min, d_max, 9));
   for (std::size_t i = 0; i < out.cell_grading.sizes.size(); ++i) {
