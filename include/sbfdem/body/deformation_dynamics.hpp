@@ -1,0 +1,86 @@
+#pragma once
+// The deformation of one grain in its co-rotating body frame, integrated explicitly by velocity
+// Verlet like the host's rigid motion (docs/method.md §5.1-5.2): the first half (kick, drift) before
+// the force evaluation, the accelerations from the nodal loads after it, the second half (kick)
+// after that.
+//   M ü + C u̇ + K u = P'(f + ω² M X),   C = α M + β K (Rayleigh),
+// with P the M-orthogonal projection off the rigid modes (deformable_element::project): the
+// translation and Euler parts of the frame's d'Alembert load -M a_frame are exactly what P' takes
+// out of the contact loads, the centrifugal part ω² M X stays. u, u̇ and ü stay M-orthogonal to
+// the rigid modes, which the grain's rigid motion carries.
+#include <Eigen/Core>
+#include <cmath>
+#include <string>
+
+#include "sbfdem/body/deformable_element.hpp"
+#include "sbfdem/core/error.hpp"
+
+namespace sbfdem::body {
+
+// Mass- and stiffness-proportional damping C = mass M + stiffness K (Rayleigh): `mass` [1/s],
+// `stiffness` [s]; both >= 0 (zero: undamped). A mode of frequency ω gets the damping ratio
+// ζ = mass / (2ω) + stiffness ω / 2.
+struct rayleigh_damping {
+  double mass = 0;
+  double stiffness = 0;
+};
+
+// Throws invalid_parameter naming the field ("body.damping.mass").
+inline void validate(const rayleigh_damping& c) {
+  if (!(c.mass >= 0) || !std::isfinite(c.mass))
+    throw invalid_parameter("body.damping.mass must be finite and >= 0 [1/s], got " + std::to_string(c.mass));
+  if (!(c.stiffness >= 0) || !std::isfinite(c.stiffness))
+    throw invalid_parameter("body.damping.stiffness must be finite and >= 0 [s], got " + std::to_string(c.stiffness));
+}
+
+// Boundary displacements, velocities and accelerations in the body frame (2n each, zero at rest).
+struct deformation_state {
+  Eigen::VectorXd displacement, velocity, acceleration;
+
+  static deformation_state at_rest(Eigen::Index dofs) {
+    return {Eigen::VectorXd::Zero(dofs), Eigen::VectorXd::Zero(dofs), Eigen::VectorXd::Zero(dofs)};
+  }
+};
+
+// The first half of velocity Verlet: u̇ += dt/2 ü, u += dt u̇.
+inline void first_half(deformation_state& s, double dt) {
+  s.velocity += (dt / 2) * s.acceleration;
+  s.displacement += dt * s.velocity;
+}
+
+// The second half: u̇ += dt/2 ü (ü of the new force evaluation).
+inline void second_half(deformation_state& s, double dt) { s.velocity += (dt / 2) * s.acceleration; }
+
+// The accelerations of the nodal loads `loads` (body frame; any rigid content is projected out) at
+// angular velocity `omega` of the frame, with damping `c` on the velocity estimate at the force
+// evaluation (u̇ + dt/2 ü, as the host's integrator estimates the rigid velocity). `work` is scratch
+// of 2n. Returns the damping's dissipation over dt (u̇_est' C u̇_est dt).
+inline double accelerate(const deformable_element& e, deformation_state& s,
+                         const Eigen::Ref<const Eigen::VectorXd>& loads, double omega, const rayleigh_damping& c,
+                         double dt, Eigen::VectorXd& work) {
+  const bool damped = c.mass > 0 || c.stiffness > 0;
+  const Eigen::Index n = e.dof_count();
+  e.project(s.displacement);  // round-off only: u and u̇ stay M-orthogonal to R in exact arithmetic
+  e.project(s.velocity);
+  work.resize(n);
+  double dissipated = 0;
+  if (damped) {
+    const Eigen::VectorXd v = s.velocity + (dt / 2) * s.acceleration;
+    work = s.displacement + c.stiffness * v;
+    s.acceleration.noalias() = e.element.stiffness() * work;  // K (u + β u̇)
+    e.mass_times(v, work);
+    dissipated = (c.mass * v.dot(work) + c.stiffness * v.dot(e.element.stiffness() * v)) * dt;
+    s.acceleration = loads - s.acceleration;
+    e.mass_solve(s.acceleration);
+    s.acceleration -= c.mass * v;
+  } else {
+    s.acceleration.noalias() = e.element.stiffness() * s.displacement;
+    s.acceleration = loads - s.acceleration;
+    e.mass_solve(s.acceleration);
+  }
+  s.acceleration += (omega * omega) * e.positions;  // the centrifugal field ω² X (M^-1 of ω² M X)
+  e.project(s.acceleration);
+  return dissipated;
+}
+
+}  // namespace sbfdem::body

@@ -1,0 +1,256 @@
+// Tests of the body models (body module): a deformable grain's S-element dynamics on its own
+// (eigenmode period and energy against the generalized eigenproblem K phi = omega^2 M phi and the
+// exact phase error of velocity Verlet, momentum kept out of the deformation, Rayleigh decay, the
+// quasi-static limit against sbfem::quasi_static_solve), and bad input. Tolerances at each check.
+#include <doctest/doctest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "sanitizer.hpp"
+#include "sbfdem/body/deformable_element.hpp"
+#include "sbfdem/body/deformation_dynamics.hpp"
+#include "sbfdem/sbfem/quasi_static.hpp"
+#include "sbfdem/sbfem/stress.hpp"
+
+using namespace sbfdem;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+
+geometry::polygon regular(int n, double r, double phase) {
+  std::vector<vec2> v;
+  for (int i = 0; i < n; ++i) {
+    const double t = phase + 2 * pi * i / n;
+    v.push_back(r * vec2(std::cos(t), std::sin(t)));
+  }
+  return geometry::polygon(v);
+}
+
+// A 1 mm hexagon of a stiff rock-like material (plane strain).
+const sbfem::material rock{5e9, 0.25, 2650, sbfem::plane::strain};
+const geometry::polygon hexagon = regular(6, 1e-3, 0.1);
+
+body::deformable_element hexagon_element(body::body_discretisation d = {}) {
+  return body::make_deformable_element(hexagon, rock, d, body::mass_scheme::consistent, "grain 0");
+}
+
+// The generalized eigenpairs of (K, M), ascending (three rigid zeros first), phi' M phi = 1.
+Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> modes_of(const body::deformable_element& e) {
+  const MatrixXd k = 0.5 * (e.element.stiffness() + e.element.stiffness().transpose());
+  const MatrixXd m = 0.5 * (e.element.mass() + e.element.mass().transpose());
+  return Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd>(k, m);
+}
+
+struct free_run {
+  std::vector<double> crossings;  // times where the modal coordinate changes sign upward
+  double worst_energy = 0;        // max |E / E0 - 1|
+};
+
+// A free grain started at rest in `u0`, `steps` steps of dt; the modal coordinate phi' M u.
+free_run run_free(const body::deformable_element& e, const VectorXd& u0, const VectorXd& phi, double dt, int steps) {
+  body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
+  s.displacement = u0;
+  VectorXd work, zero = VectorXd::Zero(e.dof_count());
+  body::accelerate(e, s, zero, 0, {}, dt, work);
+  const VectorXd mphi = e.element.mass() * phi;
+  const double e0 = e.strain_energy(s.displacement);
+  free_run r;
+  double q_old = mphi.dot(s.displacement);
+  for (int k = 1; k <= steps; ++k) {
+    body::first_half(s, dt);
+    body::accelerate(e, s, zero, 0, {}, dt, work);
+    body::second_half(s, dt);
+    const double q = mphi.dot(s.displacement);
+    if (q_old < 0 && q >= 0) r.crossings.push_back(dt * (k - 1 + q_old / (q_old - q)));
+    q_old = q;
+    const double energy = e.kinetic_energy(s.velocity) + e.strain_energy(s.displacement);
+    r.worst_energy = std::max(r.worst_energy, std::abs(energy / e0 - 1));
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a free deformable grain started in an eigenmode oscillates at its frequency and keeps its energy") {
+  const body::deformable_element e = hexagon_element({2, 1});
+  const auto ges = modes_of(e);
+  for (const int mode : {3, 5}) {  // the first non-rigid mode and one above it
+    CAPTURE(mode);
+    const double omega = std::sqrt(ges.eigenvalues()(mode));
+    const VectorXd phi = ges.eigenvectors().col(mode);
+    const double dt = std::min(0.05 / omega, 0.5 * e.critical_step);
+    const int periods = sbfdem_test::sanitized ? 2 : 6;
+    const int steps = static_cast<int>(periods * 2 * pi / (omega * dt)) + 2;
+    // Started at the peak of a cosine, 1e-4 of the grain size.
+    const free_run r = run_free(e, 1e-7 / phi.cwiseAbs().maxCoeff() * phi, phi, dt, steps);
+    REQUIRE(r.crossings.size() >= 2);
+    const double period = (r.crossings.back() - r.crossings.front()) / double(r.crossings.size() - 1);
+    const double exact = 2 * pi / omega;
+    // Velocity Verlet's own frequency on a harmonic mode: (2/dt) asin(omega dt / 2).
+    const double verlet = 2 * pi / ((2 / dt) * std::asin(omega * dt / 2));
+    CHECK(std::abs(period / exact - 1) <= 1e-3);   // the tolerance; measured 1.04e-4 = (w dt)^2 / 24
+    CHECK(std::abs(period / verlet - 1) <= 2e-7);  // interpolated crossings; measured 6.0e-8
+    // The shadow energy 1/2 v'Mv + 1/2 (1 - (w dt)^2/4) u'Ku is exact: E/E0 - 1 in [-(w dt)^2/4, 0].
+    const double bound = omega * dt * omega * dt / 4;
+    CHECK(r.worst_energy <= 1.001 * bound + 1e-12);
+    CHECK(r.worst_energy >= 0.9 * bound);  // the bound is attained: the mode really oscillates
+  }
+}
+
+TEST_CASE("the deformation keeps no rigid-body content: zero momentum, no drift of the energy") {
+  const body::deformable_element e = hexagon_element();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  VectorXd loads(e.dof_count());
+  for (Eigen::Index i = 0; i < loads.size(); ++i) loads(i) = 100 * unit(rng);  // not equilibrated [N/m]
+  body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
+  VectorXd work;
+  const double dt = 0.5 * e.critical_step;
+  const double omega = 300;  // a spinning frame [rad/s]: the centrifugal load
+  body::accelerate(e, s, loads, omega, {}, dt, work);
+  const int steps = sbfdem_test::sanitized ? 400 : 4000;
+  const MatrixXd rmr = e.rigid.transpose() * e.element.mass() * e.rigid;  // m, m, I
+  double worst_momentum = 0, worst_shift = 0;
+  std::vector<double> energy;
+  for (int k = 0; k < steps; ++k) {
+    body::first_half(s, dt);
+    body::accelerate(e, s, loads, omega, {}, dt, work);
+    body::second_half(s, dt);
+    const Eigen::Vector3d p = e.rigid.transpose() * (e.element.mass() * s.velocity);      // momenta of the deformation
+    const Eigen::Vector3d c = e.rigid.transpose() * (e.element.mass() * s.displacement);  // its mass-weighted shift
+    const double vs = std::sqrt(s.velocity.dot(e.element.mass() * s.velocity));
+    const double us = std::sqrt(s.displacement.dot(e.element.mass() * s.displacement));
+    for (int j = 0; j < 3; ++j) {
+      worst_momentum = std::max(worst_momentum, std::abs(p(j)) / (std::sqrt(rmr(j, j)) * vs));
+      worst_shift = std::max(worst_shift, std::abs(c(j)) / (std::sqrt(rmr(j, j)) * us));
+    }
+    // Work of the constant projected load and centrifugal field: a potential, so E - f.u is kept.
+    const VectorXd f = loads + omega * omega * (e.element.mass() * e.positions);
+    // (f . u = P'f . u since u = P u: only the projected load does work on the deformation.)
+    energy.push_back(e.kinetic_energy(s.velocity) + e.strain_energy(s.displacement) - f.dot(s.displacement));
+  }
+  CHECK(worst_momentum <= 1e-13);  // round-off; measured 1.7e-15
+  CHECK(worst_shift <= 1e-13);     // measured 6.7e-16
+  // No secular drift: the spread of the last 10 % equals that of the first 10 % (Verlet's bounded
+  // oscillation), and the mean does not move by more than that spread.
+  const auto spread = [&](std::size_t a, std::size_t b, double& mean) {
+    double lo = energy[a], hi = energy[a], sum = 0;
+    for (std::size_t i = a; i < b; ++i) lo = std::min(lo, energy[i]), hi = std::max(hi, energy[i]), sum += energy[i];
+    mean = sum / double(b - a);
+    return hi - lo;
+  };
+  const std::size_t n = energy.size(), tenth = n / 10;
+  double m0 = 0, m1 = 0;
+  const double s0 = spread(0, tenth, m0), s1 = spread(n - tenth, n, m1);
+  CHECK(std::abs(m1 - m0) <= s0);
+  CHECK(s1 <= 1.5 * s0);
+}
+
+TEST_CASE("Rayleigh damping decays a mode at the ratio mass / (2 omega) + stiffness omega / 2") {
+  const body::deformable_element e = hexagon_element();
+  const auto ges = modes_of(e);
+  const double omega = std::sqrt(ges.eigenvalues()(3));
+  const VectorXd phi = ges.eigenvectors().col(3);
+  const body::rayleigh_damping c{0.02 * omega, 0.01 / omega};  // zeta = 0.01 + 0.005
+  const double zeta = c.mass / (2 * omega) + c.stiffness * omega / 2;
+  const double dt = std::min(0.02 / omega, 0.5 * e.critical_step);
+  body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
+  s.displacement = 1e-7 * phi;
+  VectorXd work, zero = VectorXd::Zero(e.dof_count());
+  body::accelerate(e, s, zero, 0, c, dt, work);
+  const double t_end = 6 * 2 * pi / omega;
+  const int steps = static_cast<int>(t_end / dt);
+  const double e0 = e.strain_energy(s.displacement);
+  double dissipated = 0;
+  for (int k = 0; k < steps; ++k) {
+    body::first_half(s, dt);
+    dissipated += body::accelerate(e, s, zero, 0, c, dt, work);
+    body::second_half(s, dt);
+  }
+  const double energy = e.kinetic_energy(s.velocity) + e.strain_energy(s.displacement);
+  // The energy of a damped mode: E0 exp(-2 zeta omega t), up to its oscillation at 2 omega_d
+  // (amplitude ~ zeta) and Verlet's (omega dt)^2 / 4.
+  const double expected = e0 * std::exp(-2 * zeta * omega * steps * dt);
+  CHECK(std::abs(energy / expected - 1) <= 2e-3);           // measured 9.1e-4
+  CHECK(std::abs((energy + dissipated) / e0 - 1) <= 2e-4);  // the account closes; measured 6.8e-5
+}
+
+TEST_CASE("the quasi-static limit: a slowly loaded grain has the centre stress of the quasi-static solve") {
+  // Two cases: opposite forces across the grain (a platen pair) and one force off the centre line
+  // (not equilibrated: the d'Alembert load of its rigid acceleration enters the quasi-static solve).
+  const body::body_discretisation disc{3, 1};
+  const body::deformable_element e = hexagon_element(disc);
+  const sbfem::s_element qs = sbfem::make_element(hexagon, rock, sbfem::runtime_edges{disc.element_order, 1},
+                                                  sbfem::automatic_decomposition{}, vec2::Zero());
+  const auto ges = modes_of(e);
+  const double omega1 = std::sqrt(ges.eigenvalues()(3));
+  const vec2 top = hexagon.vertex(1), bottom = hexagon.vertex(4);
+  for (const bool balanced : {true, false}) {
+    CAPTURE(balanced);
+    VectorXd f0 = VectorXd::Zero(e.dof_count());
+    sbfem::add_point_force(qs, top, vec2(0, -50), f0);
+    if (balanced)
+      sbfem::add_point_force(qs, bottom, vec2(0, 50), f0);
+    else
+      sbfem::add_point_force(qs, vec2(0.5 * (hexagon.vertex(2) + hexagon.vertex(3))), vec2(20, 0), f0);
+    const Eigen::Vector3d net = sbfem::net_load(qs, f0);
+    const double mass = rock.density * geometry::area(hexagon);
+    const double inertia = e.rigid.col(2).dot(e.element.mass() * e.rigid.col(2));
+    const sbfem::quasi_static_result ref =
+        sbfem::quasi_static_solve(qs, f0, {net.head<2>() / mass, net(2) / inertia, 0});
+    // A half-cosine ramp over 30 periods of the first mode, then 10 periods held; damping ratio 0.3
+    // on the first mode (mass-proportional).
+    const double period = 2 * pi / omega1, ramp = 30 * period, hold = 10 * period;
+    const body::rayleigh_damping c{0.6 * omega1, 0};
+    const double dt = 0.5 * e.critical_step;
+    body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
+    VectorXd work;
+    const int steps = static_cast<int>((ramp + hold) / dt);
+    for (int k = 0; k <= steps; ++k) {
+      const double t = k * dt;
+      const double level = t >= ramp ? 1.0 : 0.5 * (1 - std::cos(pi * t / ramp));
+      if (k > 0) body::first_half(s, dt);
+      body::accelerate(e, s, level * f0, 0, c, dt, work);
+      if (k > 0) body::second_half(s, dt);
+    }
+    const voigt3<double> sigma = sbfem::stress_at_centre(e.element, s.displacement);
+    const double scale = ref.centre_stress.norm();
+    CAPTURE(sigma.transpose());
+    CAPTURE(ref.centre_stress.transpose());
+    CHECK((sigma - ref.centre_stress).norm() <= 0.01 * scale);   // the 1 %
+    CHECK((sigma - ref.centre_stress).norm() <= 1e-10 * scale);  // the damped steady state; measured 6e-13
+  }
+}
+
+TEST_CASE("bad input to a deformable grain is refused naming it") {
+  sbfem::material no_density = rock;
+  no_density.density = 0;
+  CHECK_THROWS_WITH_AS(body::make_deformable_element(hexagon, no_density, {}, body::mass_scheme::consistent, "grain 3"),
+                       doctest::Contains("grain 3"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(body::make_deformable_element(hexagon, rock, {0, 1}, body::mass_scheme::consistent, "grain 3"),
+                       doctest::Contains("body.discretisation.element_order"), invalid_parameter);
+  CHECK_THROWS_WITH_AS(body::validate(body::rayleigh_damping{-1, 0}), doctest::Contains("body.damping.mass"),
+                       invalid_parameter);
+  CHECK_THROWS_WITH_AS(body::make_deformable_element(hexagon, rock, {4, 1}, body::mass_scheme::row_sum, "grain 3"),
+                       doctest::Contains("grain 3: the row_sum lumped mass"), numerical_error);
+}
+
+TEST_CASE("the consistent S-element mass converges, a lumped one does not (docs/method.md §5.3)") {
+  // First non-rigid frequency of the hexagon: order 2 and HRZ at order 4 against consistent order 4.
+  const auto first = [](const body::deformable_element& e) {
+    const MatrixXd k = 0.5 * (e.element.stiffness() + e.element.stiffness().transpose());
+    const MatrixXd m =
+        e.scheme == body::mass_scheme::consistent ? MatrixXd(e.element.mass()) : MatrixXd(e.lumped.asDiagonal());
+    const Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> g(k, 0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly);
+    return std::sqrt(g.eigenvalues()(3));
+  };
+  const double reference = first(hexagon_element({4, 1}));
+  const double order2 = first(hexagon_element({2, 1}));
+  const double hrz = first(body::make_deformable_element(hexagon, rock, {4, 1}, body::mass_scheme::hrz, "grain 0"));
+  CHECK(std::abs(order2 / reference - 1) <= 1e-2);  // measured 5.4e-3
+  CHECK(hrz / reference - 1 <= -0.25);              // measured -0.30: the boundary carries all the mass
+}
