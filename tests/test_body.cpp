@@ -10,10 +10,15 @@
 #include <vector>
 
 #include "sanitizer.hpp"
+#include "sbfdem/body/deformable.hpp"
 #include "sbfdem/body/deformable_element.hpp"
 #include "sbfdem/body/deformation_dynamics.hpp"
+#include "sbfdem/body/field_stress.hpp"
+#include "sbfdem/breakage/criteria.hpp"
+#include "sbfdem/breakage/model.hpp"
 #include "sbfdem/sbfem/quasi_static.hpp"
 #include "sbfdem/sbfem/stress.hpp"
+#include "sbfdem/simulation/simulation.hpp"
 
 using namespace sbfdem;
 using Eigen::MatrixXd;
@@ -54,7 +59,8 @@ struct free_run {
 free_run run_free(const body::deformable_element& e, const VectorXd& u0, const VectorXd& phi, double dt, int steps) {
   body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
   s.displacement = u0;
-  VectorXd work, zero = VectorXd::Zero(e.dof_count());
+  body::deformation_scratch work;
+  const VectorXd zero = VectorXd::Zero(e.dof_count());
   body::accelerate(e, s, zero, 0, {}, dt, work);
   const VectorXd mphi = e.element.mass() * phi;
   const double e0 = e.strain_energy(s.displacement);
@@ -108,7 +114,7 @@ TEST_CASE("the deformation keeps no rigid-body content: zero momentum, no drift 
   VectorXd loads(e.dof_count());
   for (Eigen::Index i = 0; i < loads.size(); ++i) loads(i) = 100 * unit(rng);  // not equilibrated [N/m]
   body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
-  VectorXd work;
+  body::deformation_scratch work;
   const double dt = 0.5 * e.critical_step;
   const double omega = 300;  // a spinning frame [rad/s]: the centrifugal load
   body::accelerate(e, s, loads, omega, {}, dt, work);
@@ -160,7 +166,8 @@ TEST_CASE("Rayleigh damping decays a mode at the ratio mass / (2 omega) + stiffn
   const double dt = std::min(0.02 / omega, 0.5 * e.critical_step);
   body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
   s.displacement = 1e-7 * phi;
-  VectorXd work, zero = VectorXd::Zero(e.dof_count());
+  body::deformation_scratch work;
+  const VectorXd zero = VectorXd::Zero(e.dof_count());
   body::accelerate(e, s, zero, 0, c, dt, work);
   const double t_end = 6 * 2 * pi / omega;
   const int steps = static_cast<int>(t_end / dt);
@@ -208,7 +215,7 @@ TEST_CASE("the quasi-static limit: a slowly loaded grain has the centre stress o
     const body::rayleigh_damping c{0.6 * omega1, 0};
     const double dt = 0.5 * e.critical_step;
     body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
-    VectorXd work;
+    body::deformation_scratch work;
     const int steps = static_cast<int>((ramp + hold) / dt);
     for (int k = 0; k <= steps; ++k) {
       const double t = k * dt;
@@ -253,4 +260,200 @@ TEST_CASE("the consistent S-element mass converges, a lumped one does not (docs/
   const double hrz = first(body::make_deformable_element(hexagon, rock, {4, 1}, body::mass_scheme::hrz, "grain 0"));
   CHECK(std::abs(order2 / reference - 1) <= 1e-2);  // measured 5.4e-3
   CHECK(hrz / reference - 1 <= -0.25);              // measured -0.30: the boundary carries all the mass
+}
+
+namespace {
+
+struct deformable_traits : default_traits<> {
+  using body_model = body::deformable;
+};
+using deformable_simulation = basic_simulation<deformable_traits>;
+
+body::deformable deformable_rock(double youngs_modulus, body::body_discretisation d = {}) {
+  body::deformable_params p;
+  p.material = {youngs_modulus, 0.25, 0, sbfem::plane::strain};
+  p.discretisation = d;
+  return body::deformable(p);
+}
+
+geometry::polygon shifted(const geometry::polygon& p, const vec2& by, double angle = 0) {
+  std::vector<vec2> v;
+  for (const vec2& x : p.vertices()) v.push_back(by + rotation(angle) * x);
+  return geometry::polygon(v);
+}
+
+// Two hexagons meeting face to face, off-centre, at 1 m/s each (friction 0.5, no damping; the
+// contact lasts about 2.5e-4 s), `steps` of dt.
+template <class Sim>
+void impact(Sim& sim, double dt, int steps) {
+  const geometry::polygon flat = regular(6, 1e-3, pi / 6);  // faces normal to x
+  sim.params().time_step = dt;
+  sim.add_grain(flat, rock.density, 0, vec2(1, 0), 0);
+  sim.add_grain(shifted(flat, vec2(2 * std::cos(pi / 6) * 1e-3 + 1e-5, 0.4e-3)), rock.density, 0, vec2(-1, 0), 0);
+  sim.run(steps);
+}
+
+}  // namespace
+
+TEST_CASE("an impact of deformable grains approaches the rigid one as E grows, keeping momentum and energy") {
+  const double dt = 8e-8, t_end = 3e-4;  // dt below every element's limit (0.2 x 4.4e-7 s at E = 4e9); 0.06 s
+  const int steps = static_cast<int>(t_end / dt);
+  simulation rigid_sim;
+  impact(rigid_sim, dt, steps);
+  const double mv = rigid_sim.grain(0).mass * 1.0;  // the momentum scale [kg/s per m]
+  const double kinetic = rigid_sim.energy().kinetic();
+  // The impact happened: both velocities changed by a good part of their 1 m/s.
+  REQUIRE((rigid_sim.grain(0).velocity - vec2(1, 0)).norm() >= 0.1);
+  std::vector<double> gaps;
+  for (const double youngs : {4e7, 4e8, 4e9}) {  // the contact law's stiffness bound: 4e6 N/m
+    CAPTURE(youngs);
+    deformable_simulation sim(default_simulation_params(), {}, deformable_rock(youngs));
+    impact(sim, dt, 1);
+    const double e0 = sim.energy().total() + sim.body_energy().total();
+    const vec2 p0 = sim.linear_momentum();
+    const double l0 = sim.angular_momentum();
+    double worst_energy = 0;
+    for (int k = 1; k < steps; ++k) {
+      sim.step();
+      worst_energy = std::max(worst_energy, std::abs(sim.energy().total() + sim.body_energy().total() - e0));
+    }
+    CHECK(sim.body_energy().strain > 0);  // the grains ring after the impact
+    // The nodal loads are placed on the undeformed boundary (§1.8), not the exact gradient of the
+    // contact energy in u: an error that falls with E (measured 8.6e-4, 8.8e-5, 1.6e-5 of the
+    // kinetic energy).
+    CHECK(worst_energy <= (1e-3 * 4e7 / youngs + 2e-5) * kinetic);
+    CHECK((sim.linear_momentum() - p0).norm() <= 1e-14 * mv);           // measured 0
+    CHECK(std::abs(sim.angular_momentum() - l0) <= 1e-13 * mv * 1e-3);  // measured 1.5e-14
+    double gap = 0;
+    for (dem::grain_id id : {0u, 1u}) {
+      gap += (sim.grain(id).velocity - rigid_sim.grain(id).velocity).norm();
+      gap += 1e-3 * std::abs(sim.grain(id).angular_velocity - rigid_sim.grain(id).angular_velocity);
+    }
+    gaps.push_back(gap);
+  }
+  // First order in 1/E: the gap falls by about 10 per decade of E (measured 11.0 and 10.1).
+  CHECK(gaps[0] / gaps[1] >= 6);
+  CHECK(gaps[0] / gaps[1] <= 14);
+  CHECK(gaps[1] / gaps[2] >= 6);
+  CHECK(gaps[1] / gaps[2] <= 14);
+  CHECK(gaps[0] <= 7e-3);  // measured 3.5e-3 m/s against velocities of 1 m/s (E = 10 x contact)
+}
+
+TEST_CASE("deformable grains in the host: the mode's period, the time step owner, determinism, bad input") {
+  const body::deformable_element e = hexagon_element();
+  const auto ges = modes_of(e);
+  const double omega = std::sqrt(ges.eigenvalues()(3));
+  const VectorXd phi = ges.eigenvectors().col(3);
+  deformable_simulation sim(default_simulation_params(), {}, deformable_rock(rock.youngs_modulus));
+  const dem::grain_id id = sim.add_grain(hexagon, rock.density, 0, vec2(0.5, 0), 20.0);  // moving, spinning
+  sim.update_forces();                                                                   // builds the grain's element
+  REQUIRE(sim.body().find(id) != nullptr);
+  // The host's step is the minimum of the contact step and the element's 2 / omega_max.
+  CHECK(sim.critical_time_step() ==
+        std::min(sim.body().find(id)->element->critical_step, simulation().critical_time_step(hexagon, rock.density)));
+  CHECK(sim.critical_time_step() == sim.body().find(id)->element->critical_step);
+  const double dt = std::min(0.05 / omega, 0.2 * sim.critical_time_step());
+  sim.params().time_step = dt;
+  sim.body().set_deformation(id, 1e-7 * phi, VectorXd::Zero(phi.size()));
+  const VectorXd mphi = e.element.mass() * phi;
+  std::vector<double> crossings;
+  double q_old = 1;
+  const int steps = static_cast<int>(4 * 2 * pi / (omega * dt));
+  for (int k = 1; k <= steps; ++k) {
+    sim.step();
+    const double q = mphi.dot(sim.body().find(id)->state.displacement);
+    if (q_old < 0 && q >= 0) crossings.push_back(dt * (k - 1 + q_old / (q_old - q)));
+    q_old = q;
+  }
+  REQUIRE(crossings.size() >= 2);
+  const double period = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+  // The spin's centrifugal load shifts the mean, not the frequency (the u-terms are dropped, §5.1).
+  CHECK(std::abs(period * omega / (2 * pi) - 1) <= 1e-3);  // measured 1.04e-4 = (w dt)^2 / 24
+  // The world polygon is the deformed one.
+  const vec2 corner = sim.world_vertices(id)[0];
+  const dem::grain<double>& g = sim.grain(id);
+  const int node = sim.body().find(id)->element->corner_nodes[0];
+  const vec2 expected =
+      g.position + rotation(g.angle) * vec2(hexagon.vertex(0) - geometry::centroid(hexagon) +
+                                            sim.body().find(id)->state.displacement.segment<2>(2 * node));
+  CHECK((corner - expected).norm() <= 1e-15);
+  // Determinism: the same run twice gives the same hash, and the hash sees the deformation.
+  const auto run = [&](double amplitude) {
+    deformable_simulation s(default_simulation_params(), {}, deformable_rock(4e8));
+    impact(s, 2e-8, 1);
+    s.body().set_deformation(0, amplitude * phi, VectorXd::Zero(phi.size()));
+    s.run(1000);
+    return s.state_hash();
+  };
+  CHECK(run(1e-9) == run(1e-9));
+  CHECK(run(1e-9) != run(2e-9));
+  // Bad input, named: a fixed step above the element's limit, a material without stiffness.
+  deformable_simulation too_coarse(default_simulation_params(), {}, deformable_rock(4e9));
+  too_coarse.add_grain(hexagon, rock.density);
+  too_coarse.params().time_step = 1e-6;
+  CHECK_THROWS_WITH_AS(too_coarse.step(), doctest::Contains("set by grain 0"), numerical_error);
+  CHECK_THROWS_WITH_AS(deformable_rock(-1), doctest::Contains("body.material.youngs_modulus"), invalid_parameter);
+}
+
+namespace {
+struct breaking_traits : deformable_traits {
+  using breakage_model = breakage::stress_breakage<breakage::tensile_at_centre<double>>;
+};
+using breaking_simulation = basic_simulation<breaking_traits>;
+
+breaking_simulation breaking_impact(double strength, double dt, int steps) {
+  breakage::model_params p = breakage::default_model_params();
+  p.guards.min_size = 1e-4;
+  p.check_interval = 10;                                         // cheap: a check every 8e-7 s of a 2.5e-4 s contact
+  p.discretisation = breakage::grain_discretisation::uniform();  // its own element goes unused here (§5.5)
+  breaking_traits::breakage_model model(breakage::tensile_at_centre<double>{strength}, {}, p);
+  breaking_simulation sim(default_simulation_params(), std::move(model), deformable_rock(4e8));
+  impact(sim, dt, steps);
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("deformable grains break from their field: the criterion reads it, a split keeps mass and momentum") {
+  // No split (a strength out of reach): the breakage model sees the body's own centre stress.
+  breaking_simulation sim = breaking_impact(1e12, 8e-8, 600);
+  for (const dem::grain_id id : {0u, 1u}) {
+    const voigt3<double> field = breakage::rotate_stress(sim.body().centre_stress(id), sim.grain(id).angle);
+    const voigt3<double> seen = sim.breakage().load(sim, id).centre_stress;
+    REQUIRE(field.norm() > 0);
+    CHECK((seen - field).norm() <= 1e-12 * field.norm());
+  }
+  // A split by hand: the children are the reference polygon's halves at the parent's pose, moving
+  // with its rigid motion; mass, momentum and angular momentum are kept, the deformation energy is
+  // released and counted.
+  const double mass = sim.grain(0).mass + sim.grain(1).mass;
+  const vec2 p = sim.linear_momentum();
+  const double l = sim.angular_momentum();
+  const double total = sim.body_energy().total() + sim.body().released_energy().total();
+  std::vector<vec2> reference;
+  for (const vec2& x : sim.grain(0).body_shape.vertices())
+    reference.push_back(sim.grain(0).position + rotation(sim.grain(0).angle) * x);
+  const std::vector<vec2> a{reference[0], reference[1], reference[2], reference[3]};
+  const std::vector<vec2> b{reference[3], reference[4], reference[5], reference[0]};
+  const std::vector<dem::grain_id> children = sim.replace_grain(0, {geometry::polygon(a), geometry::polygon(b)});
+  double after = sim.grain(1).mass;
+  for (const dem::grain_id c : children) {
+    after += sim.grain(c).mass;
+    REQUIRE(sim.body().find(c) != nullptr);  // built at the split, at rest
+    CHECK(sim.body().find(c)->state.displacement.norm() == 0);
+  }
+  CHECK(std::abs(after - mass) <= 1e-15 * mass);
+  const double mv = mass * 1.0;                                      // the momentum scale: the grains meet at 1 m/s
+  CHECK((sim.linear_momentum() - p).norm() <= 1e-15 * mv);           // measured 4.5e-19 / 1.4e-2
+  CHECK(std::abs(sim.angular_momentum() - l) <= 1e-15 * mv * 1e-3);  // measured 0
+  CHECK(std::abs(sim.body_energy().total() + sim.body().released_energy().total() - total) <= 1e-12 * total);
+  sim.run(10);  // the children's elements run
+
+  // A split by the criterion: the impact breaks a grain, the mass is kept exactly.
+  const double strength = 2e3;  // [Pa]; the impact loads the centres to sigma_1 = 5.0e3 Pa
+  breaking_simulation broken = breaking_impact(strength, 8e-8, 3000);
+  CHECK(broken.breakage().stats().events >= 1);          // measured 8
+  CHECK(broken.linear_momentum().norm() <= 1e-14 * mv);  // zero at the start
+  double m = 0;
+  for (const dem::grain<double>& g : broken.grains()) m += g.mass;
+  CHECK(std::abs(m - 2 * sim.grain(1).mass) <= 1e-14 * m);
 }

@@ -4,9 +4,12 @@
 // Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
 // explicitly), any detail/ directory (internals, pulled in by the headers that need them) and
 // sbfdem/src.hpp (the compiled part of SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
+#include "sbfdem/body/deformable.hpp"
 #include "sbfdem/body/deformable_element.hpp"
 #include "sbfdem/body/deformation_dynamics.hpp"
+#include "sbfdem/body/field_stress.hpp"
 #include "sbfdem/body/mass_lumping.hpp"
+#include "sbfdem/body/rigid.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/criterion.hpp"
 #include "sbfdem/breakage/decision.hpp"

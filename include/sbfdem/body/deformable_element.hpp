@@ -67,14 +67,12 @@ struct deformable_element {
     else
       out = lumped.cwiseProduct(x);
   }
-  // x <- M^-1 x.
-  void mass_solve(Eigen::Ref<Eigen::VectorXd> x) const {
-    if (scheme == mass_scheme::consistent) {
-      const Eigen::VectorXd r = x;
-      x.noalias() = inverse * r;
-    } else {
-      x = x.cwiseQuotient(lumped);
-    }
+  // out = M^-1 x (`out` and `x` distinct).
+  void mass_solve(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const {
+    if (scheme == mass_scheme::consistent)
+      out.noalias() = inverse * x;
+    else
+      out = x.cwiseQuotient(lumped);
   }
   // The M-orthogonal projection off the rigid modes: x <- x - R (R' M R)^-1 (M R)' x, so that
   // R' M x = 0 afterwards (docs/method.md §5.1).

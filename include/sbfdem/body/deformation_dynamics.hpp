@@ -51,36 +51,41 @@ inline void first_half(deformation_state& s, double dt) {
 // The second half: u̇ += dt/2 ü (ü of the new force evaluation).
 inline void second_half(deformation_state& s, double dt) { s.velocity += (dt / 2) * s.acceleration; }
 
+// Scratch of accelerate (2n each), reused between calls.
+struct deformation_scratch {
+  Eigen::VectorXd residual, velocity;
+};
+
 // The accelerations of the nodal loads `loads` (body frame; any rigid content is projected out) at
 // angular velocity `omega` of the frame, with damping `c` on the velocity estimate at the force
-// evaluation (u̇ + dt/2 ü, as the host's integrator estimates the rigid velocity). `work` is scratch
-// of 2n. Returns the damping's dissipation over dt (u̇_est' C u̇_est dt).
+// evaluation (u̇ + dt/2 ü, as the host's integrator estimates the rigid velocity). Returns the
+// damping's dissipation over dt (u̇_est' C u̇_est dt). docs/method.md §5.1:
+//   ü = P [M^-1 (f - K (u + β u̇))] - α u̇ + ω² P X.
 inline double accelerate(const deformable_element& e, deformation_state& s,
                          const Eigen::Ref<const Eigen::VectorXd>& loads, double omega, const rayleigh_damping& c,
-                         double dt, Eigen::VectorXd& work) {
-  const bool damped = c.mass > 0 || c.stiffness > 0;
-  const Eigen::Index n = e.dof_count();
+                         double dt, deformation_scratch& w) {
+  const Eigen::MatrixXd& k = e.element.stiffness();
   e.project(s.displacement);  // round-off only: u and u̇ stay M-orthogonal to R in exact arithmetic
   e.project(s.velocity);
-  work.resize(n);
+  const bool damped = c.mass > 0 || c.stiffness > 0;
   double dissipated = 0;
-  if (damped) {
-    const Eigen::VectorXd v = s.velocity + (dt / 2) * s.acceleration;
-    work = s.displacement + c.stiffness * v;
-    s.acceleration.noalias() = e.element.stiffness() * work;  // K (u + β u̇)
-    e.mass_times(v, work);
-    dissipated = (c.mass * v.dot(work) + c.stiffness * v.dot(e.element.stiffness() * v)) * dt;
-    s.acceleration = loads - s.acceleration;
-    e.mass_solve(s.acceleration);
-    s.acceleration -= c.mass * v;
-  } else {
-    s.acceleration.noalias() = e.element.stiffness() * s.displacement;
-    s.acceleration = loads - s.acceleration;
-    e.mass_solve(s.acceleration);
+  w.residual.noalias() = k * s.displacement;
+  if (damped) w.velocity = s.velocity + (dt / 2) * s.acceleration;
+  if (c.stiffness > 0) {
+    s.acceleration.noalias() = k * w.velocity;  // K u̇ (s.acceleration as scratch)
+    dissipated += c.stiffness * w.velocity.dot(s.acceleration);
+    w.residual += c.stiffness * s.acceleration;
+  }
+  w.residual = loads - w.residual;  // f - K (u + β u̇)
+  e.mass_solve(w.residual, s.acceleration);
+  if (c.mass > 0) {
+    e.mass_times(w.velocity, w.residual);
+    dissipated += c.mass * w.velocity.dot(w.residual);
+    s.acceleration -= c.mass * w.velocity;
   }
   s.acceleration += (omega * omega) * e.positions;  // the centrifugal field ω² X (M^-1 of ω² M X)
   e.project(s.acceleration);
-  return dissipated;
+  return dissipated * dt;
 }
 
 }  // namespace sbfdem::body

@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "sbfdem/body/field_stress.hpp"
 #include "sbfdem/breakage/criterion.hpp"
 #include "sbfdem/breakage/decision.hpp"
 #include "sbfdem/breakage/fallback_cuts.hpp"
@@ -256,10 +257,13 @@ class stress_breakage {
   // Grains per block of the stress pass (a check costs about a microsecond).
   static constexpr std::size_t check_block = 64;
 
-  // Contacts -> nodal loads (body frame) -> stress, filled into s.grain (world frame).
+  // Contacts -> nodal loads (body frame) -> stress, filled into s.grain (world frame); a deformable
+  // grain's stress is its field's (body/field_stress.hpp, docs/method.md §5.5).
   template <class Sim>
   const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
                                         check_scratch& s) const {
+    if constexpr (body::is_deformable_host_v<Sim>)
+      return body::load_from_field(sim.body(), sim.grain(id), contacts_.of(id), criterion_, s);
     return load_grain(sim.grain(id), sim.world_vertices(id), contacts_.of(id), e, params_.material, criterion_, s);
   }
 

@@ -30,6 +30,15 @@ dem::energy_account<S> with_kinetic_energy(dem::energy_account<S> running, const
   return running;
 }
 
+// The strain and the deformation kinetic energy of deformable grains [J/m] (body/deformable.hpp;
+// zero for rigid grains): with the account above, energy().total() + this total() is conserved up
+// to the integrator's error.
+struct deformation_energy {
+  double strain = 0;
+  double kinetic = 0;
+  double total() const { return strain + kinetic; }
+};
+
 template <class S>
 point2<S> linear_momentum(const std::vector<dem::grain<S>>& grains) {
   point2<S> p = point2<S>::Zero();

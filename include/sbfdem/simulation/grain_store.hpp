@@ -203,6 +203,24 @@ class grain_store {
     circles_[i] = {g.position, g.radius};
   }
 
+  // The same for a deformable grain (body/deformable.hpp): vertex k displaced by offset(k) in the
+  // body frame, the bounding circle widened by `extent` (the largest offset).
+  template <class Offset>
+  void update_world(std::size_t i, const Offset& offset, S extent) {
+    const grain_type& g = grains_[i];
+    const Eigen::Matrix<S, 2, 2> r = rotation<S>(g.angle);
+    const auto& body = g.body_shape.vertices();
+    std::vector<vector_type>& w = world_[i];
+    vector_type lo = vector_type::Constant(std::numeric_limits<S>::infinity()), hi = -lo;
+    for (std::size_t k = 0; k < body.size(); ++k) {
+      w[k] = g.position + r * vector_type(body[k] + offset(k));
+      lo = lo.cwiseMin(w[k]);
+      hi = hi.cwiseMax(w[k]);
+    }
+    views_[i] = {w.data(), w.size(), g.position, {lo, hi}};
+    circles_[i] = {g.position, g.radius + extent};
+  }
+
   // How far grain i may have moved since the reference: |x - x_ref| + |θ - θ_ref| r.
   S moved_since_reference(std::size_t i) const {
     const grain_type& g = grains_[i];

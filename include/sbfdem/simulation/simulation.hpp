@@ -9,6 +9,8 @@
 //   accelerate, integrate the second half                  grain_integration.hpp
 //   account the walls' work                                diagnostics.hpp
 //   breakage hook (compiled out for no_breakage), observers.
+// Deformable grains (Traits::body_model = body::deformable, body/deformable.hpp) add their
+// deformation's half steps and loads to the integration stages; body::rigid compiles them out.
 // The loops over grains and pairs run under the traits' threading policy (Traits::threads,
 // parallel/serial_threads.hpp): each item writes only its own slot, and every sum is taken
 // afterwards in list order, so the results are bitwise the same for any number of threads.
@@ -65,6 +67,8 @@ class basic_simulation {
   using breakage_model = typename Traits::breakage_model;
   using profiler_type = profiler_t<Traits>;
   using threads_type = threads_t<Traits>;
+  using body_model_type = body_model_t<Traits>;  // body/rigid.hpp; compiled out for body::rigid
+  static constexpr bool deformable = body::is_deformable_v<body_model_type>;
   using S = scalar_type;
   using vector_type = point2<S>;
   using polygon_type = geometry::convex_polygon<S>;
@@ -87,8 +91,9 @@ class basic_simulation {
                 "Traits::integrator needs first_half(grain&, dt), second_half(grain&, dt) and "
                 "velocity_estimate(const grain&, dt)");
 
-  explicit basic_simulation(const params_type& p = params_type{}, breakage_model b = breakage_model{})
-      : params_(p), breakage_(std::move(b)) {}
+  explicit basic_simulation(const params_type& p = params_type{}, breakage_model b = breakage_model{},
+                            body_model_type body = body_model_type{})
+      : params_(p), breakage_(std::move(b)), body_(std::move(body)) {}
 
   // ---- parameters, time, counters -------------------------------------------------------
   params_type& params() noexcept { return params_; }
@@ -102,6 +107,9 @@ class basic_simulation {
   // The threading policy (e.g. parallel::openmp_threads::threads, the thread count).
   threads_type& threads() noexcept { return threads_; }
   const threads_type& threads() const noexcept { return threads_; }
+  // The body model (body::deformable: the grains' deformations, their centre stresses).
+  body_model_type& body() noexcept { return body_; }
+  const body_model_type& body() const noexcept { return body_; }
 
   // ---- grains ---------------------------------------------------------------------------
   // Adds a grain given in world coordinates; it is stored once in its body frame about the
@@ -119,6 +127,7 @@ class basic_simulation {
   // Removes a grain; its id is never reused. Throws invalid_parameter for an unknown id.
   void remove_grain(grain_id id) {
     store_.remove(id);
+    if constexpr (deformable) body_.remove(id);
     structure_changed();
     ++stats_.grains_removed;
     for (const auto& f : observers_.grain_removed) f(*this, id);
@@ -144,7 +153,8 @@ class basic_simulation {
     }
     pairs_.hand_over(parent_id, ids, store_);
     // A split may lower the stable limit: Δt follows it (a fixed Δt too), counted (time_step.hpp).
-    if (time_step_.after_split(params_, store_.grains())) ++stats_.time_step_reductions;
+    prepare_bodies();
+    if (time_step_.after_split(params_, store_.grains(), body_bound())) ++stats_.time_step_reductions;
     for (const auto& f : observers_.grain_replaced) f(*this, parent_id, ids);
     return ids;
   }
@@ -208,22 +218,33 @@ class basic_simulation {
   // Kinetic energy now; elastic energy as of the last force evaluation; work and dissipation
   // accumulated since the start.
   dem::energy_account<S> energy() const { return with_kinetic_energy(energy_, store_.grains()); }
+  // The deformable grains' strain and deformation kinetic energy (zero for rigid grains).
+  deformation_energy body_energy() const {
+    if constexpr (deformable) return body_.energy();
+    return {};
+  }
   vector_type linear_momentum() const { return sbfdem::linear_momentum(store_.grains()); }
   // About the origin.
   S angular_momentum() const { return sbfdem::angular_momentum(store_.grains()); }
   // FNV-1a over the bits of every grain and wall state and the time (diagnostics.hpp).
-  std::uint64_t state_hash() const { return sbfdem::state_hash(time_, store_.grains(), walls_.all()); }
+  // With deformable grains, their displacements and velocities too.
+  std::uint64_t state_hash() const {
+    const std::uint64_t h = sbfdem::state_hash(time_, store_.grains(), walls_.all());
+    if constexpr (deformable) return body_.hash(h, store_);
+    return h;
+  }
 
   // ---- time step (time_step.hpp: the host alone sets Δt) -----------------------------------
-  // min over grains of 2 sqrt(m_eff / k); infinite when there are no grains.
-  S critical_time_step() const { return time_step_.critical(store_.grains(), params_.contact).first; }
+  // min over grains of 2 sqrt(m_eff / k) and, for deformable grains (built at their first step), of
+  // their S-elements' 2 / omega_max; infinite when there are no grains.
+  S critical_time_step() const { return time_step_.critical(store_.grains(), params_.contact, body_bound()).first; }
   // The critical step the grain `world_shape` of `density` would have if it were added (the same
   // formula), so that a caller can check a grain before adding it.
   S critical_time_step(const polygon_type& world_shape, S density) const {
     return time_step_guard<S>::critical_step(grain_at_rest(world_shape, density), params_.contact);
   }
   // The largest Δt the host accepts now: time_step_safety x critical_time_step().
-  S time_step_limit() const { return time_step_.limit(params_, store_.grains()); }
+  S time_step_limit() const { return time_step_.limit(params_, store_.grains(), body_bound()); }
   // The limit if the grains `shapes` of `density` were added (breakage asks it before a split).
   S time_step_limit_with(const std::vector<polygon_type>& shapes, S density) const {
     S limit = time_step_limit();
@@ -233,12 +254,16 @@ class basic_simulation {
   }
   // Sets Δt before a step: the limit when auto_time_step is set; else throws numerical_error naming
   // the limiting grain when the fixed Δt exceeds the limit.
-  void check_time_step() { time_step_.before_step(params_, store_.grains()); }
+  void check_time_step() {
+    prepare_bodies();
+    time_step_.before_step(params_, store_.grains(), body_bound());
+  }
 
   // ---- checkpoint (simulation/state.hpp; files: io/checkpoint.hpp) ------------------------
   using state_type = simulation_state<S, params_type, model_state_t<breakage_model>>;
   // Everything a resumed run needs to continue bit for bit.
   state_type save_state() const {
+    if constexpr (deformable) throw invalid_parameter("save_state: deformable grains are not checkpointed yet");
     state_type s{params_,       time_,        max_moved_,    forces_valid_, stats_, energy_,
                  store_.save(), walls_.all(), pairs_.save(), contacts_,     {}};
     if constexpr (has_model_state_v<breakage_model>) s.breakage = breakage_.save_state();
@@ -287,6 +312,7 @@ class basic_simulation {
  private:
   params_type params_;
   breakage_model breakage_;
+  body_model_type body_;
   broad_phase_type broad_phase_{};
   integrator_type integrator_{};
   profiler_type profiler_{};
@@ -305,6 +331,16 @@ class basic_simulation {
   S max_moved_ = 0;  // the most any grain may have moved since the last pair rebuild
   bool forces_valid_ = false;
 
+  // The deformable grains' elements, built for new grains (a rigid scene: nothing).
+  void prepare_bodies() {
+    if constexpr (deformable)
+      if (body_.prepare(store_)) time_step_.invalidate();
+  }
+  typename time_step_guard<S>::body_bound body_bound() const {
+    if constexpr (deformable) return body_.critical_step();
+    return time_step_guard<S>::no_body_bound;
+  }
+
   void structure_changed() {
     pairs_.invalidate();
     time_step_.invalidate();
@@ -317,6 +353,7 @@ class basic_simulation {
 
   // The force evaluation alone (update_forces, or before the first step).
   void evaluate_forces(S dt) {
+    prepare_bodies();
     integration_.motions_now(store_, integrator_, dt);
     update_pairs();
     evaluate_contacts(dt);
@@ -330,6 +367,7 @@ class basic_simulation {
     profiler_.begin(dem::stage::integration);
     walls_.advance(dt);
     integration_.first_half(store_, integrator_, threads_, params_.gravity, dt, time_, energy_, max_moved_);
+    if constexpr (deformable) body_.first_half(store_, dt, max_moved_);  // the deformed world polygons
     profiler_.end(dem::stage::integration);
   }
 
@@ -371,6 +409,7 @@ class basic_simulation {
   void accelerate(S dt) {
     profiler_.begin(dem::stage::integration);
     integration_.accelerate(store_.grains(), threads_, params_.contact.damping, dt, energy_);
+    if constexpr (deformable) body_.accelerate(store_, contacts_, dt, energy_);  // the contacts as nodal loads
     profiler_.end(dem::stage::integration);
     ++stats_.force_evaluations;
     forces_valid_ = true;
@@ -382,6 +421,7 @@ class basic_simulation {
   void integrate_second_half(S dt) {
     profiler_.begin(dem::stage::integration);
     integration_.second_half(store_.grains(), integrator_, threads_, dt);
+    if constexpr (deformable) body_.second_half(store_, dt);
     profiler_.end(dem::stage::integration);
   }
 };

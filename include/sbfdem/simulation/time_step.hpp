@@ -6,7 +6,8 @@
 // when above the limit) or the stable step (auto_time_step: Δt is the limit, recomputed whenever
 // the grains change). A split that lowers the limit below a fixed Δt lowers Δt to the limit and is
 // counted (time_step_reductions) instead of stopping the run. The critical step is cached until the
-// grains or the contact model's parameters change.
+// grains or the contact model's parameters change. Deformable grains (body/deformable.hpp) add
+// their S-elements' stable step 2/omega_max to the minimum (docs/method.md §5.4).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,12 +55,24 @@ class time_step_guard {
   // Grains were added or removed.
   void invalidate() noexcept { valid_ = false; }
 
+  // The critical step of the contacts and of the bodies: `body` is the deformable body model's
+  // smallest stable step of the grains' S-elements and its grain (body/deformable.hpp; infinite for
+  // rigid grains, so that the minimum is the contacts' one bit for bit).
+  using body_bound = std::pair<S, dem::grain_id>;
+  static constexpr body_bound no_body_bound{std::numeric_limits<S>::infinity(), 0};
+  template <class ContactModel>
+  std::pair<S, dem::grain_id> critical(const std::vector<dem::grain<S>>& grains, const ContactModel& c,
+                                       const body_bound& body) const {
+    const std::pair<S, dem::grain_id> contacts = critical(grains, c);
+    return body.first < contacts.first ? body : contacts;
+  }
+
   // time_step_safety x the critical step (infinite without grains). A limit that is NaN or zero (a
   // mass or stiffness that over- or underflowed) is refused naming the grain, never passed.
   template <class Params>
-  S limit(const Params& p, const std::vector<dem::grain<S>>& grains) const {
+  S limit(const Params& p, const std::vector<dem::grain<S>>& grains, const body_bound& body = no_body_bound) const {
     check_safety(p);
-    const auto [crit, who] = critical(grains, p.contact);
+    const auto [crit, who] = critical(grains, p.contact, body);
     const S lim = S(p.time_step_safety) * crit;
     if (!(lim > 0)) {
       throw numerical_error("the stable time step limit is " + num(lim) + " s (set by grain " + std::to_string(who) +
@@ -71,15 +84,15 @@ class time_step_guard {
   // Before a step. The stable step (auto_time_step): Δt becomes the limit. A fixed Δt above the
   // limit is refused (numerical_error naming the limiting grain).
   template <class Params>
-  void before_step(Params& p, const std::vector<dem::grain<S>>& grains) const {
-    const S lim = limit(p, grains);
+  void before_step(Params& p, const std::vector<dem::grain<S>>& grains, const body_bound& body = no_body_bound) const {
+    const S lim = limit(p, grains, body);
     if (p.auto_time_step) {
       set(p, lim);
       return;
     }
     check_positive(p);
     if (!(p.time_step > lim)) return;
-    const dem::grain_id who = critical(grains, p.contact).second;
+    const dem::grain_id who = critical(grains, p.contact, body).second;
     throw numerical_error("time step " + num(p.time_step) + " s exceeds the stable limit " + num(lim) +
                           " s (= " + num(p.time_step_safety) + " x critical step, set by grain " + std::to_string(who) +
                           "); lower time_step or set auto_time_step");
@@ -88,8 +101,8 @@ class time_step_guard {
   // After a split: Δt is lowered to the limit when above it, in both modes (a split must not stop a
   // run); in the stable-step mode Δt becomes the limit. Returns true when Δt was lowered.
   template <class Params>
-  bool after_split(Params& p, const std::vector<dem::grain<S>>& grains) const {
-    const S lim = limit(p, grains);
+  bool after_split(Params& p, const std::vector<dem::grain<S>>& grains, const body_bound& body = no_body_bound) const {
+    const S lim = limit(p, grains, body);
     if (p.auto_time_step) return set(p, lim);
     if (!(p.time_step > lim)) return false;
     p.time_step = lim;

@@ -1,6 +1,7 @@
 #pragma once
 // The traits bundle: compile-time choices of the simulation. Derive and override one alias:
 //   struct my_traits : sbfdem::default_traits<> { using damping = sbfdem::dem::local_damping; };
+#include "sbfdem/body/rigid.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
 #include "sbfdem/dem/contact_law.hpp"
 #include "sbfdem/dem/damping.hpp"
@@ -28,6 +29,9 @@ struct default_traits {
   // How the loops of a step run (parallel/serial_threads.hpp; optional in a user's traits):
   // parallel::openmp_threads shares them among OpenMP threads with the same results.
   using threads = parallel::serial_threads;
+  // How a grain moves (optional in a user's traits): body::rigid, or body::deformable
+  // (body/deformable.hpp: each grain's S-element deformation integrated with it).
+  using body_model = body::rigid;
 };
 
 namespace detail {
@@ -52,6 +56,17 @@ template <class T>
 struct threads_of<T, true> {
   using type = typename T::threads;
 };
+
+template <class T>
+using body_model_alias_t = typename T::body_model;
+template <class T, bool = is_detected_v<body_model_alias_t, T>>
+struct body_model_of {
+  using type = body::rigid;
+};
+template <class T>
+struct body_model_of<T, true> {
+  using type = typename T::body_model;
+};
 }  // namespace detail
 
 // Traits::profiler when declared, else sbfdem::no_profiler.
@@ -60,5 +75,8 @@ using profiler_t = typename detail::profiler_of<Traits>::type;
 // Traits::threads when declared, else parallel::serial_threads.
 template <class Traits>
 using threads_t = typename detail::threads_of<Traits>::type;
+// Traits::body_model when declared, else body::rigid.
+template <class Traits>
+using body_model_t = typename detail::body_model_of<Traits>::type;
 
 }  // namespace sbfdem
