@@ -13,7 +13,6 @@
 #include "sbfdem/body/deformable.hpp"
 #include "sbfdem/body/deformable_element.hpp"
 #include "sbfdem/body/deformation_dynamics.hpp"
-#include "sbfdem/body/field_stress.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/sbfem/quasi_static.hpp"

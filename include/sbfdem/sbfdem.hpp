@@ -7,7 +7,6 @@
 #include "sbfdem/body/deformable.hpp"
 #include "sbfdem/body/deformable_element.hpp"
 #include "sbfdem/body/deformation_dynamics.hpp"
-#include "sbfdem/body/field_stress.hpp"
 #include "sbfdem/body/mass_lumping.hpp"
 #include "sbfdem/body/rigid.hpp"
 #include "sbfdem/breakage/criteria.hpp"

@@ -10,7 +10,8 @@
 //                  (breakage::add_point_load, §1.8), the deformation's accelerations
 //   second_half    after the rigid second half
 // and critical_step() is each grain's stable step 2/omega_max, which the host's one time-step
-// owner (time_step.hpp) takes into the minimum. The grains' states are kept by id; the loops run
+// owner (time_step.hpp) takes into the minimum; load_from_field is what the breakage model's
+// criteria read of a grain (its field's stress). The grains' states are kept by id; the loops run
 // serially in storage order (deterministic, the same for any threading policy).
 #include <Eigen/Core>
 #include <algorithm>
@@ -29,12 +30,17 @@
 #include "sbfdem/body/deformation_dynamics.hpp"
 #include "sbfdem/body/mass_lumping.hpp"
 #include "sbfdem/body/rigid.hpp"
+#include "sbfdem/breakage/criterion.hpp"
+#include "sbfdem/breakage/grain.hpp"
 #include "sbfdem/breakage/grain_stress.hpp"
+#include "sbfdem/breakage/model_loads.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/contact.hpp"
 #include "sbfdem/dem/grain.hpp"
+#include "sbfdem/geometry/properties.hpp"
 #include "sbfdem/sbfem/material.hpp"
+#include "sbfdem/sbfem/stress.hpp"
 #include "sbfdem/simulation/diagnostics.hpp"
 #include "sbfdem/simulation/grain_store.hpp"
 
@@ -91,6 +97,49 @@ class deformable {
   voigt3<double> centre_stress(dem::grain_id id) const {
     const grain_body& b = body_at(id);
     return b.element->element.elasticity() * (b.element->element.centre_strain_map() * b.state.displacement);
+  }
+
+  // What a breakage criterion sees of grain `g` (docs/method.md §5.5): s.grain filled as
+  // breakage::load_grain does for a rigid grain, with the stress of the S-element's own field from
+  // the current displacements (centre D eps_c u, average: the Love formula of K u, samples on the
+  // sector mid-lines at the criterion's levels), rotated into the world frame, and `contacts`
+  // (world frame) for the split rules. The shape is the reference (undeformed) polygon at the
+  // grain's pose: the children of a split are pieces of it, so their masses add up exactly. The
+  // breakage model calls it for a deformable host (stress_breakage::load_into).
+  template <class Criterion>
+  const breakage::loaded_grain<double>& load_from_field(const dem::grain<double>& g,
+                                                        const std::vector<breakage::contact_load<double>>& contacts,
+                                                        const Criterion& criterion, breakage::check_scratch& s) const {
+    const grain_body* b = find(g.id);
+    if (!b)
+      throw invalid_parameter("grain " + std::to_string(g.id) + " has no deformable body (before its first step?)");
+    const sbfem::s_element& e = b->element->element;
+    const Eigen::VectorXd& u = b->state.displacement;
+    const mat2 r = rotation(g.angle);
+    breakage::loaded_grain<double>& lg = s.grain;
+    std::vector<vec2> world;
+    world.reserve(g.body_shape.size());
+    for (const vec2& x : g.body_shape.vertices()) world.push_back(g.position + r * x);
+    lg.id = g.id;
+    lg.shape.assign_valid_ccw(world);
+    lg.centre = g.position;  // the scaling centre is the centroid, the body frame's origin
+    lg.size = geometry::equivalent_diameter(g.body_shape);
+    const voigt3<double> centre = e.elasticity() * (e.centre_strain_map() * u);
+    s.loads.noalias() = e.stiffness() * u;
+    lg.centre_stress = breakage::rotate_stress(centre, r);
+    lg.average_stress = breakage::rotate_stress(sbfem::love_stress(e, s.loads), r);
+    lg.out_of_plane_stress.reset();
+    const sbfem::material& m = params_.material;
+    if (m.condition == sbfem::plane::strain) lg.out_of_plane_stress = m.poisson_ratio * (centre[0] + centre[1]);
+    lg.contacts = contacts;
+    lg.samples.clear();
+    if constexpr (breakage::wants_stress_samples_v<Criterion>) {
+      const std::vector<double> levels = criterion.sample_levels();
+      if (!levels.empty())
+        for (const sbfem::stress_sample& x : sbfem::sampled_stresses(e, u, levels))
+          lg.samples.push_back({vec2(g.position + r * x.point), breakage::rotate_stress(x.stress, r)});
+    }
+    return lg;
   }
 
   sbfdem::deformation_energy energy() const {

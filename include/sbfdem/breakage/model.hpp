@@ -25,7 +25,6 @@
 #include <utility>
 #include <vector>
 
-#include "sbfdem/body/field_stress.hpp"
 #include "sbfdem/breakage/criterion.hpp"
 #include "sbfdem/breakage/decision.hpp"
 #include "sbfdem/breakage/fallback_cuts.hpp"
@@ -257,13 +256,21 @@ class stress_breakage {
   // Grains per block of the stress pass (a check costs about a microsecond).
   static constexpr std::size_t check_block = 64;
 
+  // Whether Sim's grains are deformable (basic_simulation<Traits>::deformable, body/deformable.hpp).
+  template <class Sim>
+  using deformable_flag_t = decltype(Sim::deformable);
+  template <class Sim>
+  static constexpr bool deformable_host() {
+    if constexpr (is_detected_v<deformable_flag_t, Sim>) return Sim::deformable;
+    return false;
+  }
   // Contacts -> nodal loads (body frame) -> stress, filled into s.grain (world frame); a deformable
-  // grain's stress is its field's (body/field_stress.hpp, docs/method.md §5.5).
+  // grain's stress is its field's (body::deformable::load_from_field, docs/method.md §5.5).
   template <class Sim>
   const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
                                         check_scratch& s) const {
-    if constexpr (body::is_deformable_host_v<Sim>)
-      return body::load_from_field(sim.body(), sim.grain(id), contacts_.of(id), criterion_, s);
+    if constexpr (deformable_host<Sim>())
+      return sim.body().load_from_field(sim.grain(id), contacts_.of(id), criterion_, s);
     return load_grain(sim.grain(id), sim.world_vertices(id), contacts_.of(id), e, params_.material, criterion_, s);
   }
 
