@@ -88,7 +88,7 @@ TEST_CASE("a free deformable grain started in an eigenmode oscillates at its fre
     const double omega = std::sqrt(ges.eigenvalues()(mode));
     const VectorXd phi = ges.eigenvectors().col(mode);
     const double dt = std::min(0.05 / omega, 0.5 * e.critical_step);
-    const int periods = sbfdem_test::sanitized ? 2 : 6;
+    const int periods = 6;  // 750 steps
     const int steps = static_cast<int>(periods * 2 * pi / (omega * dt)) + 2;
     // Started at the peak of a cosine, 1e-4 of the grain size.
     const free_run r = run_free(e, 1e-7 / phi.cwiseAbs().maxCoeff() * phi, phi, dt, steps);
