@@ -151,14 +151,14 @@ TEST_CASE("sbfdem element: point loads, book and breakage discretisations (R2 sq
     return std::sqrt(d / n);
   };
   // "breakage": exactly the breakage model's default S-element and load mapping (the resolved
-  // layout, breakage/grain_stress.hpp): for the square order 4, two elements per edge split at
-  // the mid-edge, and the R2 values within 2.4e-4 (measured; benchmarks/RESULTS.md, load mapping).
+  // layout, breakage/grain_stress.hpp): for the square order 5, two elements per edge split at
+  // the mid-edge, and the R2 values within 5e-4 (measured 2.8e-4; benchmarks/RESULTS.md, load mapping).
   const result b = element(std::string("{") + r2_square + loads + R"(, "discretisation": "breakage"})");
   REQUIRE(b.status == 0);
   const json ob = json::parse(b.out);
   CHECK(ob["discretisation"] == "breakage");
   CHECK(ob["edge_division"] == "resolved");
-  CHECK(ob["order"] == 4);
+  CHECK(ob["order"] == 5);
   CHECK(ob["elements_per_edge"] == json::array({2, 2, 2, 2}));
   CHECK(error(ob["stress_at_centre"]) < 5e-4);
   // "book" (the default) with one linear element per edge: the forces land on the corners, so

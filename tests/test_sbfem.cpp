@@ -867,11 +867,12 @@ TEST_CASE("resolved layout: element bound within the tolerance, fewest nodes, ca
     for (int q = r.min_order; q <= r.max_order && q * n < nodes; ++q)
       CHECK_FALSE(sbfem::detail::resolves(rho, q, r.tolerance));
   }
-  // The hexagon: rho = 2 + sqrt(3); p = 4 gives 3.8e-3 > 2e-3, p = 5 gives 1.0e-3: one order-5
-  // element per edge. The triangle (rho = sqrt(3)) splits every edge at its middle (the foot).
+  // The hexagon: rho = 2 + sqrt(3); with one element per edge p = 5 gives 1.01e-3 > 1e-3 and p = 6
+  // gives 2.7e-4 (36 nodes); split at the foot, order 3 meets it with the same 36 nodes, and the
+  // lower order wins. The triangle (rho = sqrt(3)) splits every edge at its middle (the foot).
   const edge_layout hex = resolved_layout(regular(6, 1.0), vec2::Zero(), r);
-  CHECK(hex.order == 5);
-  CHECK(hex.element_count() == 6);
+  CHECK(hex.order == 3);
+  CHECK(hex.element_count() == 12);
   const edge_layout tri = resolved_layout(regular(3, 1.0), vec2::Zero(), r);
   CHECK(tri.element_count() == 6);
   CHECK(tri.breaks[0][1] == doctest::Approx(0.5).epsilon(1e-12));

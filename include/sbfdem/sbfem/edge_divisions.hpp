@@ -148,9 +148,10 @@ struct fixed_layout {
 // at the foot, then by halving) until every element's bound is <= tolerance, for every order
 // min_order..max_order; the order with the fewest nodes wins (ties: the lower order). A polygon
 // that would need more than max_nodes nodes gets its tolerance doubled until it fits. The
-// tolerance is calibrated by measurement (benchmarks/RESULTS.md, load mapping), not a guarantee.
+// tolerance is calibrated by measurement, not a guarantee: worst centre-stress error 0.62 % at
+// 1e-3, 1.04 % at 2e-3 over 32 polygons x 4 load positions (benchmarks/RESULTS.md, load mapping).
 struct resolved_edges {
-  double tolerance = 2e-3;
+  double tolerance = 1e-3;
   int min_order = 2;
   int max_order = 8;
   int max_nodes = 64;
