@@ -5,6 +5,10 @@
 //    one linear element per edge);
 //  - BM_check_scaling/<cols>: the stress check alone (every step, nothing breaks) on packed boxes of
 //    cols x cols heptagons, per grain checked, to see how a check grows with the grain count;
+//  - BM_check_path/<p>: one grain's centre and average stress from its contacts on the packed box
+//    (its 400 S-elements built once), CPU time per grain: p = 0 the nodal route (the 2n nodal
+//    loads, their d'Alembert load, stress_from_loads: the breakage model's check before issue 13),
+//    p = 1 the contact sums (add_contact, stress_from_contacts: the check since);
 //  - BM_breakage_event: one split (fragments + replace_grain with contact hand-over) plus the two
 //    children's S-elements;
 //  - after the benchmarks, a crushing run (the test's 10 x 10 box, >= 1000 events) timed by stage,
@@ -20,7 +24,9 @@
 #include <vector>
 
 #include "sbfdem/breakage/criteria.hpp"
+#include "sbfdem/breakage/grain_stress.hpp"
 #include "sbfdem/breakage/model.hpp"
+#include "sbfdem/breakage/model_loads.hpp"
 #include "sbfdem/breakage/split_rules.hpp"
 #include "sbfdem/dem/damping.hpp"
 #include "sbfdem/dem/profiler.hpp"
@@ -142,6 +148,52 @@ void BM_check_scaling(benchmark::State& state) {
   state.counters["check_us_per_grain"] = 1e6 * seconds / stresses;
 }
 BENCHMARK(BM_check_scaling)->Arg(20)->Arg(40)->Arg(80)->Iterations(100)->Unit(benchmark::kMillisecond);
+
+// The two routes from contacts to stress of a check, grain by grain over the packed box.
+void BM_check_path(benchmark::State& state) {
+  sbfdem::basic_simulation<rigid_traits> sim(box_params());
+  packed_box(sim);
+  sim.step();
+  const b::model_params mp = b::default_model_params();
+  b::contact_buckets buckets;
+  buckets.gather(sim.contacts());
+  std::vector<b::stress_element> elements;
+  std::vector<sbfdem::dem::grain_id> ids;
+  for (const auto& g : sim.grains()) {
+    elements.push_back(b::make_grain_stress_element(g.body_shape, mp.material, mp.discretisation));
+    ids.push_back(g.id);
+  }
+  Eigen::VectorXd loads;
+  double sum = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const auto& g = sim.grain(ids[i]);
+      const b::stress_element& e = elements[i];
+      const sbfdem::mat2 r = sbfdem::rotation(g.angle), rt = r.transpose();
+      const vec2 centre = g.position + r * e.element.scaling_centre();
+      b::stress_pair sp;
+      if (state.range(0) == 0) {
+        loads.setZero(e.element.dof_count());
+        for (const auto& c : buckets.of(g.id))
+          b::add_point_load(e.element.mesh(), vec2(rt * (c.point - centre)), vec2(rt * c.force), loads, g.id);
+        b::add_dalembert_load(e, g.angular_velocity, loads);
+        sp = b::stress_from_loads(e, loads);
+      } else {
+        b::contact_sums sums;
+        for (const auto& c : buckets.of(g.id))
+          b::add_contact(e, vec2(rt * (c.point - centre)), vec2(rt * c.force), sums, g.id);
+        sp = b::stress_from_contacts(e, sums, g.angular_velocity);
+      }
+      sum += sp.centre[0];
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.counters["grains"] = double(ids.size());
+  state.counters["contacts"] = double(sim.contacts().size());
+  state.counters["us_per_grain"] = benchmark::Counter(double(state.iterations()) * double(ids.size()),
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_check_path)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One breakage event in the packed box: fragments along a line through the centroid, the split
 // with contact hand-over (replace_grain), and the S-elements of both children (the breakage

@@ -78,9 +78,18 @@ SBFDEM_KERNEL sbfem::s_element make_grain_element(const geometry::polygon& shape
                                                   const grain_discretisation& d,
                                                   const sbfem::element_options& opt = {});
 
+// What add_contact reads of one boundary node, in one 64-byte row: the node (body frame, about the
+// scaling centre) and its two columns of the 3 x 2n centre map (the centre stress per unit nodal
+// force in x and in y). A check then reads a few adjacent rows per contact instead of the map and
+// the mesh in two places of a large element.
+struct contact_row {
+  vec2 node = vec2::Zero();
+  voigt3<double> per_fx = voigt3<double>::Zero(), per_fy = voigt3<double>::Zero();
+};
+
 // An S-element with what a stress check needs from its mass matrix: the inertia loads of the four
 // rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r],
-// and their centre and average stresses (for stress_from_contacts).
+// and their centre and average stresses (for stress_from_contacts), and the rows of add_contact.
 struct stress_element {
   sbfem::s_element element;
   Eigen::Matrix<double, Eigen::Dynamic, 4> inertia_loads;
@@ -88,6 +97,7 @@ struct stress_element {
   double inertia = 0;  // r⊥' M r⊥ = rho J [kg m^2/m]
   Eigen::Matrix<double, 3, 4> centre_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();   // S M [tx ty r⊥ r]
   Eigen::Matrix<double, 3, 4> average_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();  // Love of the same
+  std::vector<contact_row> rows{};  // one per boundary node, in node order
 };
 
 SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);

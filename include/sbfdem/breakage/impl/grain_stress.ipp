@@ -90,6 +90,12 @@ SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
   for (Eigen::Index k = 0; k < 4; ++k) {
     s.average_per_acceleration.col(k) = sbfem::love_stress(s.element, Eigen::VectorXd(s.inertia_loads.col(k)));
   }
+  const Eigen::Matrix<double, 3, Eigen::Dynamic>& map = s.element.centre_stress_per_force();
+  s.rows.resize(s.element.mesh().nodes.size());
+  for (std::size_t k = 0; k < s.rows.size(); ++k) {
+    const Eigen::Index c = 2 * static_cast<Eigen::Index>(k);
+    s.rows[k] = {s.element.mesh().nodes[k], map.col(c), map.col(c + 1)};
+  }
   return s;
 }
 
@@ -127,14 +133,15 @@ SBFDEM_KERNEL bool acts(const vec2& p, const vec2& f, std::size_t grain) {
 // line of action passes the centre and meets the boundary where the force enters the grain, along
 // -f (statically equivalent: the same resultant and moment). A deep overlap puts it there: a
 // fragment pushed wholly into another body gets the push-out force through its centroid.
-SBFDEM_KERNEL boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const vec2& p, const vec2& f,
-                                               std::size_t grain) {
-  const double size = mesh.nodes.front().norm();
+template <class NodeAt>
+boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const NodeAt& node_at, const vec2& p, const vec2& f,
+                                 std::size_t grain) {
+  const double size = node_at(0).norm();
   const vec2 q = p.norm() <= 1e-12 * size ? vec2(-size * f.stableNormalized()) : p;
-  const int order = mesh.shape.order();
-  for (int e = 0; e < mesh.element_count(); ++e) {
-    const vec2& a = mesh.nodes[static_cast<std::size_t>(mesh.node(e, 0))];
-    const vec2& b = mesh.nodes[static_cast<std::size_t>(mesh.node(e, order))];
+  const int order = mesh.shape.order(), elements = mesh.element_count();
+  for (int e = 0; e < elements; ++e) {  // element e runs from node e order to node (e + 1) order
+    const vec2& a = node_at(e * order);
+    const vec2& b = node_at(e + 1 < elements ? (e + 1) * order : 0);
     if (cross<double>(a, q) < 0 || cross<double>(q, b) < 0) continue;
     const double xi = cross<double>(q, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
@@ -148,7 +155,8 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
                                       Eigen::VectorXd& loads, std::size_t grain) {
   if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
-  const detail::boundary_place at = detail::place_on_boundary(mesh, p, f, grain);
+  const detail::boundary_place at = detail::place_on_boundary(
+      mesh, [&](int k) -> const vec2& { return mesh.nodes[static_cast<std::size_t>(k)]; }, p, f, grain);
   const double t = at.t;
   if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
     loads.segment<2>(2 * mesh.node(at.element, 0)) += (1 - t) * f;
@@ -165,15 +173,15 @@ SBFDEM_KERNEL_DEF void add_contact(const stress_element& s, const vec2& p, const
   const sbfem::boundary_mesh& mesh = s.element.mesh();
   if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
-  const detail::boundary_place at = detail::place_on_boundary(mesh, p, f, grain);
+  const detail::boundary_place at = detail::place_on_boundary(
+      mesh, [&](int k) -> const vec2& { return s.rows[static_cast<std::size_t>(k)].node; }, p, f, grain);
   double n[sbfem::max_element_order + 1] = {1 - at.t, at.t};
   if (order > 1) mesh.shape.values(2 * at.t - 1, n);
-  const Eigen::Matrix<double, 3, Eigen::Dynamic>& map = s.element.centre_stress_per_force();
   vec2 xb = vec2::Zero();
   for (int j = 0; j <= order; ++j) {
-    const int k = mesh.node(at.element, j);
-    sums.centre += n[j] * (map.col(2 * k) * f.x() + map.col(2 * k + 1) * f.y());
-    xb += n[j] * mesh.nodes[static_cast<std::size_t>(k)];
+    const contact_row& row = s.rows[static_cast<std::size_t>(mesh.node(at.element, j))];
+    sums.centre += n[j] * (row.per_fx * f.x() + row.per_fy * f.y());
+    xb += n[j] * row.node;
   }
   sums.love += voigt3<double>(xb.x() * f.x(), xb.y() * f.y(), 0.5 * (xb.x() * f.y() + xb.y() * f.x()));
   sums.force += f;
