@@ -41,15 +41,28 @@ if(TARGET test_parallel)
   target_link_libraries(test_parallel PRIVATE sbfdem::openmp)
 endif()
 
-# With no timing history (a fresh build), ctest -j starts the costliest tests first so that the
-# long ones overlap instead of finishing last.
-foreach(slow IN ITEMS sbfem experiments_biaxial breakage_model)
-  if(TEST ${slow})
-    set_tests_properties(${slow} PROPERTIES COST 50)
-  endif()
-endforeach()
-
 # The readers' fuzz targets and the replay of their seed corpus (tests/fuzz/README.md).
 add_subdirectory(fuzz)
 
 include(package_tests.cmake OPTIONAL)
+
+# With no timing history (a fresh clone: CI), ctest -j starts the tests in the order of their COST,
+# costliest first, so that the long ones overlap instead of finishing last. COST: the seconds each
+# took, per build (the sanitizer build's slowest tests are others). Release: `ctest -j2` of
+# 2026-12-20 at a load of about 7 (2-3x the idle times), 381 s, where cli_regression (103 s),
+# parallel (93 s) and simulation (54 s) had no COST and started in the second half, after the
+# package tests (COST 100 then, 62 s each) and experiments_biaxial (201 s). ASan + UBSan: the
+# idle ctest of 0dab86f (.ci/run).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  set(test_costs breakage_model 55 cli_checkpoint 54 breakage_stress 51 cli_run 35)
+else()
+  set(test_costs experiments_biaxial 200 cli_regression 103 parallel 93 package_install 65
+                 package_find_package 63 package_add_subdirectory 62 simulation 54 sbfem 45
+                 cli_checkpoint 34 breakage_model 31)
+endif()
+while(test_costs)
+  list(POP_FRONT test_costs test cost)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST ${cost})
+  endif()
+endwhile()

@@ -29,14 +29,12 @@ if(SBFDEM_PACKAGE_TESTS AND SBFDEM_INSTALL)
   add_test(NAME package_find_package
            COMMAND ${CMAKE_COMMAND} -DMODE=find_package -DPREFIX=${prefix} ${consumer_args}
                    -P ${package_dir}/consumer.cmake)
-  set_tests_properties(package_find_package PROPERTIES FIXTURES_REQUIRED sbfdem_installed COST 100)
-  set_tests_properties(package_install PROPERTIES COST 100)
+  set_tests_properties(package_find_package PROPERTIES FIXTURES_REQUIRED sbfdem_installed)
 endif()
 if(SBFDEM_PACKAGE_TESTS)
   add_test(NAME package_add_subdirectory
            COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory ${consumer_args}
                    -P ${package_dir}/consumer.cmake)
-  set_tests_properties(package_add_subdirectory PROPERTIES COST 100)  # a minute: start it first
 endif()
 
 if(SBFDEM_HEADER_CHECKS)
