@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sanitizer.hpp"
 #include "sbfdem/breakage/grain_stress.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/principal.hpp"
@@ -125,8 +126,13 @@ TEST_CASE("default breakage discretisation: loads off the nodes against a refine
     double tol;  // about twice the measured error
   };
   // Measured: 7.0e-4, 1.8e-3, 1.7e-3.
-  for (const load_case& lc :
-       {load_case{&triangle, 0.3, 1.5e-3}, load_case{&triangle, 0.05, 4e-3}, load_case{&pentagon, 0.3, 3.5e-3}}) {
+  std::vector<load_case> cases{load_case{&triangle, 0.3, 1.5e-3}, load_case{&triangle, 0.05, 4e-3},
+                               load_case{&pentagon, 0.3, 3.5e-3}};
+  // Under the sanitizers (tests/sanitizer.hpp) only the triangle at 5 % of an edge, on the same code
+  // paths and with the same tolerance: the three refined solves took 93 % of this test program
+  // there (ASan + UBSan: 67.3 s of CPU, 21.5 s with the one case); Release runs all three.
+  if (sbfdem_test::sanitized) cases = {cases[1]};
+  for (const load_case& lc : cases) {
     const sbfdem::geometry::polygon& poly = *lc.poly;
     const vec2 a = poly[0] + lc.t * (poly[1] - poly[0]), c = sbfdem::geometry::centroid(poly);
     // The other force where the line from a through the centroid leaves the polygon.
