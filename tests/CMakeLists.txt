@@ -52,10 +52,10 @@ include(package_tests.cmake OPTIONAL)
 # 2026-12-20 at a load of about 7 (2-3x the idle times), 381 s, where cli_regression (103 s),
 # parallel (93 s) and simulation (54 s) had no COST and started in the second half, after the
 # package tests (COST 100 then, 62 s each) and experiments_biaxial (201 s). ASan + UBSan: the
-# idle ctest of 0dab86f (.ci/run); breakage_stress since its shorter sanitizer case (51 s x 21.5 /
-# 67.3 s of CPU, measured side by side).
+# idle ctest of 0dab86f (.ci/run), scaled for the shorter sanitizer cases since (CPU measured
+# before and after: breakage_model 78.4 -> 48.6 s, breakage_stress 67.3 -> 21.5 s).
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
-  set(test_costs breakage_model 55 cli_checkpoint 54 cli_run 35 breakage_stress 16)
+  set(test_costs cli_checkpoint 54 cli_run 35 breakage_model 34 breakage_stress 16)
 else()
   set(test_costs experiments_biaxial 200 cli_regression 103 parallel 93 package_install 65
                  package_find_package 63 package_add_subdirectory 62 simulation 54 sbfem 45

@@ -228,8 +228,9 @@ crushing_result crush(int cols, int steps, double min_size, std::uint64_t seed) 
 
 TEST_CASE("crushing run with >= 1000 breakage events keeps area and momentum, guards and convexity") {
   const double min_size = 0.002;
-  // Under the sanitizers 6 x 6 grains (>= 300 events) instead of 10 x 10 (tests/sanitizer.hpp).
-  const int cols = sbfdem_test::sanitized ? 6 : 10;
+  // Under the sanitizers 4 x 4 grains (>= 300 events: 411 in the ASan + UBSan build, where the
+  // program took 48.6 s of CPU, 78.4 s with 6 x 6) instead of 10 x 10 (tests/sanitizer.hpp).
+  const int cols = sbfdem_test::sanitized ? 4 : 10;
   const std::size_t wanted_events = sbfdem_test::sanitized ? 300 : 1000;
   const crushing_result r = crush(cols, 4800, min_size, 7);
   MESSAGE("events " << r.events.size() << ", S-elements " << r.stats.elements_built << ", stresses "
