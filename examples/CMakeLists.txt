@@ -1,17 +1,22 @@
 find_package(nlohmann_json 3 REQUIRED)
 
-# The command-line program `sbfdem`: one tool, one --help, a subcommand per capability.
-add_executable(sbfdem_cli sbfdem/main.cpp sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp
-                          sbfdem/cmd_experiments.cpp)
-set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
-target_link_libraries(sbfdem_cli PRIVATE sbfdem_compiled nlohmann_json::nlohmann_json)
+# The command-line program `sbfdem`: one tool, one --help, a subcommand per capability. The
+# subcommands (and their input checks, sbfdem/input_check.hpp) are one object library, compiled
+# once and linked by the program, the corpus replay and the fuzz targets (tests/fuzz/): the
+# readers were compiled again for each of those (119 s of CPU for the replay in Release).
+add_library(sbfdem_cli_commands OBJECT sbfdem/cmd_run.cpp sbfdem/cmd_element.cpp sbfdem/cmd_experiments.cpp)
+target_link_libraries(sbfdem_cli_commands PUBLIC sbfdem_compiled nlohmann_json::nlohmann_json)
 # The program shares the simulation loops among threads (--threads, sbfdem/threads_option.hpp);
-# without OpenMP (e.g. clang without libomp, the fuzzing build) it runs them on one thread.
+# without OpenMP (e.g. clang without libomp) it runs them on one thread.
 if(TARGET sbfdem::openmp)
-  target_link_libraries(sbfdem_cli PRIVATE sbfdem::openmp)
+  target_link_libraries(sbfdem_cli_commands PUBLIC sbfdem::openmp)
 else()
   message(STATUS "OpenMP not found: the sbfdem program runs on one thread")
 endif()
+sbfdem_project_options(sbfdem_cli_commands)
+add_executable(sbfdem_cli sbfdem/main.cpp)
+set_target_properties(sbfdem_cli PROPERTIES OUTPUT_NAME sbfdem)
+target_link_libraries(sbfdem_cli PRIVATE sbfdem_cli_commands)
 sbfdem_project_options(sbfdem_cli)
 
 # The two example programs; the sanitizer job of .ci/run skips them: the oedometer protocol runs
