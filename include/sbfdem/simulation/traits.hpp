@@ -2,6 +2,7 @@
 // The traits bundle: compile-time choices of the simulation. Derive and override one alias:
 //   struct my_traits : sbfdem::default_traits<> { using damping = sbfdem::dem::local_damping; };
 #include "sbfdem/body/rigid.hpp"
+#include "sbfdem/core/detection.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
 #include "sbfdem/dem/contact_law.hpp"
 #include "sbfdem/dem/damping.hpp"
@@ -37,46 +38,20 @@ struct default_traits {
 namespace detail {
 template <class T>
 using profiler_alias_t = typename T::profiler;
-template <class T, bool = is_detected_v<profiler_alias_t, T>>
-struct profiler_of {
-  using type = sbfdem::no_profiler;
-};
-template <class T>
-struct profiler_of<T, true> {
-  using type = typename T::profiler;
-};
-
 template <class T>
 using threads_alias_t = typename T::threads;
-template <class T, bool = is_detected_v<threads_alias_t, T>>
-struct threads_of {
-  using type = parallel::serial_threads;
-};
-template <class T>
-struct threads_of<T, true> {
-  using type = typename T::threads;
-};
-
 template <class T>
 using body_model_alias_t = typename T::body_model;
-template <class T, bool = is_detected_v<body_model_alias_t, T>>
-struct body_model_of {
-  using type = body::rigid;
-};
-template <class T>
-struct body_model_of<T, true> {
-  using type = typename T::body_model;
-};
 }  // namespace detail
 
 // Traits::profiler when declared, else sbfdem::no_profiler.
 template <class Traits>
-using profiler_t = typename detail::profiler_of<Traits>::type;
+using profiler_t = detected_or_t<sbfdem::no_profiler, detail::profiler_alias_t, Traits>;
 // Traits::threads when declared, else parallel::serial_threads.
 template <class Traits>
-using threads_t = typename detail::threads_of<Traits>::type;
+using threads_t = detected_or_t<parallel::serial_threads, detail::threads_alias_t, Traits>;
 // Traits::body_model when declared, else body::rigid.
 template <class Traits>
-using body_model_t = typename detail::body_model_of<Traits>::type;
+using body_model_t = detected_or_t<body::rigid, detail::body_model_alias_t, Traits>;
 
 }  // namespace sbfdem
