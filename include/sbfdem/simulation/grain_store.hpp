@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -182,26 +183,16 @@ class grain_store {
   grain_type& operator[](std::size_t i) { return grains_[i]; }
   const std::vector<vector_type>& world(std::size_t i) const { return world_[i]; }
   const dem::aabb<S>& box(std::size_t i) const { return views_[i].box; }
+  // The offset of a rigid grain's vertices: none (update_world computes them without a sum).
+  struct rigid_shape {};
+
   // The world polygon of grain i as the narrow phase reads it (vertices, centroid, box).
   const dem::polygon_view<S>& view(std::size_t i) const { return views_[i]; }
   // The bounding circles in one dense array (the grain–wall search reads only these).
   const std::vector<circle>& circles() const noexcept { return circles_; }
 
   // World vertices and bounding box of grain i from its body shape and pose.
-  void update_world(std::size_t i) {
-    const grain_type& g = grains_[i];
-    const Eigen::Matrix<S, 2, 2> r = rotation<S>(g.angle);
-    const auto& body = g.body_shape.vertices();
-    std::vector<vector_type>& w = world_[i];
-    vector_type lo = vector_type::Constant(std::numeric_limits<S>::infinity()), hi = -lo;
-    for (std::size_t k = 0; k < body.size(); ++k) {
-      w[k] = g.position + r * body[k];
-      lo = lo.cwiseMin(w[k]);
-      hi = hi.cwiseMax(w[k]);
-    }
-    views_[i] = {w.data(), w.size(), g.position, {lo, hi}};
-    circles_[i] = {g.position, g.radius};
-  }
+  void update_world(std::size_t i) { update_world(i, rigid_shape{}, S(0)); }
 
   // The same for a deformable grain (body/deformable.hpp): vertex k displaced by offset(k) in the
   // body frame, the bounding circle widened by `extent` (the largest offset).
@@ -213,7 +204,10 @@ class grain_store {
     std::vector<vector_type>& w = world_[i];
     vector_type lo = vector_type::Constant(std::numeric_limits<S>::infinity()), hi = -lo;
     for (std::size_t k = 0; k < body.size(); ++k) {
-      w[k] = g.position + r * vector_type(body[k] + offset(k));
+      if constexpr (std::is_same_v<Offset, rigid_shape>)
+        w[k] = g.position + r * body[k];
+      else
+        w[k] = g.position + r * vector_type(body[k] + offset(k));
       lo = lo.cwiseMin(w[k]);
       hi = hi.cwiseMax(w[k]);
     }
