@@ -36,11 +36,7 @@ sbfdem::body::deformable rock(double rayleigh_mass) {
 template <class Traits>
 std::unique_ptr<sbfdem::basic_simulation<Traits>> pile(std::size_t n, sbfdem::body_model_t<Traits> body, double dt) {
   sbfdem::simulation_params_for<Traits> p;
-  p.contact.law.area_stiffness = 4e9;
-  p.contact.friction.tangential_stiffness = 1e9;
-  p.contact.friction.friction_coefficient = 0.5;
-  p.contact.damping.coefficient = 0.7;
-  p.gravity = vec2(0, -9.81);
+  bench::set_pile_contact(p);
   auto sim = std::make_unique<sbfdem::basic_simulation<Traits>>(p, typename Traits::breakage_model{}, std::move(body));
   const bench::pile pl = bench::make_pile(n);
   for (const std::vector<vec2>& g : pl.grains) sim->add_grain(sbfdem::geometry::polygon(g), pl.density);

@@ -40,11 +40,7 @@ pile_simulation& settled(std::size_t n) {
   std::unique_ptr<pile_simulation>& sim = cache[n];
   if (sim) return *sim;
   sbfdem::simulation_params_for<pile_traits> p;
-  p.contact.law.area_stiffness = 4e9;
-  p.contact.friction.tangential_stiffness = 1e9;
-  p.contact.friction.friction_coefficient = 0.5;
-  p.contact.damping.coefficient = 0.7;
-  p.gravity = vec2(0, -9.81);
+  bench::set_pile_contact(p);
   const bench::pile pile = bench::make_pile(n);
   sim = std::make_unique<pile_simulation>(p);
   for (const std::vector<vec2>& g : pile.grains) sim->add_grain(sbfdem::geometry::polygon(g), pile.density);

@@ -57,15 +57,10 @@ struct pile_traits : sbfdem::default_traits<> {
 };
 using pile_simulation = sbfdem::basic_simulation<pile_traits>;
 
-// Contact stiffness k L^2 = 1e9 N/m for a contact as long as R (rock-like), tangential 1e9 N/m^2,
-// mu = 0.5, local damping 0.7 (a quasi-static pile), Δt = 0.5 x the critical step.
+// The pile contact of dem_pile.hpp (bench::set_pile_contact); Δt = 0.5 x the critical step.
 sbfdem::simulation_params_for<pile_traits> pile_params() {
   sbfdem::simulation_params_for<pile_traits> p;
-  p.contact.law.area_stiffness = 4e9;
-  p.contact.friction.tangential_stiffness = 1e9;
-  p.contact.friction.friction_coefficient = 0.5;
-  p.contact.damping.coefficient = 0.7;
-  p.gravity = vec2(0, -9.81);
+  bench::set_pile_contact(p);
   return p;
 }
 

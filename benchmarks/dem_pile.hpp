@@ -23,6 +23,17 @@ struct pile {
   double gravity = 9.81;  // [m/s^2]
 };
 
+// The pile's contact model (k L^2 = 1e9 N/m for a contact as long as R, tangential 1e9 N/m^2,
+// mu = 0.5, local damping 0.7: a quasi-static pile) and gravity, for any simulation's params.
+template <class Params>
+void set_pile_contact(Params& p) {
+  p.contact.law.area_stiffness = 4e9;
+  p.contact.friction.tangential_stiffness = 1e9;
+  p.contact.friction.friction_coefficient = 0.5;
+  p.contact.damping.coefficient = 0.7;
+  p.gravity = decltype(p.gravity)(0, -9.81);
+}
+
 inline pile make_pile(std::size_t n, std::uint64_t seed = 1) {
   pile p;
   const double r = p.radius, w = std::sqrt(3.0) * r;  // w: width across the flats
