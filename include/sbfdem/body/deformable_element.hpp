@@ -92,7 +92,10 @@ struct deformable_element {
 
 namespace detail {
 // 2 / omega_max for K and a diagonal mass d: omega_max^2 the largest eigenvalue of D^-1/2 K D^-1/2.
-inline double lumped_critical_step(const Eigen::MatrixXd& k, const Eigen::VectorXd& d) {
+// A template so that only the translation units that build deformable elements instantiate the
+// eigensolver (as an inline function it cost every includer about 7 s of compile CPU).
+template <class Matrix>
+double lumped_critical_step(const Matrix& k, const Eigen::VectorXd& d) {
   const Eigen::VectorXd s = d.cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd a = s.asDiagonal() * k * s.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (a + a.transpose()), Eigen::EigenvaluesOnly);
