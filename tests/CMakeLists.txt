@@ -25,7 +25,14 @@ foreach(source IN LISTS SBFDEM_TEST_SOURCES)
   target_link_libraries(${name} PRIVATE sbfdem_test_main sbfdem_compiled doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   sbfdem_test_options(${name})
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # The tests that only drive the `sbfdem` program (cli_*, except cli_input, which runs the readers
+  # in-process) spend their run time in the program, so they compile at -O0 in every build
+  # (test_cli_run, g++: 14.1 s of CPU at -O1, 7.4 s at -O0; 2026-12-20).
+  if(module MATCHES "^cli_" AND NOT module STREQUAL "cli_input")
+    target_compile_options(${name} PRIVATE -O0)
+  else()
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   add_test(NAME ${module} COMMAND ${name})
   # tests/test_cli_<command>.cpp drive the `sbfdem` program, found through SBFDEM_CLI_PATH.
   if(module MATCHES "^cli_")
