@@ -7,7 +7,9 @@
 //   grain-contact stage into narrow phase (overlap_polygons on every candidate pair) and forces
 //   (the same plus the area-penalty law and the Coulomb spring), and to time one broad-phase
 //   rebuild (cell_grid::find_pairs on the skin-inflated boxes; the host rebuilds rarely);
-// - `step_threads/N/T`: wall time per step on T threads (parallel::openmp_threads); the other
+// - `step_threads/N/T`: wall time per step on T threads (parallel::openmp_threads), and in the CPU
+//   column the CPU time of the whole process (every thread; with OMP_WAIT_POLICY=passive the
+//   threads' work without their spin-waiting: CPU / wall is the threads kept busy); the other
 //   benchmarks run on the threads OMP_NUM_THREADS gives (set it to 1 for the one-core tables).
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -261,6 +263,7 @@ int main(int argc, char** argv) {
                                    [n, t](benchmark::State& s) { step_threads(s, n, t); })
           ->Iterations(static_cast<benchmark::IterationCount>(steps_for(n)))
           ->UseRealTime()
+          ->MeasureProcessCPUTime()
           ->Unit(benchmark::kMicrosecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

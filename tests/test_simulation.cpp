@@ -423,7 +423,9 @@ TEST_CASE("an optional profiler sees every stage of every step") {
   CHECK(p.begun[std::size_t(dem::stage::grain_contacts)] == 11);  // 10 steps + the first evaluation
   CHECK(p.begun[std::size_t(dem::stage::wall_contacts)] == 11);
   CHECK(p.begun[std::size_t(dem::stage::broad_phase)] >= 1);
-  CHECK(p.begun[std::size_t(dem::stage::integration)] == 3 * 10 + 1);
+  // Per step: the first half, then accelerate with the second half in one pass (rigid grains, no
+  // contact observer); the first evaluation accelerates once.
+  CHECK(p.begun[std::size_t(dem::stage::integration)] == 2 * 10 + 1);
 }
 
 TEST_CASE("no heap allocation per step once warm (only rare buffer growth)") {

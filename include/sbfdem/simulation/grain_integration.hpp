@@ -1,8 +1,8 @@
 #pragma once
 // The grains' side of a step as the host runs it, each pass over the grains under the threading
 // policy (parallel/serial_threads.hpp): the first half of the integrator's step (with the work of
-// gravity and of the user forces, and each grain's motion for the force evaluation), the forces
-// before the contacts (gravity and the user forces), the accelerations after the gather (with the
+// gravity and of the user forces, and each grain's motion for the force evaluation), the
+// accelerations after the gather (contact_pass.hpp, which starts the forces from gravity; with the
 // body damping and its dissipation) and the second half of the step. grain_integration owns the
 // grains' motions of the evaluation and the per-grain terms of a pass: each grain writes only its
 // own slots and the terms are summed in grain order afterwards, so the results are bitwise the
@@ -74,22 +74,12 @@ class grain_integration {
     energy.work_external += work_x;
   }
 
-  // Each grain's force and torque before the contacts are added: gravity and its user force.
-  template <class Threads>
-  void start_forces(std::vector<grain_type>& grains, const Threads& threads, const vector_type& gravity) const {
-    threads.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t i = begin; i < end; ++i) {
-        grains[i].force = grains[i].mass * gravity + grains[i].external_force;
-        grains[i].torque = grains[i].external_torque;
-      }
-    });
-  }
-
   // Each grain's body damping on its gathered force (its dissipation over dt added to `energy`),
-  // then its accelerations.
-  template <class Damping, class Threads>
+  // then its accelerations; and with `then_second_half` (not null) the second half of its step in
+  // the same pass (the same per-grain operations as second_half(), one pass over the grains less).
+  template <class Damping, class Threads, class Integrator>
   void accelerate(std::vector<grain_type>& grains, const Threads& threads, const Damping& damping, S dt,
-                  dem::energy_account<S>& energy) {
+                  dem::energy_account<S>& energy, const Integrator* then_second_half) {
     terms_.resize(grains.size());
     threads.for_blocks(grains.size(), grain_block, [&](std::size_t begin, std::size_t end, std::size_t) {
       for (std::size_t i = begin; i < end; ++i) {
@@ -100,6 +90,7 @@ class grain_integration {
         terms_[i] = ((f0 - g.force).dot(v) + (t0 - g.torque) * w) * dt;
         g.acceleration = g.force / g.mass;
         g.angular_acceleration = g.torque / g.inertia;
+        if (then_second_half) then_second_half->second_half(g, dt);
       }
     });
     for (std::size_t i = 0; i < grains.size(); ++i) energy.dissipated_damping += terms_[i];

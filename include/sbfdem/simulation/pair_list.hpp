@@ -140,7 +140,8 @@ class pair_list {
   const std::vector<grain_pair>& grain_pairs() const noexcept { return pairs_; }
 
   // Each grain's candidate pairs, for a gather grain by grain: the pairs of dense index i are
-  // grain_pairs()[pairs[k]] for k in [begin[i], begin[i + 1]), in list order.
+  // grain_pairs()[pairs[k] >> 1] for k in [begin[i], begin[i + 1]), in list order; the low bit of
+  // pairs[k] is 0 when grain i is the pair's first, 1 when it is its second.
   struct incidence {
     std::vector<std::uint32_t> begin{0};
     std::vector<std::uint32_t> pairs;
@@ -223,6 +224,9 @@ class pair_list {
 
  private:
   void build_incidence(std::size_t grains) {
+    if (pairs_.size() >= (std::size_t(1) << 31))
+      throw numerical_error("pair list: " + std::to_string(pairs_.size()) +
+                            " candidate pairs, more than the incidence's 2^31 (a pair and its side in 32 bits)");
     std::vector<std::uint32_t>& begin = incidence_.begin;
     begin.assign(grains + 1, 0);
     for (const grain_pair& p : pairs_) ++begin[p.first + 1], ++begin[p.second + 1];
@@ -230,8 +234,8 @@ class pair_list {
     incidence_.pairs.resize(begin.back());
     next_.assign(begin.begin(), begin.end() - 1);
     for (std::uint32_t k = 0; k < pairs_.size(); ++k) {
-      incidence_.pairs[next_[pairs_[k].first]++] = k;
-      incidence_.pairs[next_[pairs_[k].second]++] = k;
+      incidence_.pairs[next_[pairs_[k].first]++] = 2 * k;
+      incidence_.pairs[next_[pairs_[k].second]++] = 2 * k + 1;
     }
     incidence_stale_ = false;
   }

@@ -297,8 +297,11 @@ class basic_simulation {
     integrate_first_half(dt);                   // walls move, grains drift
     update_pairs();                             // the broad phase, when one may have left its skin
     evaluate_contacts(dt);                      // one result per pair, gathered in list order
-    accelerate(dt);                             // body damping, accelerations; contact observers
-    integrate_second_half(dt);
+    // body damping, accelerations; contact observers. With nothing to run between the two (rigid
+    // grains, no contact observer), the second half of the step in the same pass over the grains.
+    const bool one_pass = !deformable && observers_.contact.empty();
+    accelerate(dt, one_pass);
+    if (!one_pass) integrate_second_half(dt);
     add_wall_work(energy_, walls_.all(), walls_.forces_before(), dt);  // account the walls' work
     time_ += dt;
     ++stats_.steps;
@@ -386,29 +389,28 @@ class basic_simulation {
   // list order (contact_pass.hpp): grain pairs, then the grains near each wall.
   void evaluate_contacts(S dt) {
     contact_pass_.prepare(threads_, store_);
-    integration_.start_forces(store_.grains(), threads_, params_.gravity);
-    contacts_.clear();
     energy_.elastic_normal = energy_.elastic_tangential = 0;
     profiler_.begin(dem::stage::grain_contacts);
     stats_.narrow_phase_tests += pairs_.grain_pairs().size();
-    contact_pass_.grain_pairs(params_.contact, threads_, store_, integration_.motions(), pairs_, dt, energy_,
-                              contacts_);
+    contact_pass_.grain_pairs(params_.contact, threads_, store_, integration_.motions(), pairs_, params_.gravity, dt,
+                              energy_, contacts_);
     profiler_.end(dem::stage::grain_contacts);
     profiler_.begin(dem::stage::wall_contacts);
     contact_pass_.wall_pairs(params_.contact, threads_, store_, walls_.all(), integration_.motions(), pairs_, dt,
                              energy_, contacts_);
     profiler_.end(dem::stage::wall_contacts);
     stats_.contacts = contacts_.size();
-    stats_.engulfed_contacts = 0;
-    for (const contact_type& c : contacts_) stats_.engulfed_contacts += c.engulfed ? 1 : 0;
+    stats_.engulfed_contacts = contact_pass_.engulfed_contacts();
     stats_.engulfed_pushes += stats_.engulfed_contacts;
   }
 
-  // Each grain's body damping and accelerations (grain_integration.hpp): the force evaluation is
-  // complete, and the contact observers see every contact.
-  void accelerate(S dt) {
+  // Each grain's body damping and accelerations (grain_integration.hpp), and the second half of
+  // its step when `then_second_half`: the force evaluation is complete, and the contact observers
+  // see every contact.
+  void accelerate(S dt, bool then_second_half = false) {
     profiler_.begin(dem::stage::integration);
-    integration_.accelerate(store_.grains(), threads_, params_.contact.damping, dt, energy_);
+    integration_.accelerate(store_.grains(), threads_, params_.contact.damping, dt, energy_,
+                            then_second_half ? &integrator_ : nullptr);
     if constexpr (deformable) body_.accelerate(store_, contacts_, dt, energy_);  // the contacts as nodal loads
     profiler_.end(dem::stage::integration);
     ++stats_.force_evaluations;
