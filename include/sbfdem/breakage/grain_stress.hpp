@@ -89,7 +89,9 @@ struct contact_row {
 
 // An S-element with what a stress check needs from its mass matrix: the inertia loads of the four
 // rigid acceleration fields (translations x, y; angular acceleration; centripetal), M [tx ty r⊥ r],
-// and their centre and average stresses (for stress_from_contacts), and the rows of add_contact.
+// and their centre and average stresses (for stress_from_contacts), and the rows of add_contact
+// with the elements' end nodes (the search for a contact's element reads these 16 bytes per element
+// instead of a 64-byte row each).
 struct stress_element {
   sbfem::s_element element;
   Eigen::Matrix<double, Eigen::Dynamic, 4> inertia_loads;
@@ -98,6 +100,8 @@ struct stress_element {
   Eigen::Matrix<double, 3, 4> centre_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();   // S M [tx ty r⊥ r]
   Eigen::Matrix<double, 3, 4> average_per_acceleration = Eigen::Matrix<double, 3, 4>::Zero();  // Love of the same
   std::vector<contact_row> rows{};  // one per boundary node, in node order
+  std::vector<vec2>
+      element_ends{};  // element e runs from element_ends[e] to element_ends[e + 1] (the last is the first)
 };
 
 SBFDEM_KERNEL stress_element make_stress_element(sbfem::s_element element);

@@ -166,10 +166,11 @@ class stress_breakage {
     loaded_grain<double> grain;
     decision<double> verdict;
   };
-  std::vector<check_scratch> scratch_;             // one per thread
-  std::vector<dem::grain_id> checked_, unbuilt_;   // this check's grains; those without element
-  std::vector<std::vector<pending_split>> found_;  // per thread
-  std::vector<pending_split> splits_;              // in checked_ order
+  std::vector<check_scratch> scratch_;                   // one per thread
+  std::vector<dem::grain_id> checked_, unbuilt_;         // this check's grains; those without element
+  std::vector<const stress_element*> checked_elements_;  // the element of each of checked_
+  std::vector<std::vector<pending_split>> found_;        // per thread
+  std::vector<pending_split> splits_;                    // in checked_ order
   unsigned long long steps_ = 0;
   unsigned long long gathered_at_step_ = ~0ULL;  // steps_ when contacts_ was last gathered
 
@@ -192,6 +193,7 @@ class stress_breakage {
   template <class Sim>
   void select_checked(const Sim& sim) {
     checked_.clear();
+    checked_elements_.clear();
     unbuilt_.clear();
     for (const dem::grain<double>& g : sim.grains()) {
       if (is_unbreakable(g.id) || contacts_.of(g.id).empty()) continue;
@@ -199,8 +201,10 @@ class stress_breakage {
         mark_unbreakable(g.id);
         continue;
       }
+      const stress_element* e = elements_.find(g.id);
       checked_.push_back(g.id);
-      if (!elements_.contains(g.id)) unbuilt_.push_back(g.id);
+      checked_elements_.push_back(e);
+      if (!e) unbuilt_.push_back(g.id);
     }
   }
 
@@ -208,12 +212,20 @@ class stress_breakage {
   // element cannot be built is marked unbreakable and not checked.
   template <class Sim>
   void build_elements(const Sim& sim) {
+    if (unbuilt_.empty()) return;
     const std::vector<dem::grain_id> failed = elements_.build(unbuilt_, sim, threads_of(sim), params_, stats_);
     for (const dem::grain_id id : failed) mark_unbreakable(id);
-    if (!failed.empty())
-      checked_.erase(
-          std::remove_if(checked_.begin(), checked_.end(), [&](dem::grain_id id) { return is_unbreakable(id); }),
-          checked_.end());
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < checked_.size(); ++k) {
+      if (!checked_elements_[k]) {
+        if (is_unbreakable(checked_[k])) continue;
+        checked_elements_[k] = elements_.find(checked_[k]);
+      }
+      checked_[kept] = checked_[k];
+      checked_elements_[kept++] = checked_elements_[k];
+    }
+    checked_.resize(kept);
+    checked_elements_.resize(kept);
   }
 
   // Stress and criterion of every checked grain on the simulation's threads; the grains whose
@@ -227,8 +239,9 @@ class stress_breakage {
     for (std::vector<pending_split>& f : found_) f.clear();
     threads.for_blocks(checked_.size(), check_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
       for (std::size_t k = begin; k < end; ++k) {
+        if (k + 1 < end) prefetch(*checked_elements_[k + 1]);
         const dem::grain_id id = checked_[k];
-        const loaded_grain<double>& lg = load_into(sim, id, elements_[id], scratch_[thread]);
+        const loaded_grain<double>& lg = load_into(sim, id, *checked_elements_[k], scratch_[thread]);
         const decision<double> d = criterion_.evaluate(lg);
         if (d.breaks) found_[thread].push_back({k, lg, d});
       }
@@ -239,6 +252,17 @@ class stress_breakage {
       for (pending_split& p : f) splits_.push_back(std::move(p));
     std::sort(splits_.begin(), splits_.end(),
               [](const pending_split& a, const pending_split& b) { return a.order < b.order; });
+  }
+
+  // Asks for the start of what a check reads of element `e` (its element ends and rows: a check
+  // of the grain before reads other memory meanwhile).
+  static void prefetch(const stress_element& e) {
+#if defined(__GNUC__)
+    __builtin_prefetch(e.element_ends.data());
+    __builtin_prefetch(e.rows.data());
+#else
+    (void)e;
+#endif
   }
 
   // The simulation's threading policy (serial for a host without one).

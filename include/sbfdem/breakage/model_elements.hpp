@@ -46,6 +46,11 @@ class element_cache {
   }
 
   bool contains(dem::grain_id id) const { return elements_.find(id) != elements_.end(); }
+  // The element of grain `id`, or nullptr when it has none (stays valid until the grain's drop()).
+  const stress_element* find(dem::grain_id id) const {
+    const auto it = elements_.find(id);
+    return it != elements_.end() ? &it->second : nullptr;
+  }
   // The element of a grain that has one (contains(id)).
   const stress_element& operator[](dem::grain_id id) const { return elements_.find(id)->second; }
 

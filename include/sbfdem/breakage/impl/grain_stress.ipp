@@ -96,6 +96,9 @@ SBFDEM_KERNEL_DEF stress_element make_stress_element(sbfem::s_element element) {
     const Eigen::Index c = 2 * static_cast<Eigen::Index>(k);
     s.rows[k] = {s.element.mesh().nodes[k], map.col(c), map.col(c + 1)};
   }
+  const sbfem::boundary_mesh& mesh = s.element.mesh();
+  for (int e = 0; e < mesh.element_count(); ++e) s.element_ends.push_back(mesh.nodes[std::size_t(mesh.node(e, 0))]);
+  s.element_ends.push_back(mesh.nodes[0]);
   return s;
 }
 
@@ -133,15 +136,14 @@ SBFDEM_KERNEL bool acts(const vec2& p, const vec2& f, std::size_t grain) {
 // line of action passes the centre and meets the boundary where the force enters the grain, along
 // -f (statically equivalent: the same resultant and moment). A deep overlap puts it there: a
 // fragment pushed wholly into another body gets the push-out force through its centroid.
-template <class NodeAt>
-boundary_place place_on_boundary(const sbfem::boundary_mesh& mesh, const NodeAt& node_at, const vec2& p, const vec2& f,
-                                 std::size_t grain) {
-  const double size = node_at(0).norm();
+// `end_at(e)`: the first node of element e (e < elements), end_at(elements) the first of element 0.
+template <class EndAt>
+boundary_place place_on_boundary(int elements, const EndAt& end_at, const vec2& p, const vec2& f, std::size_t grain) {
+  const double size = end_at(0).norm();
   const vec2 q = p.norm() <= 1e-12 * size ? vec2(-size * f.stableNormalized()) : p;
-  const int order = mesh.shape.order(), elements = mesh.element_count();
-  for (int e = 0; e < elements; ++e) {  // element e runs from node e order to node (e + 1) order
-    const vec2& a = node_at(e * order);
-    const vec2& b = node_at(e + 1 < elements ? (e + 1) * order : 0);
+  for (int e = 0; e < elements; ++e) {  // element e runs from end_at(e) to end_at(e + 1)
+    const vec2& a = end_at(e);
+    const vec2& b = end_at(e + 1);
     if (cross<double>(a, q) < 0 || cross<double>(q, b) < 0) continue;
     const double xi = cross<double>(q, b - a) / cross<double>(a, b);  // docs/method.md §1
     if (!(xi > 0) || !std::isfinite(xi)) break;
@@ -155,8 +157,11 @@ SBFDEM_KERNEL_DEF void add_point_load(const sbfem::boundary_mesh& mesh, const ve
                                       Eigen::VectorXd& loads, std::size_t grain) {
   if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
+  const int elements = mesh.element_count();
   const detail::boundary_place at = detail::place_on_boundary(
-      mesh, [&](int k) -> const vec2& { return mesh.nodes[static_cast<std::size_t>(k)]; }, p, f, grain);
+      elements,
+      [&](int e) -> const vec2& { return mesh.nodes[static_cast<std::size_t>(e < elements ? e * order : 0)]; }, p, f,
+      grain);
   const double t = at.t;
   if (order == 1) {  // 2-node element: (1-s)F and sF without building the shape functions
     loads.segment<2>(2 * mesh.node(at.element, 0)) += (1 - t) * f;
@@ -174,12 +179,15 @@ SBFDEM_KERNEL_DEF void add_contact(const stress_element& s, const vec2& p, const
   if (!detail::acts(p, f, grain)) return;
   const int order = mesh.shape.order();
   const detail::boundary_place at = detail::place_on_boundary(
-      mesh, [&](int k) -> const vec2& { return s.rows[static_cast<std::size_t>(k)].node; }, p, f, grain);
+      static_cast<int>(s.element_ends.size()) - 1,
+      [&](int e) -> const vec2& { return s.element_ends[static_cast<std::size_t>(e)]; }, p, f, grain);
   double n[sbfem::max_element_order + 1] = {1 - at.t, at.t};
   if (order > 1) mesh.shape.values(2 * at.t - 1, n);
   vec2 xb = vec2::Zero();
+  const std::size_t first = static_cast<std::size_t>(at.element * order);
   for (int j = 0; j <= order; ++j) {
-    const contact_row& row = s.rows[static_cast<std::size_t>(mesh.node(at.element, j))];
+    const std::size_t k = first + static_cast<std::size_t>(j);  // mesh.node(at.element, j) without the modulo
+    const contact_row& row = s.rows[k < s.rows.size() ? k : 0];
     sums.centre += n[j] * (row.per_fx * f.x() + row.per_fy * f.y());
     xb += n[j] * row.node;
   }
