@@ -7,8 +7,10 @@
 // with the material of the biaxial test. Phases of sbfem::make_element (the detail:: kernels
 // called in the same order): coefficient matrices E0..M0, Z (build_z), the deflation of the six
 // known modes (deflate_known_modes: Q' Z Q), the decomposition of the remaining block (RealSchur,
-// EigenSolver, and the invariant subspace of each route), the whole build (automatic route and Schur forced) and the breakage model's stress
-// element (make_grain_stress_element: no mass matrix). Times are thread CPU times, the fastest of
+// EigenSolver, and the invariant subspace of each route), the whole build (automatic route, Schur
+// and Sylvester forced, and the automatic strategy before the Sylvester route: eigen, then Schur
+// on the same Schur form when eigen is refused) and the breakage model's stress element (make_grain_stress_element: no
+// mass matrix). Times are thread CPU times, the fastest of
 // `reps` runs (the machine is shared: the minimum is the least disturbed); the load average is
 // printed before and after.
 //
@@ -123,16 +125,18 @@ int main(int argc, char** argv) {
   const std::string csv_path = dir + "/grain_element.csv";
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (csv) {
-    std::fprintf(csv,
-                 "shape,sides,order,nodes,dof,route,coefficients_ms,z_ms,deflation_ms,hessenberg_ms,real_schur_ms,"
-                 "eigen_solver_ms,subspace_eigen_ms,subspace_schur_ms,build_auto_ms,build_schur_ms,"
-                 "stress_element_ms\n");
+    std::fprintf(
+        csv,
+        "shape,sides,order,nodes,dof,route,coefficients_ms,z_ms,deflation_ms,hessenberg_ms,real_schur_ms,"
+        "eigen_solver_ms,subspace_eigen_ms,subspace_schur_ms,subspace_sylvester_ms,build_auto_ms,build_schur_ms,"
+        "build_sylvester_ms,build_eigen_then_schur_ms,eigen_refused,stress_element_ms\n");
   }
   std::printf(
       "\n| shape | sides | order | nodes | DOF | route | E0..M0 | Z | deflation | Hessenberg + Q | RealSchur | "
       "EigenSolver | "
-      "subspace eigen | subspace Schur | make_element | Schur forced | stress element |\n"
-      "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "subspace eigen | subspace Schur | subspace Sylvester | make_element | Schur forced | Sylvester forced | "
+      "automatic before (eigen, then Schur) | stress element |\n"
+      "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const shape_case& s : shapes()) {
     const b::grain_discretisation disc{};
     const sb::edge_layout layout = b::grain_layout(s.poly, disc);
@@ -156,29 +160,62 @@ int main(int argc, char** argv) {
         reps);
     const double t_schur = min_cpu([&] { const Eigen::RealSchur<Eigen::MatrixXd> rs(block, true); }, reps);
     const double t_eig = min_cpu([&] { const Eigen::EigenSolver<Eigen::MatrixXd> es(block, true); }, reps);
-    const double t_sub_eig =
-        min_cpu([&] { (void)sb::detail::positive_subspace(block, wanted, sb::eigen_decomposition{}); }, reps);
+    // NaN where the eigen route is refused (its invariance check: regular polygons).
+    double t_sub_eig = std::nan("");
+    try {
+      t_sub_eig = min_cpu([&] { (void)sb::detail::positive_subspace(block, wanted, sb::eigen_decomposition{}); }, reps);
+    } catch (const sbfdem::numerical_error&) {}
     const double t_sub_schur =
         min_cpu([&] { (void)sb::detail::positive_subspace(block, wanted, sb::schur_decomposition{}); }, reps);
+    const double t_sub_sylv =
+        min_cpu([&] { (void)sb::detail::positive_subspace(block, wanted, sb::sylvester_decomposition{}); }, reps);
     sb::strategy route = sb::strategy::eigen;
     const sb::fixed_layout fixed{layout};
     const double t_auto = min_cpu([&] { route = sb::make_element(s.poly, mat, fixed).strategy_used(); }, reps);
     const double t_forced =
         min_cpu([&] { (void)sb::make_element(s.poly, mat, fixed, sb::schur_decomposition{}); }, reps);
+    const double t_sylv =
+        min_cpu([&] { (void)sb::make_element(s.poly, mat, fixed, sb::sylvester_decomposition{}); }, reps);
+    // The automatic strategy before the Sylvester route: eigen, then, when eigen is refused (its
+    // invariance check) or ill-conditioned, the ordered Schur route on the same Schur form. Timed as
+    // the eigen build, or the Schur build plus the refused eigen attempt on a precomputed Schur form.
+    bool eigen_refused = false;
+    double t_old_auto = 0.0;
+    try {
+      const sb::s_element el = sb::make_element(s.poly, mat, fixed, sb::eigen_decomposition{});
+      eigen_refused = el.conditioning() > sb::automatic_decomposition{}.max_condition;
+    } catch (const sbfdem::numerical_error&) {
+      eigen_refused = true;
+    }
+    if (eigen_refused) {
+      const sb::detail::schur_form form = sb::detail::real_schur(block);
+      const double t_attempt = min_cpu(
+          [&] {
+            try {
+              (void)sb::detail::positive_subspace(form, wanted, sb::eigen_decomposition{});
+            } catch (const sbfdem::numerical_error&) {}
+          },
+          reps);
+      t_old_auto = t_forced + t_attempt;
+    } else {
+      t_old_auto = min_cpu([&] { (void)sb::make_element(s.poly, mat, fixed, sb::eigen_decomposition{}); }, reps);
+    }
     const double t_stress = min_cpu([&] { (void)b::make_grain_stress_element(s.poly, mat, disc); }, reps);
     const int nodes = mesh.dof_count() / 2;
     std::printf(
         "| %s | %zu | %d | %d | %d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f "
-        "|\n",
+        "| %.3f | %.3f%s | %.3f |\n",
         s.name.c_str(), s.poly.size(), layout.order, nodes, 2 * nodes, sb::to_string(route), 1e3 * t_coeff, 1e3 * t_z,
-        1e3 * t_defl, 1e3 * t_hess, 1e3 * t_schur, 1e3 * t_eig, 1e3 * t_sub_eig, 1e3 * t_sub_schur, 1e3 * t_auto,
-        1e3 * t_forced, 1e3 * t_stress);
+        1e3 * t_defl, 1e3 * t_hess, 1e3 * t_schur, 1e3 * t_eig, 1e3 * t_sub_eig, 1e3 * t_sub_schur, 1e3 * t_sub_sylv,
+        1e3 * t_auto, 1e3 * t_forced, 1e3 * t_sylv, 1e3 * t_old_auto, eigen_refused ? " (eigen refused)" : "",
+        1e3 * t_stress);
     std::fflush(stdout);
     if (csv) {
-      std::fprintf(csv, "%s,%zu,%d,%d,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", s.name.c_str(),
-                   s.poly.size(), layout.order, nodes, 2 * nodes, sb::to_string(route), 1e3 * t_coeff, 1e3 * t_z,
-                   1e3 * t_defl, 1e3 * t_hess, 1e3 * t_schur, 1e3 * t_eig, 1e3 * t_sub_eig, 1e3 * t_sub_schur,
-                   1e3 * t_auto, 1e3 * t_forced, 1e3 * t_stress);
+      std::fprintf(csv, "%s,%zu,%d,%d,%d,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4f\n",
+                   s.name.c_str(), s.poly.size(), layout.order, nodes, 2 * nodes, sb::to_string(route), 1e3 * t_coeff,
+                   1e3 * t_z, 1e3 * t_defl, 1e3 * t_hess, 1e3 * t_schur, 1e3 * t_eig, 1e3 * t_sub_eig,
+                   1e3 * t_sub_schur, 1e3 * t_sub_sylv, 1e3 * t_auto, 1e3 * t_forced, 1e3 * t_sylv, 1e3 * t_old_auto,
+                   eigen_refused ? 1 : 0, 1e3 * t_stress);
     }
   }
   if (csv) std::fclose(csv);

@@ -373,7 +373,7 @@ TEST_CASE("a triangle S-element is the constant-strain triangle (K and consisten
   }
 }
 
-TEST_CASE("eigen and Schur strategies agree; identities and patch test on random convex polygons") {
+TEST_CASE("eigen, Schur and Sylvester strategies agree; identities and patch test on random convex polygons") {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> jitter(-0.25, 0.25);
   for (int trial = 0; trial < 6; ++trial) {
@@ -392,8 +392,16 @@ TEST_CASE("eigen and Schur strategies agree; identities and patch test on random
       CAPTURE(disc.elements_per_edge);
       const s_element a = make_element(p, mat, disc, eigen_decomposition{});
       const s_element b = make_element(p, mat, disc, schur_decomposition{});
+      const s_element c = make_element(p, mat, disc, sylvester_decomposition{});
       CHECK(b.strategy_used() == strategy::schur);
+      CHECK(c.strategy_used() == strategy::sylvester);
       CHECK(rel(a.stiffness(), b.stiffness()) < 1e-11);
+      CHECK(rel(c.stiffness(), b.stiffness()) < 1e-11);
+      CHECK(rel(c.mass(), b.mass()) < 1e-11);
+      CHECK(rel(c.centre_stress_per_force(), b.centre_stress_per_force()) < 1e-10);
+      CHECK((c.eigenvalues() - b.eigenvalues()).norm() / b.eigenvalues().norm() < 1e-10);
+      check_identities(p, c, 1e-11);
+      patch_test(c, 1e-10);
       CHECK(rel(a.mass(), b.mass()) < 1e-11);
       CHECK((a.eigenvalues() - b.eigenvalues()).norm() / a.eigenvalues().norm() < 1e-10);
       CHECK(rel(a.centre_stress_per_force(), b.centre_stress_per_force()) < 1e-10);
@@ -647,8 +655,13 @@ TEST_CASE("hard cases: identities and patch test, or a clear error") {
       const geometry::polygon p = regular(n, 1.0);
       const s_element a = make_element(p, mat, linear_edges{}, eigen_decomposition{});
       const s_element b = make_element(p, mat, linear_edges{}, schur_decomposition{});
+      const s_element c = make_element(p, mat, linear_edges{}, sylvester_decomposition{});
       CHECK(rel(a.stiffness(), b.stiffness()) < 1e-10);
       CHECK(rel(a.mass(), b.mass()) < 1e-10);
+      CHECK(rel(c.stiffness(), b.stiffness()) < 1e-10);
+      CHECK(rel(c.mass(), b.mass()) < 1e-10);
+      check_identities(p, c, 1e-11);
+      patch_test(c, 1e-10);
       check_identities(p, b, 1e-11);
       patch_test(b, 1e-10);
       patch_test(a, 1e-10);
@@ -659,20 +672,22 @@ TEST_CASE("hard cases: identities and patch test, or a clear error") {
       CHECK(rel(t * b.stiffness() * t.transpose(), b.stiffness()) < 1e-10);
     }
   }
-  SUBCASE(
-      "repeated complex eigenvalue pairs (regular 7-gon, order 4): the eigen route is refused, automatic is Schur") {
+  SUBCASE("repeated complex eigenvalue pairs (regular 7-gon, order 4): the eigen route is refused, Sylvester is not") {
     // Back substitution loses the invariant subspace for a repeated complex pair: before the
     // guard the eigen route gave this element a stiffness 44 % off the Schur route's (relative
     // residual 1.4e-4 of Z's invariance, condition number only 195), and a centre-stress error of
-    // 5 % for a vertex load with the breakage model's default layout.
+    // 5 % for a vertex load with the breakage model's default layout. The Sylvester route never
+    // divides by the difference of two wanted eigenvalues, so the repeated pair does not harm it.
     const geometry::polygon p = regular(7, 1.0);
     CHECK_THROWS_WITH_AS(make_element(p, mat, runtime_edges{4, 1}, eigen_decomposition{}),
                          doctest::Contains("do not span an invariant subspace"), numerical_error);
     const s_element a = make_element(p, mat, runtime_edges{4, 1});
     const s_element b = make_element(p, mat, runtime_edges{4, 1}, schur_decomposition{});
-    CHECK(a.strategy_used() == strategy::schur);
+    CHECK(a.strategy_used() == strategy::sylvester);
     CHECK(rel(a.stiffness(), a.stiffness().transpose()) < 1e-12);
-    CHECK(rel(a.stiffness(), b.stiffness()) < 1e-14);
+    CHECK(rel(a.stiffness(), b.stiffness()) < 1e-12);
+    CHECK(rel(a.mass(), b.mass()) < 1e-12);
+    CHECK(rel(a.centre_stress_per_force(), b.centre_stress_per_force()) < 1e-12);
     check_identities(p, a, 1e-11);
     patch_test(a, 1e-10);
   }
@@ -732,6 +747,56 @@ TEST_CASE("hard cases: identities and patch test, or a clear error") {
   }
 }
 
+// What a stress check needs (element_options without M and K^+: the breakage model's build), from
+// the Sylvester route against the ordered Schur route as the independent computation, on the
+// resolved default layout of the hard shapes: a regular hexagon and 7-gon (repeated eigenvalues),
+// a slender obtuse triangle, a vertex 1e-9 off the line of its neighbours, an edge 1e-6 of the
+// size, and a 40:1 sliver. The last two have an ill-conditioned K (its asymmetry is 2.3e-6 with
+// the edge 1e-6, from either route), which K^+ passes on to the centre map, so there the routes
+// agree only to that conditioning; both still map a linear field to its exact strain and stress.
+TEST_CASE("the Sylvester route gives a stress check's K, centre map and inertia loads of the Schur route") {
+  const material mat{50e9, 0.25, 2650, plane::strain};
+  element_options lean;
+  lean.mass_matrix = false;
+  lean.flexibility = false;
+  struct hard_shape {
+    geometry::polygon p;
+    double agree;  // of the centre map and the inertia loads; about twice the measured difference
+  };
+  // Measured differences (centre map, inertia loads): hexagon 4.1e-15, 3.0e-15; 7-gon 4.9e-15,
+  // 3.5e-15; triangle 7.4e-14 (3.9e-13 in this test's build), 2.0e-14; collinear vertex 6.8e-15,
+  // 5.0e-15; edge 1e-6 9.7e-7, 1.3e-7; sliver 3.0e-9, 1.5e-12. K itself: at most 6.7e-13.
+  const std::vector<hard_shape> shapes = {
+      {regular(6, 1.0), 1e-12},
+      {regular(7, 1.0), 1e-12},
+      {poly({vec2(0, 0), vec2(3, 0), vec2(0.5, 1)}), 1e-12},
+      {poly({vec2(0, 0), vec2(0.5, -1e-9), vec2(1, 0), vec2(1, 1), vec2(0, 1)}), 1e-12},
+      {poly({vec2(0, 0), vec2(1, 0), vec2(1, 1 - 1e-6), vec2(1 - 1e-6, 1), vec2(0, 1)}), 2e-6},
+      {poly({vec2(0, 0), vec2(40, 0), vec2(40, 1), vec2(0, 1)}), 6e-9}};
+  Eigen::Matrix2d g;  // a symmetric displacement gradient: a pure strain, no rotation
+  g << 1.0e-3, 2.0e-3, 2.0e-3, 3.0e-3;
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    if (sbfdem_test::sanitized && (k == 2 || k == 5)) continue;  // the two largest (128, 120 DOF)
+    CAPTURE(k);
+    const geometry::polygon& p = shapes[k].p;
+    const fixed_layout layout{resolved_layout(p, geometry::centroid(p), resolved_edges{})};
+    const s_element a = make_element(p, mat, layout, automatic_decomposition{}, std::nullopt, lean);
+    const s_element b = make_element(p, mat, layout, schur_decomposition{}, std::nullopt, lean);
+    CHECK(a.strategy_used() == strategy::sylvester);
+    CHECK(rel(a.stiffness(), b.stiffness()) < 2e-12);
+    CHECK(rel(a.centre_stress_per_force(), b.centre_stress_per_force()) < shapes[k].agree);
+    CHECK(rel(a.rigid_inertia_loads(), b.rigid_inertia_loads()) < shapes[k].agree);
+    // The linear field u = g x: centre strain exactly eps(g) (measured <= 1.2e-13), and the centre
+    // stress of its nodal forces K u exactly D eps(g) (<= 1.1e-13).
+    VectorXd u(a.dof_count());
+    for (std::size_t i = 0; i < a.relative_nodes().size(); ++i) u.segment<2>(2 * i) = g * a.relative_nodes()[i];
+    const Eigen::Vector3d eps(g(0, 0), g(1, 1), 2 * g(0, 1));
+    CHECK((a.centre_strain_map() * u - eps).norm() < 3e-13 * eps.norm());
+    const Eigen::Vector3d sigma = a.elasticity() * eps;
+    CHECK((a.centre_stress_per_force() * (a.stiffness() * u) - sigma).norm() < 3e-13 * sigma.norm());
+  }
+}
+
 TEST_CASE("invalid input is refused with a clear error") {
   const s_element el = make_element(regular(5, 1.0), book);
   CHECK_THROWS_WITH_AS(stress_at(el, VectorXd::Zero(el.dof_count()), vec2(3.0, 0.0)), doctest::Contains("outside"),
@@ -747,8 +812,8 @@ TEST_CASE("invalid input is refused with a clear error") {
                   invalid_parameter);
   // A massless element has no finite critical time step.
   CHECK(std::isinf(make_element(regular(5, 1.0), material{1.0, 0.2, 0.0, plane::stress}).critical_time_step()));
-  // The automatic strategy takes the eigen route on an ordinary polygon.
-  CHECK(el.strategy_used() == strategy::eigen);
+  // The automatic strategy takes the Sylvester route on an ordinary polygon.
+  CHECK(el.strategy_used() == strategy::sylvester);
   CHECK(el.conditioning() < 1e3);
 }
 

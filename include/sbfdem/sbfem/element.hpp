@@ -47,7 +47,7 @@ namespace detail {
 struct z_matrix;
 struct modal_basis;
 // The strategy make_element was asked for.
-enum class requested_strategy { eigen, schur, automatic };
+enum class requested_strategy { eigen, schur, sylvester, automatic };
 }  // namespace detail
 
 class s_element;
@@ -131,7 +131,7 @@ class s_element {
   const Eigen::MatrixXd& higher_block() const noexcept { return t_r_; }
   const Eigen::MatrixXd& higher_coefficients() const noexcept { return c_r_; }
   // Sizes of the diagonal blocks of higher_block(); with the eigen strategy the blocks are
-  // decoupled ([[a, b], [-b, a]] for lambda = a + ib), with Schur the block is quasi-triangular.
+  // decoupled ([[a, b], [-b, a]] for lambda = a + ib), with Schur or Sylvester quasi-triangular.
   const std::vector<int>& higher_block_sizes() const noexcept { return higher_blocks_; }
   // Map from boundary displacements to the coefficients of the six exact modes (translations x,
   // y; unit eps_x, eps_y, gamma_xy; unit rotation), after spectral separation (6 x 2n).
@@ -188,18 +188,20 @@ template <class Discretisation, class Strategy>
 s_element make_element(const geometry::polygon& poly, const material& mat, const Discretisation& disc,
                        const Strategy& strat, const std::optional<vec2>& centre, const element_options& opt) {
   static_assert(std::is_same_v<Strategy, eigen_decomposition> || std::is_same_v<Strategy, schur_decomposition> ||
+                    std::is_same_v<Strategy, sylvester_decomposition> ||
                     std::is_same_v<Strategy, automatic_decomposition>,
-                "make_element: the strategy must be eigen_decomposition, schur_decomposition or "
-                "automatic_decomposition");
+                "make_element: the strategy must be eigen_decomposition, schur_decomposition, "
+                "sylvester_decomposition or automatic_decomposition");
   if (poly.size() < 3) throw invalid_polygon(std::string(opt.label) + ": the polygon has fewer than 3 vertices");
   const edge_layout layout = layout_of(disc, poly);
   if constexpr (std::is_same_v<Strategy, automatic_decomposition>) {
     return detail::build_element(poly, mat, layout, detail::requested_strategy::automatic, strat.max_condition, centre,
                                  opt);
   } else {
-    const detail::requested_strategy r = std::is_same_v<Strategy, eigen_decomposition>
-                                             ? detail::requested_strategy::eigen
-                                             : detail::requested_strategy::schur;
+    const detail::requested_strategy r =
+        std::is_same_v<Strategy, eigen_decomposition>       ? detail::requested_strategy::eigen
+        : std::is_same_v<Strategy, sylvester_decomposition> ? detail::requested_strategy::sylvester
+                                                            : detail::requested_strategy::schur;
     return detail::build_element(poly, mat, layout, r, 0.0, centre, opt);
   }
 }

@@ -147,14 +147,16 @@ SBFDEM_KERNEL void solve_shifted_block(const Eigen::MatrixXd& t, Eigen::Index of
 // polygons of higher order, e.g. a 7-gon with order 4: relative residual 1e-2 and a stiffness
 // 44 % off, at a condition number of only 195), so a residual above 1e-10 is refused
 // (numerical_error), and the automatic strategy takes the ordered Schur form instead.
-SBFDEM_KERNEL void check_invariance(const Eigen::MatrixXd& t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& tx) {
+SBFDEM_KERNEL void check_invariance(const Eigen::MatrixXd& t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& tx,
+                                    const char* route) {
   if (x.cols() == 0) return;
   const double residual = (t * x - x * tx).norm() / (t.norm() * x.norm());
   if (!(residual <= 1e-10)) {
     char what[48];
     std::snprintf(what, sizeof what, "relative residual %.2e", residual);
-    throw numerical_error(std::string("S-element (eigen route): the eigenvectors do not span an invariant subspace (") +
-                          what + "; repeated complex eigenvalues?)");
+    throw numerical_error(std::string("S-element (") + route +
+                          " route): the computed vectors do not span an invariant subspace (" + what +
+                          "; repeated complex eigenvalues?)");
   }
 }
 
@@ -224,7 +226,7 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, e
     s.blocks.push_back(static_cast<int>(size));
     c += static_cast<int>(size);
   }
-  check_invariance(t, xs, s.t);
+  check_invariance(t, xs, s.t, "eigen");
   s.basis.noalias() = f.u * xs;
   return s;
 }
@@ -272,6 +274,69 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(schur_form f, int r, schur_de
 
 // The same from the matrix (Eigen::RealSchur first).
 SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, schur_decomposition s) {
+  return positive_subspace(real_schur(a), r, s);
+}
+
+// The wanted subspace of the unordered Schur form as a graph over the wanted coordinates: x (m x r,
+// Schur coordinates) with t x = x c, x = I on the rows of the wanted blocks and 0 below each
+// column's own block, c (r x r) upper quasi-triangular with t's wanted diagonal blocks. Column
+// block j of x by back substitution over the blocks k above j (docs/method.md §1.5):
+//   unwanted k: t_kk x_kj - x_kj t_jj = -t_kj x_jj - sum_{l > k, l unwanted} t_kl x_lj
+//               + sum_{l > k, l wanted, l != j} x_kl c_lj   (Sylvester, t_kk and t_jj separated);
+//   wanted k:   c_kj = (t x_j)_k.
+// Only wanted-unwanted pairs are ever divided (Re > 1/2 against Re < 1/2), never two wanted ones,
+// so a repeated wanted eigenvalue (regular polygons) does not break it, unlike eigenvectors. The
+// right-hand sides are accumulated column-wise (contiguous axpy sweeps).
+SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, sylvester_decomposition) {
+  const Eigen::MatrixXd& t = f.t;
+  const Eigen::Index m = t.rows();
+  const std::size_t nb = f.sizes.size();
+  std::vector<Eigen::Index> offs(nb), cols(nb, -1);
+  std::vector<char> wanted(nb);
+  Eigen::Index o = 0, c = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    offs[b] = o;
+    wanted[b] = block_real_part(t, o, f.sizes[b]) > wanted_threshold;
+    if (wanted[b]) {
+      cols[b] = c;
+      c += f.sizes[b];
+    }
+    o += f.sizes[b];
+  }
+  check_wanted_count(static_cast<int>(c), r, "sylvester");
+  invariant_subspace s{Eigen::MatrixXd(m, r), Eigen::MatrixXd::Zero(r, r), {}};
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(m, r);  // Schur coordinates
+  Eigen::MatrixXd acc(m, 2);                        // right-hand sides of the rows above
+  for (std::size_t j = 0; j < nb; ++j) {
+    if (!wanted[j]) continue;
+    const Eigen::Index oj = offs[j], sj = f.sizes[j], cj = cols[j];
+    x.block(oj, cj, sj, sj).setIdentity();
+    s.t.block(cj, cj, sj, sj) = t.block(oj, oj, sj, sj);
+    acc.topLeftCorner(oj, sj) = -t.block(0, oj, oj, sj);
+    for (std::size_t k = j; k-- > 0;) {
+      const Eigen::Index ok = offs[k], sk = f.sizes[k];
+      if (wanted[k]) {  // c_kj, then the term x_ik c_kj of every row i above
+        const Eigen::Index ck = cols[k];
+        s.t.block(ck, cj, sk, sj) = -acc.block(ok, 0, sk, sj);
+        for (Eigen::Index q = 0; q < sj; ++q)
+          for (Eigen::Index p = 0; p < sk; ++p) acc.col(q).head(ok) += s.t(ck + p, cj + q) * x.col(ck + p).head(ok);
+      } else {  // x_kj, then the term -t_ik x_kj of every row i above
+        const small_block xk =
+            small_sylvester(t.block(ok, ok, sk, sk), t.block(oj, oj, sj, sj), acc.block(ok, 0, sk, sj));
+        x.block(ok, cj, sk, sj) = xk;
+        for (Eigen::Index q = 0; q < sj; ++q)
+          for (Eigen::Index p = 0; p < sk; ++p) acc.col(q).head(ok) -= xk(p, q) * t.col(ok + p).head(ok);
+      }
+    }
+    s.blocks.push_back(static_cast<int>(sj));
+  }
+  check_invariance(t, x, s.t, "sylvester");
+  s.basis.noalias() = f.u * x;
+  return s;
+}
+
+// The same from the matrix (Eigen::RealSchur first).
+SBFDEM_KERNEL invariant_subspace positive_subspace(const Eigen::MatrixXd& a, int r, sylvester_decomposition s) {
   return positive_subspace(real_schur(a), r, s);
 }
 

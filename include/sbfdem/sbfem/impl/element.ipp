@@ -178,20 +178,28 @@ SBFDEM_KERNEL_DEF s_element build_element(const geometry::polygon& poly, const m
   const schur_form f = r > 0 ? real_schur(d.block()) : schur_form{};  // shared by both routes
   const auto basis = [&](strategy s) {
     if (r == 0) return basis_of(d, e, invariant_subspace{});
-    return basis_of(d, e,
-                    s == strategy::eigen ? positive_subspace(f, r, eigen_decomposition{})
-                                         : positive_subspace(f, r, schur_decomposition{}));
+    switch (s) {
+      case strategy::eigen:
+        return basis_of(d, e, positive_subspace(f, r, eigen_decomposition{}));
+      case strategy::sylvester:
+        return basis_of(d, e, positive_subspace(f, r, sylvester_decomposition{}));
+      case strategy::schur:
+        break;
+    }
+    return basis_of(d, e, positive_subspace(f, r, schur_decomposition{}));
   };
   if (requested == requested_strategy::automatic) {
     try {
-      el.strategy_ = strategy::eigen;
-      el.assemble(basis(strategy::eigen), zm, c.m0, opt);
+      el.strategy_ = strategy::sylvester;
+      el.assemble(basis(strategy::sylvester), zm, c.m0, opt);
       if (el.conditioning_ <= max_condition) return el;
     } catch (const numerical_error&) {}
     el.strategy_ = strategy::schur;
     el.assemble(basis(strategy::schur), zm, c.m0, opt);
   } else {
-    el.strategy_ = requested == requested_strategy::eigen ? strategy::eigen : strategy::schur;
+    el.strategy_ = requested == requested_strategy::eigen       ? strategy::eigen
+                   : requested == requested_strategy::sylvester ? strategy::sylvester
+                                                                : strategy::schur;
     el.assemble(basis(el.strategy_), zm, c.m0, opt);
   }
   return el;

@@ -22,7 +22,7 @@ namespace detail {
 SBFDEM_KERNEL_DEF Eigen::VectorXd higher_power(const s_element& el, double xi, double shift, const Eigen::VectorXd& c) {
   const Eigen::MatrixXd& t = el.higher_block();
   const double l = std::log(xi);
-  if (el.strategy_used() == strategy::schur) {
+  if (el.strategy_used() != strategy::eigen) {  // quasi-triangular, not block-diagonal
     const Eigen::MatrixXd a = (t - shift * Eigen::MatrixXd::Identity(t.rows(), t.cols())) * l;
     return a.exp() * c;
   }
