@@ -4,6 +4,9 @@
 // 5e10 Pa (rock; E / k = 50), ν = 0.25, plane strain, one linear element per edge (12 dofs), Δt =
 // 0.5 x the deformable grains' stable step for both models. Each model settles 200 steps first;
 // one step is one iteration. Variants: undamped, and with Rayleigh damping (one more K product).
+// deformable_mesh/<order>/<N>: the undamped pile with line elements of that order (one per edge)
+// at 0.5 x its own stable step (counter dt), for the default mesh's cost against its frequency
+// error (bench_body_mass; docs/method.md §5.3): cost per simulated second = CPU per step / dt.
 //   bench_body [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -26,10 +29,11 @@ struct deformable_traits : rigid_traits {
   using body_model = sbfdem::body::deformable;
 };
 
-sbfdem::body::deformable rock(double rayleigh_mass) {
+sbfdem::body::deformable rock(double rayleigh_mass, int order = 1) {
   sbfdem::body::deformable_params p;
   p.material = {5e10, 0.25, 0, sbfdem::sbfem::plane::strain};
   p.damping.mass = rayleigh_mass;
+  p.discretisation.element_order = order;
   return sbfdem::body::deformable(p);
 }
 
@@ -49,8 +53,8 @@ std::unique_ptr<sbfdem::basic_simulation<Traits>> pile(std::size_t n, sbfdem::bo
 }
 
 // 0.5 x the deformable pile's critical step (its elements' 2 / omega_max).
-double deformable_dt(std::size_t n) {
-  auto sim = pile<deformable_traits>(n, rock(0), 1e-9);
+double deformable_dt(std::size_t n, int order = 1) {
+  auto sim = pile<deformable_traits>(n, rock(0, order), 1e-9);
   sim->update_forces();
   return 0.5 * sim->critical_time_step();
 }
@@ -85,8 +89,16 @@ void deformable_damped(benchmark::State& state) {
   run(state, *sim, n);
 }
 
+void deformable_mesh(benchmark::State& state) {
+  const auto order = static_cast<int>(state.range(0));
+  const auto n = static_cast<std::size_t>(state.range(1));
+  auto sim = pile<deformable_traits>(n, rock(0, order), deformable_dt(n, order));
+  run(state, *sim, n);
+}
+
 }  // namespace
 
+BENCHMARK(deformable_mesh)->Args({1, 100})->Args({2, 100})->Args({3, 100})->Unit(benchmark::kMicrosecond);
 BENCHMARK(rigid)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deformable)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(deformable_damped)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);

@@ -15,6 +15,8 @@
 #include "sbfdem/body/deformation_dynamics.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
+#include "sbfdem/breakage/principal.hpp"
+#include "sbfdem/experiments/frames.hpp"
 #include "sbfdem/sbfem/quasi_static.hpp"
 #include "sbfdem/sbfem/stress.hpp"
 #include "sbfdem/simulation/simulation.hpp"
@@ -183,6 +185,37 @@ TEST_CASE("Rayleigh damping decays a mode at the ratio mass / (2 omega) + stiffn
   const double expected = e0 * std::exp(-2 * zeta * omega * steps * dt);
   CHECK(std::abs(energy / expected - 1) <= 2e-3);           // measured 9.1e-4
   CHECK(std::abs((energy + dissipated) / e0 - 1) <= 2e-4);  // the account closes; measured 6.8e-5
+}
+
+TEST_CASE("stiffness damping lowers the stable step to damped_critical_step: stable just below, growing above") {
+  const body::deformable_element e = hexagon_element();
+  const auto ges = modes_of(e);
+  const Eigen::Index top = ges.eigenvalues().size() - 1;
+  const double omega_max = std::sqrt(ges.eigenvalues()(top));
+  CHECK(2 / omega_max == doctest::Approx(e.critical_step).epsilon(1e-9));
+  const VectorXd phi = ges.eigenvectors().col(top);
+  const body::rayleigh_damping c{0, 1 / omega_max};  // r = beta omega_max = 1: the bound is 0.414 x 2 / omega_max
+  const double bound = body::damped_critical_step(e.critical_step, c);
+  CHECK(bound == doctest::Approx((std::sqrt(2.0) - 1) * e.critical_step).epsilon(1e-12));
+  // The highest mode, started at rest, 4000 steps: its amplitude at the end.
+  const auto amplitude = [&](double dt) {
+    body::deformation_state s = body::deformation_state::at_rest(e.dof_count());
+    s.displacement = 1e-7 * phi;
+    body::deformation_scratch work;
+    const VectorXd zero = VectorXd::Zero(e.dof_count());
+    body::accelerate(e, s, zero, 0, c, dt, work);
+    for (int k = 0; k < 4000; ++k) {
+      body::first_half(s, dt);
+      body::accelerate(e, s, zero, 0, c, dt, work);
+      body::second_half(s, dt);
+    }
+    return s.displacement.norm() / (1e-7 * phi.norm());
+  };
+  CHECK(amplitude(0.98 * bound) < 1);    // decays
+  CHECK(amplitude(1.02 * bound) > 1e3);  // grows: the undamped limit 2 / omega_max would be unstable
+  // Mass damping alone keeps the step near 2 / omega_max.
+  CHECK(body::damped_critical_step(e.critical_step, {1e-3 * omega_max, 0}) ==
+        doctest::Approx(e.critical_step * (std::sqrt(1 + 1e-6) - 1e-3)).epsilon(1e-12));
 }
 
 TEST_CASE("the quasi-static limit: a slowly loaded grain has the centre stress of the quasi-static solve") {
@@ -455,4 +488,47 @@ TEST_CASE("deformable grains break from their field: the criterion reads it, a s
   double m = 0;
   for (const dem::grain<double>& g : broken.grains()) m += g.mass;
   CHECK(std::abs(m - 2 * sim.grain(1).mass) <= 1e-14 * m);
+}
+
+TEST_CASE("a VTK frame of deformable grains holds their deformed boundaries and their field's stress") {
+  // Order 2: 12 boundary nodes on the hexagon, twice the contact polygon's 6 vertices.
+  const body::deformable_element e = hexagon_element({2, 1});
+  const VectorXd phi = modes_of(e).eigenvectors().col(3);
+  deformable_simulation sim(default_simulation_params(), {}, deformable_rock(rock.youngs_modulus, {2, 1}));
+  const dem::grain_id id = sim.add_grain(hexagon, rock.density, 0, vec2(0.5, 0), 2000.0);  // moving, spinning
+  sim.update_forces();
+  sim.params().time_step = 0.2 * sim.critical_time_step();
+  sim.body().set_deformation(id, 1e-5 * phi / phi.cwiseAbs().maxCoeff(), VectorXd::Zero(phi.size()));
+  sim.run(7);
+  const experiments::lineage lin;
+  const io::vtk_polydata d =
+      experiments::make_frame(sim, lin, {}, [&](dem::grain_id g) { return experiments::stress_report(sim, g); });
+  REQUIRE(d.polys.size() == 1);
+  REQUIRE(d.polys[0].size() == 12);
+  const dem::grain<double>& g = sim.grain(id);
+  const VectorXd& u = sim.body().find(id)->state.displacement;
+  const std::vector<vec2>& nodes = e.element.relative_nodes();
+  double worst = 0, corner_gap = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const vec2 expected = g.position + rotation(g.angle) * vec2(nodes[i] + u.segment<2>(2 * Eigen::Index(i)));
+    worst = std::max(worst, (d.points[std::size_t(d.polys[0][i])] - expected).norm());
+  }
+  // The vertex nodes among them are the contact polygon (the host's world vertices).
+  for (std::size_t k = 0; k < 6; ++k) {
+    const int node = e.corner_nodes[k];
+    corner_gap =
+        std::max(corner_gap, (d.points[std::size_t(d.polys[0][std::size_t(node)])] - sim.world_vertices(id)[k]).norm());
+  }
+  CHECK(worst <= 1e-18);  // 1 mm grain, round-off of a few 1e-19 m
+  CHECK(corner_gap <= 1e-18);
+  CHECK(u.cwiseAbs().maxCoeff() >= 1e-6);  // the deformation is visible (1e-3 of the grain)
+  // The stress cell field: the field's centre stress D eps_c u, rotated (its invariants checked).
+  const voigt3<double> body_stress = e.element.elasticity() * (e.element.centre_strain_map() * u);
+  const std::vector<double>& ps = d.cell_fields[2].values;
+  REQUIRE(d.cell_fields[2].name == "principal_stress");
+  const double scale = body_stress.cwiseAbs().maxCoeff();
+  REQUIRE(scale > 0);
+  CHECK(std::abs(ps[0] + ps[1] - (body_stress[0] + body_stress[1])) <= 1e-12 * scale);
+  CHECK(std::abs(ps[0] * ps[1] - (body_stress[0] * body_stress[1] - body_stress[2] * body_stress[2])) <=
+        1e-12 * scale * scale);
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sanitizer.hpp"
+#include "sbfdem/body/deformable.hpp"
 #include "sbfdem/breakage/criteria.hpp"
 #include "sbfdem/breakage/model.hpp"
 #include "sbfdem/breakage/strength.hpp"
@@ -85,7 +86,8 @@ sbfdem::simulation_params_for<crush_traits> crush_params() {
 
 // 4 x 4 heptagons of random orientation in a box: floor, left wall, a servo-controlled right wall
 // pushing in at 2e5 Pa, a platen moving down; weak grains break.
-void build_crush_scene(crush_sim& sim) {
+template <class Sim>
+void build_crush_scene(Sim& sim) {
   const int cols = 4;
   const double cell = 0.01, w = cols * cell;
   for (int i = 0; i < cols * cols; ++i) {
@@ -162,6 +164,53 @@ TEST_CASE("resume bit for bit: friction history, a servo wall and breakage, stop
   CHECK(resumed.energy().dissipated_friction == whole.energy().dissipated_friction);
   // The strongest check: every byte of the two final states (pairs, histories, counters, energy).
   CHECK(io::checkpoint_bytes(resumed) == io::checkpoint_bytes(whole));
+}
+
+namespace {
+struct deformable_crush_traits : crush_traits {
+  using body_model = sbfdem::body::deformable;
+};
+using deformable_crush_sim = sbfdem::basic_simulation<deformable_crush_traits>;
+
+// The crushing scene with deformable grains (E = 1e9 Pa: the elements' stable step sets Δt, the
+// host's automatic step follows it and the fragments).
+deformable_crush_sim new_deformable_crush_sim() {
+  sbfdem::body::deformable_params body;
+  body.material = {1e9, 0.25, 0, sbfdem::sbfem::plane::stress};
+  auto p = crush_params();
+  p.auto_time_step = true;
+  return deformable_crush_sim(p, crush_model(), sbfdem::body::deformable(body));
+}
+}  // namespace
+
+TEST_CASE("deformable grains resume bit for bit: their deformations are in the checkpoint") {
+  const scratch_dir dir;
+  // The sanitizer build runs 600 steps (the same paths, the stop before any split).
+  const std::size_t total = sbfdem_test::sanitized ? 600 : 1500, stop = total / 2;
+  deformable_crush_sim whole = new_deformable_crush_sim();
+  build_crush_scene(whole);
+  whole.run(stop);
+  REQUIRE(whole.body_energy().strain > 0);  // deformed at the stop
+  io::save_checkpoint(whole, dir.file("stop.sbfck"));
+  whole.run(total - stop);
+  MESSAGE("deformable: breakage events " << whole.breakage().stats().events << ", Δt " << whole.params().time_step);
+
+  deformable_crush_sim resumed = new_deformable_crush_sim();
+  io::load_checkpoint(resumed, dir.file("stop.sbfck"));
+  CHECK(resumed.stats().steps == stop);
+  resumed.run(total - stop);
+  CHECK(resumed.state_hash() == whole.state_hash());  // the hash covers the displacements and velocities
+  CHECK(resumed.body_energy().strain == whole.body_energy().strain);
+  CHECK(resumed.body().released_energy().strain == whole.body().released_energy().strain);
+  CHECK(io::checkpoint_bytes(resumed) == io::checkpoint_bytes(whole));
+
+  // A body state that does not fit its grain's element is refused whole: the simulation unchanged.
+  auto bad = whole.save_state();
+  REQUIRE(!bad.body.grains.empty());
+  bad.body.grains[0].velocity.pop_back();
+  const std::uint64_t before = resumed.state_hash();
+  CHECK_THROWS_WITH_AS(resumed.restore_state(bad), doctest::Contains("dofs saved"), sbfdem::invalid_parameter);
+  CHECK(resumed.state_hash() == before);
 }
 
 TEST_CASE("save, load, save: the same bytes; the program's own sections come back") {

@@ -87,6 +87,11 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
       {R"({"biaxial": {"consolidation": {"max_wall_speed": 1000}}})",
        "biaxial.consolidation.max_wall_speed: 1000 m/s moves a wall "},
       {R"({"biaxial": {"strain_rate": 1e-300}})", "biaxial.strain_rate: 1e-300 /s takes at least "},
+      // The body model and the deformable grains' parameters.
+      {R"({"biaxial": {"body": "elastic"}})",
+       "biaxial.body: must be one of \"rigid\", \"deformable\", got \"elastic\""},
+      {R"({"biaxial": {"body": "deformable", "deformable": {"damping_stiffness": -1}}})",
+       "biaxial.deformable.damping_stiffness: must be in [0, 1] [s], got -1"},
   };
   int k = 0;
   for (const auto& c : cases) {

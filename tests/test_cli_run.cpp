@@ -529,3 +529,43 @@ TEST_CASE("--threads N: the same state hash on 1 and 2 threads, reported in the 
   CHECK(missing.status != 0);
   CHECK(missing.output.find("--threads needs a value") != std::string::npos);
 }
+
+TEST_CASE("\"body\": \"deformable\": two_squares.json undamped with deformable grains keeps momentum and energy") {
+  json scene = read_json(scenes() / "two_squares.json");
+  scene["body"] = "deformable";
+  // E / (contact stiffness) = 10: the squares ring after the impact; the element's stable step
+  // (about 1e-3 s) is far above the scene's 2e-5 s.
+  scene["deformable"] = {{"youngs_modulus", 1e7}, {"poisson_ratio", 0.25}};
+  // No contact dashpot: it acts on the rigid velocities only (docs/method.md §5.4), and with the
+  // scene's restitution 0.5 the balance is off by 2.2 % of the energies (measured).
+  scene["damping"] = {{"model", "none"}};
+  const json s = read_json(run_scene(scene, "deformable_squares") / "summary.json");
+  json rigid_scene = read_json(scenes() / "two_squares.json");
+  rigid_scene["damping"] = {{"model", "none"}};
+  const json rigid = read_json(run_scene(rigid_scene, "rigid_squares") / "summary.json");
+  CHECK(rigid.count("deformation") == 0);  // a rigid scene's summary is as before
+  REQUIRE(s.count("deformation") == 1);
+  const json& d = s["deformation"];
+  const double k0 = s["energy_initial"]["kinetic_translational"];
+  // The impact leaves the squares vibrating: part of the kinetic energy stays in the deformation.
+  CHECK(d["strain_energy"].get<double>() + d["kinetic_energy"].get<double>() > 1e-4 * k0);
+  CHECK(std::abs(d["energy_balance"]["relative_error"].get<double>()) < 1e-7);  // measured 4.3e-8
+  // Without the deformation energy the host's own balance misses it (measured 2.3e-4 of the energies).
+  CHECK(std::abs(s["energy_balance"]["relative_error"].get<double>()) > 1e-4);
+  CHECK(std::abs(s["linear_momentum"][0].get<double>()) < 1e-12 * 500);
+  CHECK(s["state_hash"] != rigid["state_hash"]);
+  // The deformable parameters are checked, naming the field; a kind that does not exist is refused.
+  check_refused(refused("deformable_damping",
+                        [](json& x) {
+                          x["body"] = "deformable";
+                          x["deformable"] = {{"damping_mass", -1}};
+                        }),
+                "deformable.damping_mass: must be in [0, 1e+12] [1/s], got -1");
+  check_refused(refused("deformable_order",
+                        [](json& x) {
+                          x["deformable"] = {{"element_order", 11}};
+                        }),
+                "deformable.element_order: must be an integer in [1, 10], got 11");
+  check_refused(refused("body_kind", [](json& x) { x["body"] = "elastic"; }),
+                "body: must be one of \"rigid\", \"deformable\", got \"elastic\"");
+}

@@ -147,6 +147,26 @@ std::optional<experiments::biaxial_result> run_one(const experiments::biaxial_pa
 }
 }  // namespace detail
 
+namespace detail {
+// One test on the host of the configuration: rigid or deformable grains, with or without breakage.
+inline std::optional<experiments::biaxial_result> run_biaxial_host(const biaxial_config& c,
+                                                                   const experiments::biaxial_params& p,
+                                                                   const experiment_options& o) {
+  using experiments::with_deformable_grains;
+  const bool deformable = p.body == body::body_kind::deformable;
+  if (c.breakage.enabled) {
+    auto model = experiments::make_breakage_model(c.breakage, p.size_cut);
+    if (deformable)
+      return run_one<with_threads<with_deformable_grains<experiments::breakable_biaxial_traits>>>(p, std::move(model),
+                                                                                                  o);
+    return run_one<with_threads<experiments::breakable_biaxial_traits>>(p, std::move(model), o);
+  }
+  if (deformable)
+    return run_one<with_threads<with_deformable_grains<experiments::biaxial_traits>>>(p, no_breakage{}, o);
+  return run_one<with_threads<experiments::biaxial_traits>>(p, no_breakage{}, o);
+}
+}  // namespace detail
+
 inline int run_biaxial_command(int argc, char** argv) {
   const experiment_options o = parse_options(argc, argv, "biaxial");
   if (o.print_default) {
@@ -178,13 +198,11 @@ inline int run_biaxial_command(int argc, char** argv) {
     experiments::biaxial_params p = c.test;
     p.confining_stress = s3;
     p.output.directory = stresses.size() == 1 ? o.out_dir : o.out_dir + "/" + study_directory(s3);
-    std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, breakage " << (c.breakage.enabled ? "on" : "off")
-              << ", output in " << p.output.directory << "\n"
+    std::cout << "biaxial test: sigma3 = " << s3 / 1e3 << " kPa, "
+              << (p.body == body::body_kind::deformable ? "deformable" : "rigid") << " grains, breakage "
+              << (c.breakage.enabled ? "on" : "off") << ", output in " << p.output.directory << "\n"
               << std::flush;
-    std::optional<experiments::biaxial_result> r =
-        c.breakage.enabled ? detail::run_one<with_threads<experiments::breakable_biaxial_traits>>(
-                                 p, experiments::make_breakage_model(c.breakage, p.size_cut), o)
-                           : detail::run_one<with_threads<experiments::biaxial_traits>>(p, no_breakage{}, o);
+    std::optional<experiments::biaxial_result> r = detail::run_biaxial_host(c, p, o);
     if (!r) return stopped_status();
     results.push_back(*std::move(r));
     detail::print_summary(std::cout, results.back());

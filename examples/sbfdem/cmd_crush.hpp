@@ -45,6 +45,26 @@ std::optional<experiments::crush_result> run_crush_test(const experiments::crush
   experiments::crush_test<Traits> t(p, std::move(model), std::move(progress));
   return run_with_checkpoints(t, t.sim(), o.checkpoint, p.directory, "crush", "crush");
 }
+
+// The test on the host of the configuration: rigid or deformable grain, with or without breakage.
+template <class Progress>
+std::optional<experiments::crush_result> run_crush_host(const crush_config& c, Progress progress,
+                                                        const experiment_options& o) {
+  using experiments::with_deformable_grains;
+  const bool deformable = c.test.body == body::body_kind::deformable;
+  if (c.breakage.enabled) {
+    auto model = experiments::make_breakage_model(c.breakage, c.test.size_cut);
+    if (deformable)
+      return run_crush_test<with_threads<with_deformable_grains<experiments::breakable_crush_traits>>>(
+          c.test, std::move(model), std::move(progress), o);
+    return run_crush_test<with_threads<experiments::breakable_crush_traits>>(c.test, std::move(model),
+                                                                             std::move(progress), o);
+  }
+  if (deformable)
+    return run_crush_test<with_threads<with_deformable_grains<experiments::crush_traits>>>(c.test, no_breakage{},
+                                                                                           std::move(progress), o);
+  return run_crush_test<with_threads<experiments::crush_traits>>(c.test, no_breakage{}, std::move(progress), o);
+}
 }  // namespace detail
 
 inline int run_crush_command(int argc, char** argv) {
@@ -67,16 +87,12 @@ inline int run_crush_command(int argc, char** argv) {
   std::filesystem::create_directories(o.out_dir);
   if (o.checkpoint.resume.empty()) write_config(o.out_dir + "/config.json", c);
   install_stop_handlers();
-  std::cout << "single-grain crushing, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir
-            << "\n"
+  std::cout << "single-grain crushing, " << (c.test.body == body::body_kind::deformable ? "deformable" : "rigid")
+            << " grain, breakage " << (c.breakage.enabled ? "on" : "off") << ", output in " << o.out_dir << "\n"
             << std::flush;
   std::shared_ptr<io::progress_bar> bar;
   auto progress = progress_for(o, bar);
-  const std::optional<experiments::crush_result> result =
-      c.breakage.enabled
-          ? detail::run_crush_test<with_threads<experiments::breakable_crush_traits>>(
-                c.test, experiments::make_breakage_model(c.breakage, c.test.size_cut), progress, o)
-          : detail::run_crush_test<with_threads<experiments::crush_traits>>(c.test, no_breakage{}, progress, o);
+  const std::optional<experiments::crush_result> result = detail::run_crush_host(c, progress, o);
   bar->finish();
   if (!result) return stopped_status();
   const experiments::crush_result& r = *result;

@@ -58,9 +58,10 @@ struct run_checkpoints {
 // summary, or nothing when SIGINT/SIGTERM stopped the run (a checkpoint written).
 template <class Traits>
 std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_dir,
-                              typename Traits::breakage_model model, const run_checkpoints& ck = {}) {
+                              typename Traits::breakage_model model, sbfdem::body_model_t<Traits> body,
+                              const run_checkpoints& ck = {}) {
   namespace cli = sbfdem::cli;
-  sbfdem::basic_simulation<Traits> sim(s.params, std::move(model));
+  sbfdem::basic_simulation<Traits> sim(s.params, std::move(model), std::move(body));
   const std::string ck_path = (out_dir / "checkpoint.sbfck").string();
   const bool resuming = !ck.options.resume.empty();
   const std::uint64_t scene_hash =
@@ -171,8 +172,9 @@ std::optional<json> run_scene(const scene& s, const std::filesystem::path& out_d
 }
 
 inline std::optional<json> run(const scene& s, const std::filesystem::path& out_dir, const run_checkpoints& ck) {
-  if (s.breakage) return run_scene<breakage_traits>(s, out_dir, make_breakage_model(*s.breakage), ck);
-  return run_scene<rigid_traits>(s, out_dir, sbfdem::no_breakage{}, ck);
+  return with_host(s, [&](auto tag, auto model, auto body) {
+    return run_scene<typename decltype(tag)::traits>(s, out_dir, std::move(model), std::move(body), ck);
+  });
 }
 
 inline const std::string usage =

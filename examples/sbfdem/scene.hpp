@@ -18,6 +18,7 @@
 
 #include "breakage_input.hpp"
 #include "json_reader.hpp"
+#include "sbfdem/body/body_settings.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
 #include "sbfdem/dem/broad_phase.hpp"
@@ -53,8 +54,9 @@ struct wall_spec {
 };
 
 // The contact law is chosen by name among those of the registry (dem/contact_laws.hpp), the
-// damping model by the parameters (restitution < 1, local damping > 0), so two simulation types
-// serve every scene: rigid grains, and grains that break.
+// damping model by the parameters (restitution < 1, local damping > 0), so four simulation types
+// serve every scene: rigid grains, grains that break, and both with deformable grains ("body":
+// "deformable", body/body_settings.hpp).
 struct rigid_traits : sbfdem::default_traits<> {
   using contact_law = sbfdem::dem::any_contact_law;
   using damping = sbfdem::dem::viscous_and_local_damping;
@@ -62,6 +64,12 @@ struct rigid_traits : sbfdem::default_traits<> {
 };
 struct breakage_traits : rigid_traits {
   using breakage_model = run::breakage_model;
+};
+struct deformable_traits : rigid_traits {
+  using body_model = sbfdem::body::deformable;
+};
+struct deformable_breakage_traits : breakage_traits {
+  using body_model = sbfdem::body::deformable;
 };
 
 struct scene {
@@ -73,7 +81,9 @@ struct scene {
   std::optional<std::uint64_t> steps;
   double overlap_tolerance = 1e-3;  // largest initial overlap / smaller grain's area
   output_input output;
-  std::optional<breakage_spec> breakage;  // absent: rigid grains, no S-element is ever built
+  std::optional<breakage_spec> breakage;                          // absent: no breakage model
+  sbfdem::body::body_kind body = sbfdem::body::body_kind::rigid;  // rigid: no S-element for the motion
+  sbfdem::body::deformable_settings deformable{};
 };
 
 // Refuses a grain whose mass or rotational inertia underflows or overflows (density x size).
@@ -141,6 +151,8 @@ inline scene make_scene(const scene_input& in) {
   s.output = in.output;
   s.overlap_tolerance = in.initial_overlap_tolerance;
   if (in.breakage) s.breakage = make_breakage_spec(*in.breakage);
+  s.body = in.body;
+  s.deformable = in.deformable;
   return s;
 }
 
@@ -275,15 +287,37 @@ inline breakage_model make_breakage_model(const breakage_spec& b) {
   return breakage_model(b.criterion, b.split_rule, b.params);
 }
 
+template <class Traits>
+struct host_tag {
+  using traits = Traits;
+};
+
+// visit(host_tag<Traits>{}, breakage model, body model) with the scene's traits: rigid or
+// deformable grains ("body"), with or without a breakage model ("breakage").
+template <class Visit>
+decltype(auto) with_host(const scene& s, Visit&& visit) {
+  const auto body = [&](auto tag) {
+    using model = sbfdem::body_model_t<typename decltype(tag)::traits>;
+    return sbfdem::body::make_body_model<model>(s.body, s.deformable);
+  };
+  const bool deformable = s.body == sbfdem::body::body_kind::deformable;
+  if (s.breakage) {
+    if (deformable)
+      return visit(host_tag<deformable_breakage_traits>{}, make_breakage_model(*s.breakage),
+                   body(host_tag<deformable_breakage_traits>{}));
+    return visit(host_tag<breakage_traits>{}, make_breakage_model(*s.breakage), body(host_tag<breakage_traits>{}));
+  }
+  if (deformable)
+    return visit(host_tag<deformable_traits>{}, sbfdem::no_breakage{}, body(host_tag<deformable_traits>{}));
+  return visit(host_tag<rigid_traits>{}, sbfdem::no_breakage{}, body(host_tag<rigid_traits>{}));
+}
+
 // Everything `run` refuses, refused without running a step.
 inline void check_scene(const scene& s) {
-  if (s.breakage) {
-    sbfdem::basic_simulation<breakage_traits> sim(s.params, make_breakage_model(*s.breakage));
+  with_host(s, [&](auto tag, auto model, auto body) {
+    sbfdem::basic_simulation<typename decltype(tag)::traits> sim(s.params, std::move(model), std::move(body));
     prepare(sim, s);
-  } else {
-    sbfdem::basic_simulation<rigid_traits> sim(s.params, sbfdem::no_breakage{});
-    prepare(sim, s);
-  }
+  });
 }
 
 }  // namespace sbfdem_cli::run

@@ -16,6 +16,7 @@
 #include "described_alternatives.hpp"
 #include "field_kinds.hpp"
 #include "json_reader.hpp"
+#include "sbfdem/body/body_settings.hpp"
 #include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
@@ -170,6 +171,8 @@ struct scene_input {
   output_input output{};
   double initial_overlap_tolerance = 1e-3;
   std::optional<breakage_input> breakage;  // absent or null: rigid grains, no S-element is ever built
+  sbfdem::body::body_kind body = sbfdem::body::body_kind::rigid;
+  sbfdem::body::deformable_settings deformable{};  // read by body "deformable" only
 };
 
 template <class V>
@@ -190,7 +193,9 @@ void describe(V& v, scene_input& s) {
   v.object("output", s.output);
   v.field("initial_overlap_tolerance", s.initial_overlap_tolerance,
           {"-", interval::closed(0, 1), "largest overlap at the start / the smaller grain's area"});
-  v.field("breakage", s.breakage, {"", interval::any(), "the breakage model (null: rigid grains)"});
+  v.field("breakage", s.breakage, {"", interval::any(), "the breakage model (null: grains never break)"});
+  v.choice("body", s.body, sbfdem::body::body_choices(), sbfdem::body::body_help);
+  v.object("deformable", s.deformable);
 }
 
 // What --print-default-config prints: every field at its default, the required ones with an

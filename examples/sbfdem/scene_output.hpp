@@ -39,13 +39,16 @@ inline json energy_json(const sbfdem::dem::energy_account<double>& e) {
 
 // The energy balance: total() stays at its initial value up to the integration error; the error
 // is reported relative to the sum of the magnitudes of every term (so a run from rest has a scale).
-inline json balance_json(const sbfdem::dem::energy_account<double>& e0, const sbfdem::dem::energy_account<double>& e) {
+// `deformation`: the deformable grains' energy now, with the released (0 for rigid grains, which
+// start and stay undeformed).
+inline json balance_json(const sbfdem::dem::energy_account<double>& e0, const sbfdem::dem::energy_account<double>& e,
+                         double deformation = 0) {
   const double scale = e0.kinetic() + e0.elastic() + e.kinetic() + e.elastic() + std::abs(e.work_gravity) +
                        std::abs(e.work_walls) + std::abs(e.work_external) + e.dissipated_friction +
-                       e.dissipated_damping;
-  const double err = e.total() - e0.total();
+                       e.dissipated_damping + deformation;
+  const double total = e.total() + deformation, err = total - e0.total();
   return {{"initial_total", e0.total()},
-          {"final_total", e.total()},
+          {"final_total", total},
           {"error", err},
           {"relative_error", scale > 0 ? err / scale : 0.0}};
 }
@@ -134,6 +137,17 @@ json warnings_json(const Sim& sim) {
   return w;
 }
 
+// A deformable scene's deformation (docs/method.md §5.4): the grains' strain and deformation kinetic
+// energy, what splits and removals released, and the energy balance with them.
+template <class Sim>
+json deformation_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0) {
+  const sbfdem::deformation_energy d = sim.body_energy(), r = sim.body().released_energy();
+  return {{"strain_energy", d.strain},
+          {"kinetic_energy", d.kinetic},
+          {"released_energy", r.total()},
+          {"energy_balance", balance_json(e0, sim.energy(), d.total() + r.total())}};
+}
+
 template <class Sim>
 json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0, double initial_time_step) {
   std::size_t with_walls = 0;
@@ -148,28 +162,30 @@ json summary_json(const Sim& sim, const sbfdem::dem::energy_account<double>& e0,
                      {"contacts", w.contacts}});
   const vec2 p = sim.linear_momentum();
   const sbfdem::dem::energy_account<double> e = sim.energy();
-  return {{"steps", sim.stats().steps},
-          {"threads", sbfdem::cli::threads_in_use()},
-          {"time", sim.time()},
-          {"time_step", sim.params().time_step},
-          {"critical_time_step", sim.critical_time_step()},
-          {"time_step_decisions", time_step_json(sim, initial_time_step)},
-          {"grains", sim.grain_count()},
-          {"contacts",
-           {{"total", sim.contacts().size()},
-            {"grain_grain", sim.contacts().size() - with_walls},
-            {"grain_wall", with_walls},
-            {"engulfed", sim.stats().engulfed_contacts},
-            {"engulfed_evaluations", sim.stats().engulfed_pushes}}},
-          {"broad_phase_rebuilds", sim.stats().broad_phase_rebuilds},
-          {"energy_initial", energy_json(e0)},
-          {"energy", energy_json(e)},
-          {"energy_balance", balance_json(e0, e)},
-          {"linear_momentum", {p.x(), p.y()}},
-          {"angular_momentum", sim.angular_momentum()},
-          {"walls", walls},
-          {"warnings", warnings_json(sim)},
-          {"state_hash", sbfdem::cli::hex_hash(sim.state_hash())}};
+  json summary = {{"steps", sim.stats().steps},
+                  {"threads", sbfdem::cli::threads_in_use()},
+                  {"time", sim.time()},
+                  {"time_step", sim.params().time_step},
+                  {"critical_time_step", sim.critical_time_step()},
+                  {"time_step_decisions", time_step_json(sim, initial_time_step)},
+                  {"grains", sim.grain_count()},
+                  {"contacts",
+                   {{"total", sim.contacts().size()},
+                    {"grain_grain", sim.contacts().size() - with_walls},
+                    {"grain_wall", with_walls},
+                    {"engulfed", sim.stats().engulfed_contacts},
+                    {"engulfed_evaluations", sim.stats().engulfed_pushes}}},
+                  {"broad_phase_rebuilds", sim.stats().broad_phase_rebuilds},
+                  {"energy_initial", energy_json(e0)},
+                  {"energy", energy_json(e)},
+                  {"energy_balance", balance_json(e0, e)},
+                  {"linear_momentum", {p.x(), p.y()}},
+                  {"angular_momentum", sim.angular_momentum()},
+                  {"walls", walls},
+                  {"warnings", warnings_json(sim)},
+                  {"state_hash", sbfdem::cli::hex_hash(sim.state_hash())}};
+  if constexpr (Sim::deformable) summary["deformation"] = deformation_json(sim, e0);
+  return summary;
 }
 
 }  // namespace sbfdem_cli::run

@@ -4,6 +4,7 @@
 // Not included: sbfdem/testing/ (helpers for unit-testing your own policies; include them
 // explicitly), any detail/ directory (internals, pulled in by the headers that need them) and
 // sbfdem/src.hpp (the compiled part of SBFDEM_SEPARATE_COMPILATION, see core/config.hpp).
+#include "sbfdem/body/body_settings.hpp"
 #include "sbfdem/body/deformable.hpp"
 #include "sbfdem/body/deformable_element.hpp"
 #include "sbfdem/body/deformation_dynamics.hpp"

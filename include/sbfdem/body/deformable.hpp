@@ -99,6 +99,25 @@ class deformable {
     return b.element->element.elasticity() * (b.element->element.centre_strain_map() * b.state.displacement);
   }
 
+  // The same in the world frame of grain `g` (its pose rotates it).
+  template <class S>
+  voigt3<double> world_centre_stress(const dem::grain<S>& g) const {
+    return breakage::rotate_stress(centre_stress(g.id), g.angle);
+  }
+  // The deformed boundary of grain `g` in the world frame: every boundary node of its element,
+  // c + Q (X_i + u_i), counter-clockwise (with more than one linear element per edge, more points
+  // than the contact polygon, which is the displaced vertex nodes). Replaces `out`'s contents.
+  template <class S>
+  void world_boundary(const dem::grain<S>& g, std::vector<vec2>& out) const {
+    const grain_body& b = body_at(g.id);
+    const mat2 r = rotation(g.angle);
+    const Eigen::VectorXd& x = b.element->positions;
+    const Eigen::VectorXd& u = b.state.displacement;
+    out.clear();
+    for (Eigen::Index i = 0; i < x.size() / 2; ++i)
+      out.push_back(vec2(g.position + r * vec2(x.segment<2>(2 * i) + u.segment<2>(2 * i))));
+  }
+
   // What a breakage criterion sees of grain `g` (docs/method.md §5.5): s.grain filled as
   // breakage::load_grain does for a rigid grain, with the stress of the S-element's own field from
   // the current displacements (centre D eps_c u, average: the Love formula of K u, samples on the
@@ -152,6 +171,63 @@ class deformable {
     return e;
   }
 
+  // ---- checkpoint (simulation/state.hpp, io/checkpoint_codec.hpp section "body") ------------
+  // One grain's deformation as a checkpoint keeps it (body frame).
+  struct saved_grain {
+    dem::grain_id id = 0;
+    std::vector<double> displacement, velocity, acceleration;
+  };
+  // Every built grain's deformation, by ascending id, and the energy released so far. The elements
+  // are not kept: restore_state rebuilds them from the grains' shapes (a pure function: the same bits).
+  struct state_type {
+    std::vector<saved_grain> grains;
+    double released_strain = 0, released_kinetic = 0;
+  };
+  state_type save_state() const {
+    state_type s;
+    for (std::size_t id = 0; id < bodies_.size(); ++id) {
+      if (!bodies_[id]) continue;
+      const deformation_state& d = bodies_[id]->state;
+      const auto list = [](const Eigen::VectorXd& x) { return std::vector<double>(x.data(), x.data() + x.size()); };
+      s.grains.push_back(
+          {static_cast<dem::grain_id>(id), list(d.displacement), list(d.velocity), list(d.acceleration)});
+    }
+    s.released_strain = released_.strain;
+    s.released_kinetic = released_.kinetic;
+    return s;
+  }
+  // Replaces every grain's deformation by `s`'s, the elements rebuilt for the grains of `store`
+  // (the host's restored store); all or nothing: throws invalid_parameter, this model unchanged, for
+  // a grain not in the store, given twice, or whose sizes do not match its element.
+  template <class S>
+  void restore_state(const state_type& s, const grain_store<S>& store) {
+    std::vector<std::optional<grain_body>> bodies;
+    for (const saved_grain& x : s.grains) {
+      const std::string who = "body state: grain " + std::to_string(x.id);
+      if (!store.contains(x.id)) throw invalid_parameter(who + " is not in the grain store");
+      if (bodies.size() <= x.id) bodies.resize(std::size_t(x.id) + 1);
+      if (bodies[x.id]) throw invalid_parameter(who + " given twice");
+      bodies[x.id] = build_body(store[store.index(x.id)]);
+      deformation_state& d = bodies[x.id]->state;
+      const std::size_t n = static_cast<std::size_t>(d.displacement.size());
+      if (x.displacement.size() != n || x.velocity.size() != n || x.acceleration.size() != n)
+        throw invalid_parameter(who + ": " + std::to_string(x.displacement.size()) + " dofs saved, its element has " +
+                                std::to_string(n));
+      const auto from = [n](const std::vector<double>& v) {
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(n)));
+      };
+      d.displacement = from(x.displacement);
+      d.velocity = from(x.velocity);
+      d.acceleration = from(x.acceleration);
+      if (!d.displacement.allFinite() || !d.velocity.allFinite() || !d.acceleration.allFinite())
+        throw invalid_parameter(who + ": a deformation that is not finite");
+    }
+    bodies_ = std::move(bodies);
+    released_ = {s.released_strain, s.released_kinetic};
+    loads_.clear();
+    changed_ = true;
+  }
+
   // ---- the host's hooks (simulation.hpp) ----------------------------------------------------
   // Builds the element of every grain of `store` without one; true when any was built.
   template <class S>
@@ -160,25 +236,23 @@ class deformable {
     for (std::size_t i = 0; i < store.size(); ++i) {
       const dem::grain<S>& g = store[i];
       if (find(g.id)) continue;
-      sbfem::material m = params_.material;
-      m.density = g.density;
-      const std::string label = "grain " + std::to_string(g.id);
-      auto e = std::make_shared<const deformable_element>(
-          make_deformable_element(g.body_shape, m, params_.discretisation, params_.mass, label));
       if (bodies_.size() <= g.id) bodies_.resize(std::size_t(g.id) + 1);
-      bodies_[g.id] = grain_body{e, deformation_state::at_rest(e->dof_count())};
+      bodies_[g.id] = build_body(g);
       built = true;
     }
     if (built) changed_ = true;
     return built;
   }
-  // The smallest stable step of the grains' elements and the grain that sets it (infinite without).
+  // The smallest stable step of the grains' elements with the model's damping
+  // (damped_critical_step) and the grain that sets it (infinite without).
   std::pair<double, dem::grain_id> critical_step() const {
     if (!changed_) return critical_;
     critical_ = {std::numeric_limits<double>::infinity(), 0};
-    for (std::size_t id = 0; id < bodies_.size(); ++id)
-      if (bodies_[id] && bodies_[id]->element->critical_step < critical_.first)
-        critical_ = {bodies_[id]->element->critical_step, static_cast<dem::grain_id>(id)};
+    for (std::size_t id = 0; id < bodies_.size(); ++id) {
+      if (!bodies_[id]) continue;
+      const double step = damped_critical_step(bodies_[id]->element->critical_step, params_.damping);
+      if (step < critical_.first) critical_ = {step, static_cast<dem::grain_id>(id)};
+    }
     changed_ = false;
     return critical_;
   }
@@ -266,6 +340,16 @@ class deformable {
     return *bodies_[id];
   }
   grain_body& body_of(dem::grain_id id) { return const_cast<grain_body&>(std::as_const(*this).body_at(id)); }
+  // Grain g's element (of the model's material with the grain's density), undeformed and at rest.
+  template <class S>
+  grain_body build_body(const dem::grain<S>& g) const {
+    sbfem::material m = params_.material;
+    m.density = g.density;
+    const std::string label = "grain " + std::to_string(g.id);
+    auto e = std::make_shared<const deformable_element>(
+        make_deformable_element(g.body_shape, m, params_.discretisation, params_.mass, label));
+    return grain_body{e, deformation_state::at_rest(e->dof_count())};
+  }
   template <class S>
   void add_load(const grain_store<S>& store, const dem::body_ref& who, const point2<S>& point, const point2<S>& force) {
     if (who.kind != dem::body_kind::grain) return;

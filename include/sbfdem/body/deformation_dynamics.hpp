@@ -33,6 +33,18 @@ inline void validate(const rayleigh_damping& c) {
     throw invalid_parameter("body.damping.stiffness must be finite and >= 0 [s], got " + std::to_string(c.stiffness));
 }
 
+// The stable step of the integration below with damping `c`, from the undamped one 2 / omega_max
+// (docs/method.md §5.2): on a mode of frequency ω the damping reads the velocity estimate
+// u̇ + Δt/2 ü, which lags, and the step is stable for ω Δt <= 2 (sqrt(1 + r²) - r) with
+// r = c.mass / ω + c.stiffness ω (twice the mode's damping ratio; the root of det(A + I) = 0 of the
+// step's amplification matrix A, checked against the recursion itself in test_body). The bound
+// 2 / (sqrt(ω² + (α + β ω²)²) + α + β ω²) falls with ω: omega_max sets it.
+inline double damped_critical_step(double undamped, const rayleigh_damping& c) {
+  if (!(c.mass > 0 || c.stiffness > 0)) return undamped;
+  const double omega = 2 / undamped, r = c.mass / omega + c.stiffness * omega;
+  return 2 / omega * (std::sqrt(1 + r * r) - r);
+}
+
 // Boundary displacements, velocities and accelerations in the body frame (2n each, zero at rest).
 struct deformation_state {
   Eigen::VectorXd displacement, velocity, acceleration;

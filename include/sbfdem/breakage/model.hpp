@@ -143,11 +143,14 @@ class stress_breakage {
   template <class Sim>
   std::optional<loaded_grain<double>> try_load(Sim& sim, dem::grain_id id) {
     if (gathered_at_step_ != steps_) gather_contacts(sim);
-    const stress_element* e = elements_.get(sim.grain(id), params_, stats_);
-    if (!e) return std::nullopt;
+    const stress_element* e = nullptr;  // a deformable grain's stress is its body's field: no element
+    if constexpr (!deformable_host<Sim>()) {
+      e = elements_.get(sim.grain(id), params_, stats_);
+      if (!e) return std::nullopt;
+    }
     if (scratch_.empty()) scratch_.resize(1);
     ++stats_.stress_evaluations;
-    return load_into(sim, id, *e, scratch_[0]);
+    return load_into(sim, id, e, scratch_[0]);
   }
 
  private:
@@ -200,7 +203,7 @@ class stress_breakage {
         continue;
       }
       checked_.push_back(g.id);
-      if (!elements_.contains(g.id)) unbuilt_.push_back(g.id);
+      if (!deformable_host<Sim>() && !elements_.contains(g.id)) unbuilt_.push_back(g.id);
     }
   }
 
@@ -228,7 +231,8 @@ class stress_breakage {
     threads.for_blocks(checked_.size(), check_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
       for (std::size_t k = begin; k < end; ++k) {
         const dem::grain_id id = checked_[k];
-        const loaded_grain<double>& lg = load_into(sim, id, elements_[id], scratch_[thread]);
+        const loaded_grain<double>& lg =
+            load_into(sim, id, deformable_host<Sim>() ? nullptr : &elements_[id], scratch_[thread]);
         const decision<double> d = criterion_.evaluate(lg);
         if (d.breaks) found_[thread].push_back({k, lg, d});
       }
@@ -264,14 +268,15 @@ class stress_breakage {
     if constexpr (is_detected_v<deformable_flag_t, Sim>) return Sim::deformable;
     return false;
   }
-  // Contacts -> stress on the S-element (body frame), filled into s.grain (world frame); a deformable
-  // grain's stress is its field's (body::deformable::load_from_field, docs/method.md §5.5).
+  // Contacts -> stress on the S-element `e` (body frame), filled into s.grain (world frame); a
+  // deformable grain's stress is its field's (body::deformable::load_from_field, docs/method.md
+  // §5.5), and it has no element of the model (`e` null).
   template <class Sim>
-  const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element& e,
+  const loaded_grain<double>& load_into(const Sim& sim, dem::grain_id id, const stress_element* e,
                                         check_scratch& s) const {
     if constexpr (deformable_host<Sim>())
       return sim.body().load_from_field(sim.grain(id), contacts_.of(id), criterion_, s);
-    return load_grain(sim.grain(id), sim.world_vertices(id), contacts_.of(id), e, params_.material, criterion_, s);
+    return load_grain(sim.grain(id), sim.world_vertices(id), contacts_.of(id), *e, params_.material, criterion_, s);
   }
 
   // The split rule's cut, then the fallbacks of candidate_cuts, until one passes the guards; a

@@ -105,7 +105,8 @@ class biaxial_test {
       : bp_((validate(bp), bp)),
         report_(std::move(progress)),
         specimen_(run_report::timed(result_.times.specimen, [&] { return generate_voronoi_specimen(bp.specimen); })),
-        cell_(checked_host_params(bp), std::move(model), specimen_.grains, cell_geometry(bp, specimen_)),
+        cell_(checked_host_params(bp), std::move(model), specimen_.grains, cell_geometry(bp, specimen_),
+              body::make_body_model<body_model_t<Traits>>(bp.body, bp.deformable, "biaxial")),
         out_(bp.output.directory) {
     set_time_step(cell_.sim(), bp.time_step_fraction);  // Δt: traits.hpp
     sieves_ = log_sieves(bp.size_cut, bp.specimen.target.sizes.back(), bp.output.sieves);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sbfdem/body/body_settings.hpp"
 #include "sbfdem/core/describe.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
@@ -66,7 +67,9 @@ using experiment_contact = dem::contact_model<dem::overlap_area_penalty, dem::co
 
 struct biaxial_params {
   specimen_params specimen = default_specimen();
-  double density = 2650;  // grain density [kg/m^3]
+  double density = 2650;                          // grain density [kg/m^3]
+  body::body_kind body = body::body_kind::rigid;  // how the grains move (body/body_settings.hpp)
+  body::deformable_settings deformable{};         // read by body "deformable" only
   experiment_contact contact = default_biaxial_contact();
   double confining_stress = 500e3;    // sigma3 [Pa]
   double strain_rate = 0.5;           // axial strain rate of the shearing [1/s]
@@ -111,6 +114,8 @@ template <class V>
 void describe(V& v, biaxial_params& p) {
   v.object("specimen", p.specimen);
   v.field("density", p.density, {"kg/m^3", interval::open_closed(0, 1e5), "grain density"});
+  v.choice("body", p.body, body::body_choices(), body::body_help);
+  v.object("deformable", p.deformable);
   v.object("contact", p.contact);
   v.field("confining_stress", p.confining_stress, {"Pa", interval::open_closed(0, max_stress), "sigma3"});
   v.field("strain_rate", p.strain_rate, {"1/s", interval::open_closed(0, 1e3), "axial strain rate of the shearing"});

@@ -18,10 +18,12 @@
 namespace sbfdem::experiments {
 
 struct crush_params {
-  std::size_t sides = 12;      // the grain: a regular polygon with this many sides ...
-  double diameter = 0.02;      // ... inscribed in a circle of this diameter [m]
-  std::vector<vec2> vertices;  // or these vertices (any convex polygon) when not empty [m]
-  double density = 2650;       // [kg/m^3]
+  std::size_t sides = 12;                         // the grain: a regular polygon with this many sides ...
+  double diameter = 0.02;                         // ... inscribed in a circle of this diameter [m]
+  std::vector<vec2> vertices;                     // or these vertices (any convex polygon) when not empty [m]
+  double density = 2650;                          // [kg/m^3]
+  body::body_kind body = body::body_kind::rigid;  // how the grain moves (body/body_settings.hpp)
+  body::deformable_settings deformable{};         // read by body "deformable" only
   experiment_contact contact = biaxial_params::default_biaxial_contact();
   double platen_speed = 0.01;        // of the top platen [m/s]
   double target_displacement = 0.3;  // stop at this platen travel / grain height [-]
@@ -46,6 +48,8 @@ void describe(V& v, crush_params& p) {
           {"m", interval::magnitude(1e3), "or these vertices [[x, y], ...] (a convex polygon) when not empty", 0,
            max_crush_sides});
   v.field("density", p.density, {"kg/m^3", interval::open_closed(0, 1e5), "grain density"});
+  v.choice("body", p.body, body::body_choices(), body::body_help);
+  v.object("deformable", p.deformable);
   v.object("contact", p.contact);
   v.field("platen_speed", p.platen_speed, {"m/s", interval::open_closed(0, 1e3), "speed of the top platen"});
   v.field("target_displacement", p.target_displacement,

@@ -67,7 +67,8 @@ class crush_test {
       : c_((validate(c), c)),
         report_(std::move(progress)),
         grain_(crush_grain(c)),
-        sim_(host_params<Traits>(c.contact), std::move(model)),
+        sim_(host_params<Traits>(c.contact), std::move(model),
+             body::make_body_model<body_model_t<Traits>>(c.body, c.deformable, "crush")),
         lin_(std::make_shared<lineage>()),
         out_(c.directory) {
     sim_.add_grain(grain_, c.density);

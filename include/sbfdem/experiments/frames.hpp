@@ -1,7 +1,8 @@
 #pragma once
 // One VTK frame of a running simulation: every grain as a polygon and the walls as line cells,
 // with per-cell fields id, parent_id, principal_stress (sigma_1, sigma_2), criterion, velocity,
-// broken (a fragment of a split) and wall (1 for wall cells).
+// broken (a fragment of a split) and wall (1 for wall cells). A deformable grain (body/deformable.hpp)
+// is its deformed boundary, every boundary node displaced, and its stress is its field's.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -13,6 +14,7 @@
 #include "sbfdem/core/detection.hpp"
 #include "sbfdem/core/error.hpp"
 #include "sbfdem/core/math.hpp"
+#include "sbfdem/dem/grain.hpp"
 #include "sbfdem/experiments/lineage.hpp"
 #include "sbfdem/io/vtk.hpp"
 
@@ -31,7 +33,8 @@ using try_load_t = decltype(std::declval<Model&>().try_load(std::declval<Sim&>()
 
 // The stress and criterion value of grain `id` as the breakage model sees them (zero without a
 // stress-based breakage model, and for a grain whose S-element cannot be built: nothing is
-// computed then).
+// computed then). A deformable grain without such a model reports its field's centre stress and
+// no criterion.
 template <class Simulation>
 grain_stress_report stress_report(Simulation& sim, dem::grain_id id) {
   using model = typename Simulation::breakage_model;
@@ -40,10 +43,28 @@ grain_stress_report stress_report(Simulation& sim, dem::grain_id id) {
     if (!lg) return {};
     const auto p = breakage::principal(lg->centre_stress);
     return {p.sigma1, p.sigma2, double(sim.breakage().criterion().evaluate(*lg).value)};
+  } else if constexpr (Simulation::deformable) {
+    if (!sim.body().find(id)) return {};
+    const auto p = breakage::principal(sim.body().world_centre_stress(sim.grain(id)));
+    return {p.sigma1, p.sigma2, 0.0};
   } else {
     return {};
   }
 }
+
+namespace detail {
+// The points of grain g's cell: its world polygon, or a deformable grain's deformed boundary.
+template <class Simulation>
+const std::vector<vec2>& cell_points(const Simulation& sim, const dem::grain<double>& g, std::vector<vec2>& scratch) {
+  if constexpr (Simulation::deformable) {
+    if (sim.body().find(g.id)) {
+      sim.body().world_boundary(g, scratch);
+      return scratch;
+    }
+  }
+  return sim.world_vertices(g.id);
+}
+}  // namespace detail
 
 // The frame: `wall_segments` are the walls as drawn (one per wall, in the host's order; more
 // segments than walls are refused), `report`
@@ -75,9 +96,10 @@ io::vtk_polydata make_frame(const Simulation& sim, const lineage& lin,
     broken.values.push_back(0);
     wall.values.push_back(1);
   }
+  std::vector<vec2> boundary;
   for (const auto& g : sim.grains()) {
     d.polys.emplace_back();
-    for (const vec2& p : sim.world_vertices(g.id)) {
+    for (const vec2& p : detail::cell_points(sim, g, boundary)) {
       d.polys.back().push_back(std::int64_t(d.points.size()));
       d.points.push_back(p);
     }

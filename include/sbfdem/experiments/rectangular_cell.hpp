@@ -79,11 +79,13 @@ class rectangular_cell {
   using params_type = typename simulation_type::params_type;
   using side = cell_side;
 
-  // The grains (world coordinates, inside the box) in a host with `sim_params` and `model`. The
+  // The grains (world coordinates, inside the box) in a host with `sim_params`, `model` and `body`. The
   // time step is the caller's: set_time_step (traits.hpp) before the first step.
   rectangular_cell(const params_type& sim_params, typename Traits::breakage_model model,
-                   const std::vector<geometry::polygon>& grains, const cell_params& cp)
-      : cp_(checked(cp, grains)), sim_(sim_params, std::move(model)), lineage_(std::make_shared<lineage>()) {
+                   const std::vector<geometry::polygon>& grains, const cell_params& cp, body_model_t<Traits> body = {})
+      : cp_(checked(cp, grains)),
+        sim_(sim_params, std::move(model), std::move(body)),
+        lineage_(std::make_shared<lineage>()) {
     for (const geometry::polygon& g : grains) sim_.add_grain(g, cp.density);
     const double w = cp.width, h = cp.height;
     walls_[index(side::bottom)] = sim_.add_half_plane(vec2(0, 0), vec2(1, 0));

@@ -2,6 +2,7 @@
 // The traits the experiments run on: rigid grains with Cundall's local damping for quasi-static
 // loading, the DEM stages timed for the run report (stage_timer), and the same with the default
 // breakage model (breakage_settings.hpp). Each protocol names its own traits from these.
+#include "sbfdem/body/deformable.hpp"
 #include "sbfdem/dem/damping.hpp"
 #include "sbfdem/experiments/breakage_settings.hpp"
 #include "sbfdem/experiments/stage_timer.hpp"
@@ -17,6 +18,12 @@ struct experiment_traits : default_traits<> {
 
 struct breakable_experiment_traits : experiment_traits {
   using breakage_model = default_breakage_model;
+};
+
+// The same traits with deformable grains (body/deformable.hpp; the experiments' "body": "deformable").
+template <class Traits>
+struct with_deformable_grains : Traits {
+  using body_model = body::deformable;
 };
 
 // The host parameters of an experiment: its contact model, and Δt lowered by the host when

@@ -4,7 +4,8 @@
 // reads it back into a simulation of the same traits, and the run continues bit for bit as if it
 // had never stopped (the same state_hash() at its end). The file is checkpoint_file.hpp's container
 // (magic, format version, build, checksum; written to PATH.tmp and renamed) holding the section
-// "simulation", "breakage" when the breakage model has state, and any sections of the program's own
+// "simulation", "breakage" when the breakage model has state, "body" for deformable grains
+// (their deformations), and any sections of the program's own
 // (a driver's loop counters, its output offsets), returned by load_checkpoint.
 //
 //   sbfdem::io::save_checkpoint(sim, "run.sbfck");
@@ -51,7 +52,9 @@ inline std::string type_name(const std::type_info& t) {
   return t.name();
 }
 
-inline bool reserved_section(const std::string& name) { return name == "simulation" || name == "breakage"; }
+inline bool reserved_section(const std::string& name) {
+  return name == "simulation" || name == "breakage" || name == "body";
+}
 
 }  // namespace detail
 
@@ -64,7 +67,7 @@ std::string checkpoint_build() {
 }
 
 // The whole file of `sim`'s state with the program's `extra` sections (names other than
-// "simulation" and "breakage").
+// "simulation", "breakage" and "body").
 template <class Traits>
 std::vector<unsigned char> checkpoint_bytes(const basic_simulation<Traits>& sim,
                                             const checkpoint_sections& extra = {}) {
@@ -73,6 +76,7 @@ std::vector<unsigned char> checkpoint_bytes(const basic_simulation<Traits>& sim,
   all.add("simulation", encode_state(state));
   if constexpr (has_model_state_v<typename Traits::breakage_model>)
     all.add("breakage", encode_model_state(state.breakage));
+  if constexpr (basic_simulation<Traits>::deformable) all.add("body", encode_body_state(state.body));
   for (const auto& [name, b] : extra.items()) {
     if (detail::reserved_section(name) || all.find(name))
       throw invalid_parameter("checkpoint section '" + name + "': reserved or given twice");
@@ -105,6 +109,8 @@ checkpoint_sections restore_checkpoint(basic_simulation<Traits>& sim, const std:
   state_type s = decode_state<state_type>(section("simulation"), source);
   if constexpr (has_model_state_v<typename Traits::breakage_model>)
     s.breakage = decode_model_state<model_state_t<typename Traits::breakage_model>>(section("breakage"), source);
+  if constexpr (basic_simulation<Traits>::deformable)
+    s.body = decode_body_state<decltype(s.body)>(section("body"), source);
   try {
     sim.restore_state(std::move(s));
   } catch (const invalid_parameter& e) {

@@ -1,7 +1,7 @@
 #pragma once
 // The bytes of a simulation's state (simulation/state.hpp) in a checkpoint: the sections
-// "simulation" (encode_state / decode_state) and "breakage" (encode_model_state /
-// decode_model_state), each a field list per state struct read and written by the same function
+// "simulation" (encode_state / decode_state), "breakage" (encode_model_state /
+// decode_model_state) and "body" (encode_body_state / decode_body_state), each a field list per state struct read and written by the same function
 // (checkpoint_fields.hpp). Numbers are stored exactly (IEEE bits, little-endian). A decode refuses
 // (checkpoint_error naming the source and the section) a section that is truncated, holds a value
 // no writer writes (a flag that is neither 0 nor 1, an unknown kind, a polygon of fewer than 3
@@ -129,6 +129,13 @@ void model_state_fields(C& c, ModelState& m) {
   c(m.unbreakable), c(m.with_elements);
 }
 
+// body::deformable::state_type (body/deformable.hpp): each grain's deformation, the released energy.
+template <class C, class BodyState>
+void body_state_fields(C& c, BodyState& b) {
+  c.list(b.grains, 28, [](auto& cc, auto& g) { cc(g.id), cc(g.displacement), cc(g.velocity), cc(g.acceleration); });
+  c(b.released_strain), c(b.released_kinetic);
+}
+
 }  // namespace detail
 
 // The "simulation" section of a state.
@@ -152,6 +159,17 @@ template <class ModelState>
 ModelState decode_model_state(const std::vector<unsigned char>& bytes, const std::string& source) {
   return decode_section<ModelState>(bytes, "checkpoint '" + source + "' section breakage",
                                     [](auto& c, auto& v) { detail::model_state_fields(c, v); });
+}
+
+// The "body" section: a body model's state (deformable grains).
+template <class BodyState>
+std::vector<unsigned char> encode_body_state(const BodyState& b) {
+  return encode_section(b, [](auto& c, auto& v) { detail::body_state_fields(c, v); });
+}
+template <class BodyState>
+BodyState decode_body_state(const std::vector<unsigned char>& bytes, const std::string& source) {
+  return decode_section<BodyState>(bytes, "checkpoint '" + source + "' section body",
+                                   [](auto& c, auto& v) { detail::body_state_fields(c, v); });
 }
 
 }  // namespace sbfdem::io

@@ -260,23 +260,27 @@ class basic_simulation {
   }
 
   // ---- checkpoint (simulation/state.hpp; files: io/checkpoint.hpp) ------------------------
-  using state_type = simulation_state<S, params_type, model_state_t<breakage_model>>;
+  using state_type = simulation_state<S, params_type, model_state_t<breakage_model>, model_state_t<body_model_type>>;
   // Everything a resumed run needs to continue bit for bit.
   state_type save_state() const {
-    if constexpr (deformable) throw invalid_parameter("save_state: deformable grains are not checkpointed yet");
     state_type s{params_,       time_,        max_moved_,    forces_valid_, stats_, energy_,
-                 store_.save(), walls_.all(), pairs_.save(), contacts_,     {}};
+                 store_.save(), walls_.all(), pairs_.save(), contacts_,     {},     {}};
     if constexpr (has_model_state_v<breakage_model>) s.breakage = breakage_.save_state();
+    if constexpr (deformable) s.body = body_.save_state();
     return s;
   }
   // Replaces the whole state by `s`, all or nothing: every part is checked and built aside first
   // (invalid_parameter for an inconsistent state, this simulation unchanged). The breakage model
-  // keeps its configuration (criterion, split rule, parameters) and takes the saved counters.
+  // keeps its configuration (criterion, split rule, parameters) and takes the saved counters; the
+  // body model keeps its parameters and takes the saved deformations.
   void restore_state(state_type s) {
     simulation_parts<S> parts = restore_parts(s);
+    body_model_type body = body_;  // the configuration kept, the deformations restored aside
+    if constexpr (deformable) body.restore_state(s.body, parts.grains);
     // The model checks its state before it changes anything (and the parts above are aside).
     if constexpr (has_model_state_v<breakage_model>) breakage_.restore_state(std::move(s.breakage));
     params_ = std::move(s.params);
+    body_ = std::move(body);
     store_ = std::move(parts.grains);
     pairs_ = std::move(parts.pairs);
     walls_ = std::move(parts.walls);

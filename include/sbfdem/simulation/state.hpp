@@ -2,8 +2,8 @@
 // The whole state of a simulation host as a value (basic_simulation::save_state), from which
 // restore_state() continues bit for bit as if never stopped: the parameters (Δt as the host last
 // set it), time, counters, energy account, the grain store, the walls with their servo state, the
-// pair list with every contact's friction history, the contacts of the last evaluation, and the
-// breakage model's state. io/checkpoint.hpp writes it to a file. Everything else of the host
+// pair list with every contact's friction history, the contacts of the last evaluation, the
+// breakage model's state and the body model's (deformable grains' deformations). io/checkpoint.hpp writes it to a file. Everything else of the host
 // (world vertices, the critical-step cache, scratch) is derived from these on restore; observers
 // and the profiler are not state (the program registers its observers again). restore_parts
 // rebuilds the host's parts from a state aside, each checked, for an all-or-nothing restore.
@@ -44,7 +44,9 @@ using model_state_t = typename detail::model_state_of<M>::type;
 template <class M>
 inline constexpr bool has_model_state_v = !std::is_same_v<model_state_t<M>, no_model_state>;
 
-template <class S, class Params, class ModelState>
+// BodyState: the body model's (body::deformable::state_type for deformable grains; no_model_state
+// for rigid ones).
+template <class S, class Params, class ModelState, class BodyState = no_model_state>
 struct simulation_state {
   Params params{};
   S time = 0;
@@ -57,6 +59,7 @@ struct simulation_state {
   typename pair_list<S>::state pairs{};
   std::vector<dem::contact<S>> contacts;  // of the last evaluation (read by breakage and output)
   ModelState breakage{};
+  BodyState body{};
 };
 
 // The host's parts with state of their own, rebuilt from a simulation_state.
@@ -69,8 +72,8 @@ struct simulation_parts {
 
 // The parts of `s` (its grains, pairs and walls moved out of it), each checked: throws
 // invalid_parameter for an inconsistent state, before anything of the host changes.
-template <class S, class Params, class ModelState>
-simulation_parts<S> restore_parts(simulation_state<S, Params, ModelState>& s) {
+template <class S, class Params, class ModelState, class BodyState>
+simulation_parts<S> restore_parts(simulation_state<S, Params, ModelState, BodyState>& s) {
   simulation_parts<S> parts;
   parts.grains.restore(std::move(s.grains));
   parts.pairs.restore(std::move(s.pairs), parts.grains.size());
