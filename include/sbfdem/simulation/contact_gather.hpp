@@ -27,7 +27,7 @@ void add_energy(dem::energy_account<S>& e, const Terms& r) {
   e.elastic_tangential += r.elastic_tangential;
 }
 
-// What the grain-by-grain gather reads of a pair's result (40 bytes of the ~190 of a
+// What the grain-by-grain gather reads of a pair's result (40 bytes of the 176 of a
 // contact_result): the force on the first grain and the torques.
 template <class S>
 struct pair_force {
