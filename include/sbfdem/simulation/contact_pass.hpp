@@ -97,7 +97,7 @@ class contact_pass {
                   dem::energy_account<S>& energy, std::vector<dem::contact<S>>& contacts) {
     list.find_wall_pairs(store, walls);
     wall_results_.resize(list.wall_pairs().size());
-    threads.for_blocks(wall_results_.size(), pair_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
+    threads.for_blocks(wall_results_.size(), wall_block, [&](std::size_t begin, std::size_t end, std::size_t thread) {
       evaluate_wall_pairs(model, store, walls, motions, list, begin, end, scratch_[thread].narrow, dt, wall_results_);
     });
     gather_wall_pairs(list, wall_results_, store.grains(), walls, energy, contacts);
@@ -113,6 +113,9 @@ class contact_pass {
   static constexpr std::size_t evaluation_block = 16;
   // The pairs per block the threads share (parallel/serial_threads.hpp).
   static constexpr std::size_t pair_block = 256;
+  // The wall pairs per block: a pile or a box has a few hundred, too few for blocks of 256 to
+  // reach a second thread (0.6 % of a 2-thread step at N = 1e4 ran on one, benchmarks/RESULTS.md).
+  static constexpr std::size_t wall_block = 32;
   // The grains per block of the gather.
   static constexpr std::size_t grain_block = 512;
 
