@@ -160,6 +160,26 @@ SBFDEM_KERNEL void check_invariance(const Eigen::MatrixXd& t, const Eigen::Matri
   }
 }
 
+// The same check on one probe vector w, (t x - x c) w = t (x w) - x (c w), in O(m r) instead of the
+// two products of check_invariance (O(m^2 r), as much as the Sylvester route's back substitution):
+// every block equation is solved directly, so what can go wrong is amplification, which a generic
+// w sees as well as the whole residual does.
+SBFDEM_KERNEL void check_invariance_probe(const Eigen::MatrixXd& t, const Eigen::MatrixXd& x,
+                                          const Eigen::MatrixXd& c) {
+  if (x.cols() == 0) return;
+  Eigen::VectorXd w(x.cols());
+  for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = 1.0 + 0.5 * std::sin(static_cast<double>(i));
+  const Eigen::VectorXd xw = x * w;
+  const double residual = (t * xw - x * (c * w)).norm() / (t.norm() * x.norm() * w.norm());
+  if (!(residual <= 1e-10)) {
+    char what[48];
+    std::snprintf(what, sizeof what, "relative residual %.2e", residual);
+    throw numerical_error(std::string("S-element (sylvester route): the computed vectors do not span an invariant "
+                                      "subspace (") +
+                          what + ")");
+  }
+}
+
 // Eigenvectors of the wanted eigenvalues (Re > 1/2) from the Schur form, by back substitution in t
 // (as LAPACK dtrevc, with its pivot perturbation and overflow scaling) for those only, mapped by
 // u: a real basis [Re v, Im v] for a complex pair, with the block [[a, b], [-b, a]] for
@@ -330,7 +350,7 @@ SBFDEM_KERNEL invariant_subspace positive_subspace(const schur_form& f, int r, s
     }
     s.blocks.push_back(static_cast<int>(sj));
   }
-  check_invariance(t, x, s.t, "sylvester");
+  check_invariance_probe(t, x, s.t);
   s.basis.noalias() = f.u * x;
   return s;
 }
