@@ -33,7 +33,7 @@ sbfdem::body::deformable rock(double rayleigh_mass, int order = 1) {
   sbfdem::body::deformable_params p;
   p.material = {5e10, 0.25, 0, sbfdem::sbfem::plane::strain};
   p.damping.mass = rayleigh_mass;
-  p.discretisation.element_order = order;
+  p.discretisation = {order, 1};  // one element per edge: the 12-DOF hexagon of the tables
   return sbfdem::body::deformable(p);
 }
 

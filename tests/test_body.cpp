@@ -40,7 +40,8 @@ geometry::polygon regular(int n, double r, double phase) {
 const sbfem::material rock{5e9, 0.25, 2650, sbfem::plane::strain};
 const geometry::polygon hexagon = regular(6, 1e-3, 0.1);
 
-body::deformable_element hexagon_element(body::body_discretisation d = {}) {
+// One linear element per edge unless told (the measured numbers below are of that mesh).
+body::deformable_element hexagon_element(body::body_discretisation d = {1, 1}) {
   return body::make_deformable_element(hexagon, rock, d, body::mass_scheme::consistent, "grain 0");
 }
 
@@ -301,7 +302,7 @@ struct deformable_traits : default_traits<> {
 };
 using deformable_simulation = basic_simulation<deformable_traits>;
 
-body::deformable deformable_rock(double youngs_modulus, body::body_discretisation d = {}) {
+body::deformable deformable_rock(double youngs_modulus, body::body_discretisation d = {1, 1}) {
   body::deformable_params p;
   p.material = {youngs_modulus, 0.25, 0, sbfem::plane::strain};
   p.discretisation = d;
@@ -437,7 +438,7 @@ breaking_simulation breaking_impact(double strength, double dt, int steps) {
   breakage::model_params p = breakage::default_model_params();
   p.guards.min_size = 1e-4;
   p.check_interval = 10;                                         // cheap: a check every 8e-7 s of a 2.5e-4 s contact
-  p.discretisation = breakage::grain_discretisation::uniform();  // its own element goes unused here (§5.5)
+  p.discretisation = breakage::grain_discretisation::uniform();  // not built for deformable grains (§5.5)
   breaking_traits::breakage_model model(breakage::tensile_at_centre<double>{strength}, {}, p);
   breaking_simulation sim(default_simulation_params(), std::move(model), deformable_rock(4e8));
   impact(sim, dt, steps);
@@ -454,6 +455,8 @@ TEST_CASE("deformable grains break from their field: the criterion reads it, a s
     REQUIRE(field.norm() > 0);
     CHECK((seen - field).norm() <= 1e-12 * field.norm());
   }
+  CHECK(sim.breakage().stats().checks > 0);
+  CHECK(sim.breakage().stats().elements_built == 0);  // no quasi-static element for a deformable grain
   // A split by hand: the children are the reference polygon's halves at the parent's pose, moving
   // with its rigid motion; mass, momentum and angular momentum are kept, the deformation energy is
   // released and counted.
