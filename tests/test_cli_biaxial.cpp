@@ -106,3 +106,20 @@ TEST_CASE("each class of bad biaxial configuration is refused with its message")
   CHECK(cli("biaxial --bogus").status == 1);
   CHECK_FALSE(fs::exists(d / "never"));  // nothing is written for a refused configuration
 }
+
+// The configurations shipped with the benchmarks are inputs users copy: each must pass the program's
+// own checks (two of them were refused by the travel bound for a session before anyone ran them).
+TEST_CASE("every biaxial configuration shipped in benchmarks/ passes --check") {
+  const fs::path benchmarks = fs::path(__FILE__).parent_path().parent_path() / "benchmarks";
+  int checked = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(benchmarks)) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream in(e.path());
+    if (!nlohmann::json::parse(in).contains("biaxial")) continue;
+    const cli_result o = cli("biaxial " + e.path().string() + " --check");
+    INFO(e.path().filename().string() << ": " << o.output);
+    CHECK(o.status == 0);
+    ++checked;
+  }
+  CHECK(checked >= 5);
+}
