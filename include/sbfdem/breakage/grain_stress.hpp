@@ -29,7 +29,7 @@ namespace sbfdem::breakage {
 //  - resolved (the default): order and element ends chosen per polygon so that every element
 //    resolves the centre-stress influence function (sbfem::resolved_layout, parameters in
 //    `resolved`): few-sided polygons and edges close to the centroid get more nodes, many-sided
-//    ones fewer (a hexagon: one order-5 element per edge, 30 nodes).
+//    ones fewer (a hexagon at the default tolerance 1e-3: two order-3 elements per edge, 36 nodes).
 //  - corner_graded (grain_discretisation::corner_graded()): order `element_order` (3) elements,
 //    graded toward both corners of every edge (ends at ratio^k / 2 of the edge, k = 1..layers;
 //    layers 1, ratio 0.2): 4 elements per edge, 12 nodes per edge (a hexagon has 72).
