@@ -62,7 +62,10 @@ include(package_tests.cmake OPTIONAL)
 # idle ctest of 0dab86f (.ci/run), scaled for the shorter sanitizer cases since (CPU measured
 # before and after: breakage_model 78.4 -> 48.6 s, breakage_stress 67.3 -> 21.5 s).
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
-  set(test_costs cli_checkpoint 54 cli_run 35 breakage_model 34 breakage_stress 16)
+  # The walls of `ctest -j2` in .ci/run of 2026-12-20 (242d63b, 366 s), sbfem after its shorter
+  # sanitizer cases (147 s there; 85 s alone after).
+  set(test_costs cli_checkpoint 112 experiments_biaxial 103 sbfem 85 cli_run 77 breakage_model 65
+                 cli_regression 40 checkpoint 22 breakage_stress 20)
 else()
   set(test_costs experiments_biaxial 200 cli_regression 103 parallel 93 package_install 65
                  package_find_package 63 package_add_subdirectory 62 simulation 54 sbfem 45

@@ -376,7 +376,10 @@ TEST_CASE("a triangle S-element is the constant-strain triangle (K and consisten
 TEST_CASE("eigen, Schur and Sylvester strategies agree; identities and patch test on random convex polygons") {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> jitter(-0.25, 0.25);
-  for (int trial = 0; trial < 6; ++trial) {
+  // Under the sanitizer (tests/sanitizer.hpp) the 3- to 5-gons only: three strategies of the 6- to
+  // 8-gons' largest elements made this case 34 s there.
+  const int trials = sbfdem_test::sanitized ? 3 : 6;
+  for (int trial = 0; trial < trials; ++trial) {
     const int nv = 3 + trial;
     std::vector<vec2> v;
     for (int i = 0; i < nv; ++i) {
@@ -650,7 +653,10 @@ TEST_CASE("Timoshenko cantilever with the exact boundary displacement: energy an
 TEST_CASE("hard cases: identities and patch test, or a clear error") {
   const material mat{2.0, 0.3, 1.0, plane::stress};
   SUBCASE("regular polygons with repeated eigenvalues (6, 16, 64 vertices)") {
+    // Under the sanitizer (tests/sanitizer.hpp) without the 64-gon (128 DOF, three strategies: most
+    // of this case's 63 s there); the 6- and 16-gon have repeated eigenvalues too.
     for (const int n : {6, 16, 64}) {
+      if (sbfdem_test::sanitized && n == 64) continue;
       CAPTURE(n);
       const geometry::polygon p = regular(n, 1.0);
       const s_element a = make_element(p, mat, linear_edges{}, eigen_decomposition{});
