@@ -135,22 +135,15 @@ class deformable {
     const sbfem::s_element& e = b->element->element;
     const Eigen::VectorXd& u = b->state.displacement;
     const mat2 r = rotation(g.angle);
-    breakage::loaded_grain<double>& lg = s.grain;
-    std::vector<vec2> world;
-    world.reserve(g.body_shape.size());
-    for (const vec2& x : g.body_shape.vertices()) world.push_back(g.position + r * x);
-    lg.id = g.id;
-    lg.shape.assign_valid_ccw(world);
-    lg.centre = g.position;  // the scaling centre is the centroid, the body frame's origin
-    lg.size = geometry::equivalent_diameter(g.body_shape);
-    const voigt3<double> centre = e.elasticity() * (e.centre_strain_map() * u);
+    s.world.clear();
+    for (const vec2& x : g.body_shape.vertices()) s.world.push_back(g.position + r * x);
+    breakage::stress_pair sp;
+    sp.centre = e.elasticity() * (e.centre_strain_map() * u);
     s.loads.noalias() = e.stiffness() * u;
-    lg.centre_stress = breakage::rotate_stress(centre, r);
-    lg.average_stress = breakage::rotate_stress(sbfem::love_stress(e, s.loads), r);
-    lg.out_of_plane_stress.reset();
-    const sbfem::material& m = params_.material;
-    if (m.condition == sbfem::plane::strain) lg.out_of_plane_stress = m.poisson_ratio * (centre[0] + centre[1]);
-    lg.contacts = contacts;
+    sp.average = sbfem::love_stress(e, s.loads);
+    breakage::loaded_grain<double>& lg = s.grain;
+    // The scaling centre is the centroid, the body frame's origin.
+    breakage::fill_loaded_grain(lg, g, s.world, g.position, sp, r, params_.material, contacts);
     lg.samples.clear();
     if constexpr (breakage::wants_stress_samples_v<Criterion>) {
       const std::vector<double> levels = criterion.sample_levels();

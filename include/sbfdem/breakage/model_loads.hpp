@@ -56,8 +56,28 @@ class contact_buckets {
 // grain.
 struct check_scratch {
   Eigen::VectorXd loads;
+  std::vector<vec2> world;  // a grain's world vertices, when the host does not keep them
   loaded_grain<double> grain;
 };
+
+// What the criterion reads of a grain whatever gave its stress (contact sums here, a deformable
+// grain's field in body/deformable.hpp): the world shape, the scaling centre, the size, the
+// body-frame stresses `sp` rotated by `r`, plane strain's out-of-plane stress, and the contacts.
+inline void fill_loaded_grain(loaded_grain<double>& lg, const dem::grain<double>& g, const std::vector<vec2>& world,
+                              const vec2& centre, const stress_pair& sp, const mat2& r, const sbfem::material& material,
+                              const std::vector<contact_load<double>>& contacts) {
+  lg.id = g.id;
+  lg.shape.assign_valid_ccw(world);
+  lg.centre = centre;
+  lg.size = geometry::equivalent_diameter(g.body_shape);
+  lg.centre_stress = rotate_stress(sp.centre, r);
+  lg.average_stress = rotate_stress(sp.average, r);
+  lg.out_of_plane_stress.reset();
+  if (material.condition == sbfem::plane::strain) {
+    lg.out_of_plane_stress = material.poisson_ratio * (sp.centre[0] + sp.centre[1]);
+  }
+  lg.contacts = contacts;
+}
 
 // Stresses on the sector mid-lines from the displacements u = K^+ f (sbfem::sampled_stresses), at
 // the criterion's sample levels: the nodal loads of the contacts (body frame, about `centre`) and
@@ -98,17 +118,7 @@ const loaded_grain<double>& load_grain(const dem::grain<double>& g, const std::v
   }
   const stress_pair sp = stress_from_contacts(e, sums, g.angular_velocity);
   loaded_grain<double>& lg = s.grain;
-  lg.id = g.id;
-  lg.shape.assign_valid_ccw(world);
-  lg.centre = centre;
-  lg.size = geometry::equivalent_diameter(g.body_shape);
-  lg.centre_stress = rotate_stress(sp.centre, r);
-  lg.average_stress = rotate_stress(sp.average, r);
-  lg.out_of_plane_stress.reset();
-  if (material.condition == sbfem::plane::strain) {
-    lg.out_of_plane_stress = material.poisson_ratio * (sp.centre[0] + sp.centre[1]);
-  }
-  lg.contacts = contacts;
+  fill_loaded_grain(lg, g, world, centre, sp, r, material, contacts);
   if constexpr (wants_stress_samples_v<Criterion>) add_stress_samples(criterion, g, centre, r, contacts, e, s);
   return lg;
 }
